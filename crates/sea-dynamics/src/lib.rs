@@ -1,0 +1,42 @@
+//! Models of SEA-driven robots for impedance control: link dynamics in joint and task space,
+//! the series elastic actuator, the rigid actuator, and the contact environment.
+//!
+//! The crate holds models only: no controller, no integrator. Its plants give right-hand sides
+//! `ẏ = f(y, u)` that a simulator integrates (`sea-sim`), and its traits
+//! ([`LinkDynamics`], [`Kinematics`], [`InverseKinematics`]) let the model-based laws of
+//! `impedance-ctrl` run on any robot that implements them.
+//!
+//! ```
+//! use sea_dynamics::{LinkDynamics, PlanarTwoLink, TaskSpace, Elbow, Kinematics};
+//! use nalgebra::Vector2;
+//!
+//! let arm = PlanarTwoLink::paper();
+//! let task = TaskSpace::new(arm, Elbow::Positive);
+//! let q = sea_dynamics::InverseKinematics::inverse(&arm, &Vector2::new(0.85, 0.1), Elbow::Positive).unwrap();
+//! let x = arm.forward(&q);
+//! assert!((x - Vector2::new(0.85, 0.1)).norm() < 1e-12);
+//! let terms = task.dynamics(&x, &Vector2::zeros()).unwrap();
+//! assert!(terms.inertia.cholesky().is_some());
+//! ```
+
+mod actuator;
+mod contact;
+mod dynamics;
+mod error;
+mod kinematics;
+mod linalg;
+mod plant;
+mod state;
+mod task_space;
+mod two_link;
+pub mod urdf;
+
+pub use actuator::{Sea, SeaParams};
+pub use contact::{Contact, Environment, FreeSpace, Wall, WallParams};
+pub use dynamics::{DynamicsTerms, LinkDynamics};
+pub use error::ModelError;
+pub use kinematics::{InverseKinematics, Kinematics};
+pub use plant::{JointSeaPlant, PaperPlant, Plant, RigidPlant};
+pub use state::{OdeState, RigidState, SeaState};
+pub use task_space::{DEFAULT_SINGULARITY_THRESHOLD, TaskSpace, TaskState};
+pub use two_link::{Elbow, LinkInertial, MassDistribution, PlanarTwoLink, TwoLinkParams};
