@@ -97,16 +97,19 @@ impl<const N: usize> Wall<N> {
         stiffness: f64,
         damping: f64,
     ) -> Result<Self, ModelError> {
-        crate::linalg::check_finite_vec("wall.normal", &normal)?;
-        let len = normal.norm();
-        if len == 0.0 {
+        crate::linalg::check_finite_param("wall.normal", &normal)?;
+        // Scale by the largest entry first: `norm()` of (1e200, 0) overflows to ∞ and of
+        // (1e-200, 0) underflows to 0, though both are good directions.
+        let largest = normal.amax();
+        if largest == 0.0 {
             return Err(ModelError::ZeroVector {
                 field: "wall.normal",
             });
         }
+        let scaled = normal / largest;
         Ok(Self {
             params: WallParams {
-                normal: normal / len,
+                normal: scaled / scaled.norm(),
                 offset: finite("wall.offset", offset)?,
                 stiffness: positive("wall.stiffness", stiffness)?,
                 damping: non_negative("wall.damping", damping)?,

@@ -7,14 +7,25 @@ use crate::ModelError;
 /// Relative tolerance on asymmetry, |A − Aᵀ| ≤ tol · max|A|, for matrices called symmetric.
 const SYMMETRY_TOL: f64 = 1e-12;
 
-/// Checks that `m` is finite, symmetric and positive-definite (Cholesky succeeds).
+/// Checks that every entry of the parameter `m` is finite ([`ModelError::NonFinite`] with the
+/// first offending value otherwise: a parameter, unlike a state, is reported by value).
+pub fn check_finite_param<const R: usize, const C: usize>(
+    field: &'static str,
+    m: &SMatrix<f64, R, C>,
+) -> Result<(), ModelError> {
+    match m.iter().find(|v| !v.is_finite()) {
+        Some(&value) => Err(ModelError::NonFinite { field, value }),
+        None => Ok(()),
+    }
+}
+
+/// Checks that the parameter `m` is finite, symmetric and positive-definite (Cholesky
+/// succeeds).
 pub fn check_spd<const N: usize>(
     field: &'static str,
     m: &SMatrix<f64, N, N>,
 ) -> Result<(), ModelError> {
-    if m.iter().any(|v| !v.is_finite()) {
-        return Err(ModelError::NonFiniteState { field });
-    }
+    check_finite_param(field, m)?;
     let scale = m.amax().max(f64::MIN_POSITIVE);
     if (m - m.transpose()).amax() > SYMMETRY_TOL * scale || m.cholesky().is_none() {
         return Err(ModelError::NotPositiveDefinite { field });

@@ -53,6 +53,10 @@ impl TwoLinkParams {
     };
 }
 
+/// Targets within this many ulps (of `l1 + l2`) outside the reachable annulus are taken as on
+/// its boundary by the inverse kinematics.
+const REACH_SLACK_ULPS: f64 = 8.0;
+
 /// Elbow branch of the two-link inverse kinematics, named by the sign of `q2`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -226,7 +230,11 @@ impl InverseKinematics<2> for PlanarTwoLink {
         let (l1, l2) = (self.params.l1, self.params.l2);
         let (min_reach, max_reach) = self.reach();
         let r = x.norm();
-        if r < min_reach || r > max_reach {
+        // Accept targets within a few ulps of the boundary: `l1 + l2` and `|l1 − l2|` are
+        // themselves rounded (1.40 + 1.24 < 2.64 in binary), so a target written as exactly
+        // stretched or folded must not be refused; the clamp below absorbs the excess.
+        let slack = REACH_SLACK_ULPS * f64::EPSILON * max_reach;
+        if r < min_reach - slack || r > max_reach + slack {
             return Err(ModelError::Unreachable {
                 distance: r,
                 min_reach,

@@ -7,8 +7,10 @@
 
 use crate::PlanarTwoLink;
 
-/// The URDF document (XML) of `arm`, named `robot_name`.
+/// The URDF document (XML) of `arm`, named `robot_name` (any text: XML's reserved characters
+/// are escaped).
 pub fn to_urdf(arm: &PlanarTwoLink, robot_name: &str) -> String {
+    let robot_name = escape_attribute(robot_name);
     let p = arm.params();
     let mut links = String::new();
     for (i, length) in [p.l1, p.l2].into_iter().enumerate() {
@@ -67,4 +69,20 @@ pub fn to_urdf(arm: &PlanarTwoLink, robot_name: &str) -> String {
         g = p.gravity,
         dist = p.mass_distribution,
     )
+}
+
+/// `text` as the value of a double-quoted XML attribute.
+fn escape_attribute(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            c => out.push(c),
+        }
+    }
+    out
 }
