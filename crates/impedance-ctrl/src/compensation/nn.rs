@@ -1,0 +1,252 @@
+//! Compensation learnt by a Gaussian RBF network (the paper's (16)–(17)).
+//!
+//! Ge–Lee layout: one weight vector per entry of `M̂` (N×N), `Ĉ` (N×N) and `Ĝ` (N), all on one
+//! basis `φ(Z)` with `Z = [q, q̇, A, Ȧ, 1]` (dimension `D = 4N + 1`), so that
+//! `h = M̂ Ȧ + Ĉ A + Ĝ` with `M̂_ij = w_M,ij · φ` and so on. The inputs are scaled into the
+//! centre box before evaluation (`docs/math.md` §4): `Z = [(q − q₀)/s_q, q̇/s_v, A/s_A,
+//! Ȧ/s_Ȧ, 1]`.
+
+use nalgebra::SVector;
+use rbfnn::{AdaptLaw, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock, Widths};
+use serde::{Deserialize, Serialize};
+
+use super::{Adaptation, CompensationInput, Estimate, LinkCompensation};
+use crate::ControlError;
+use crate::matrix_spec::{non_negative, positive};
+
+/// How the signals are scaled into the centre box `[−bound, bound]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NnInputScale {
+    /// Position offset `q₀` (the workspace centre), one entry per link coordinate.
+    pub position_offset: Vec<f64>,
+    /// Position scale `s_q`.
+    pub position: f64,
+    /// Velocity scale `s_v`.
+    pub velocity: f64,
+    /// Scale `s_A` of the reference velocity.
+    pub reference_velocity: f64,
+    /// Scale `s_Ȧ` of its rate.
+    pub reference_acceleration: f64,
+}
+
+/// Configuration of the network and its adaptation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NnConfig {
+    /// Grid levels per signal axis (the paper: 2, giving 2^(4N) nodes).
+    pub levels: usize,
+    /// Centres span `[−bound, bound]` on each signal axis (the paper: 1).
+    pub bound: f64,
+    /// Gaussian width `b` of `φ_k = exp(−‖Z − c_k‖² / b²)` (not given by the paper).
+    pub width: f64,
+    /// Adaptation gain `Γ` (the paper: 100).
+    pub gamma: f64,
+    /// σ-modification `σ` (the paper: 0.02).
+    pub sigma: f64,
+    /// Input scaling.
+    pub scale: NnInputScale,
+    /// Adapt the weights (switch off to replay frozen weights or to show what learning does).
+    #[serde(default = "default_true")]
+    pub adapt: bool,
+    /// Integrate the σ term exactly (exponential decay) rather than by forward Euler.
+    #[serde(default)]
+    pub exact_decay: bool,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+/// The learnt compensation on `N` link coordinates with network input dimension `D = 4N + 1`.
+#[derive(Debug, Clone)]
+pub struct NnCompensation<const N: usize, const D: usize> {
+    net: RbfNet<D>,
+    law: AdaptLaw,
+    adapt: bool,
+    offset: SVector<f64, N>,
+    scale: [f64; 4],
+    blocks: [WeightBlock; 3],
+    phi: Vec<f64>,
+    signals: Vec<f64>,
+    predictions: Vec<f64>,
+}
+
+/// Index of the blocks in `[M̂, Ĉ, Ĝ]`.
+const M: usize = 0;
+const C: usize = 1;
+const G: usize = 2;
+
+impl<const N: usize, const D: usize> NnCompensation<N, D> {
+    /// A network with zero weights (the paper's initial condition), validated.
+    pub fn new(cfg: &NnConfig) -> Result<Self, ControlError> {
+        if D != 4 * N + 1 {
+            return Err(ControlError::config(
+                "nn",
+                format!("input dimension D = {D} must be 4N + 1 = {}", 4 * N + 1),
+            ));
+        }
+        if cfg.levels == 0 {
+            return Err(ControlError::config("nn.levels", "must be >= 1"));
+        }
+        let bound = positive("nn.bound", cfg.bound)?;
+        let width = positive("nn.width", cfg.width)?;
+        let gamma = positive("nn.gamma", cfg.gamma)?;
+        let sigma = non_negative("nn.sigma", cfg.sigma)?;
+        let s = &cfg.scale;
+        let scale = [
+            positive("nn.scale.position", s.position)?,
+            positive("nn.scale.velocity", s.velocity)?,
+            positive("nn.scale.reference_velocity", s.reference_velocity)?,
+            positive("nn.scale.reference_acceleration", s.reference_acceleration)?,
+        ];
+        if s.position_offset.len() != N || s.position_offset.iter().any(|v| !v.is_finite()) {
+            return Err(ControlError::config(
+                "nn.scale.position_offset",
+                format!("needs {N} finite entries"),
+            ));
+        }
+        let signal_axis = GridAxis {
+            lo: -bound,
+            hi: bound,
+            levels: cfg.levels,
+        };
+        // The bias coordinate Z_D = 1 sits on a one-level axis (the centre box's midpoint).
+        let bias_axis = GridAxis {
+            lo: -bound,
+            hi: bound,
+            levels: 1,
+        };
+        let axes = core::array::from_fn(|a| if a + 1 == D { bias_axis } else { signal_axis });
+        let net = RbfNet::new(Centres::grid(axes)?, Widths::Uniform(width))?;
+        let law = AdaptLaw::new(
+            Gain::Scalar(gamma),
+            sigma,
+            if cfg.exact_decay {
+                Discretisation::ExactDecay
+            } else {
+                Discretisation::Euler
+            },
+        )?;
+        let nodes = net.nodes();
+        Ok(Self {
+            law,
+            adapt: cfg.adapt,
+            offset: SVector::from_column_slice(&s.position_offset),
+            scale,
+            blocks: [
+                WeightBlock::zeros(N * N, nodes),
+                WeightBlock::zeros(N * N, nodes),
+                WeightBlock::zeros(N, nodes),
+            ],
+            phi: vec![0.0; nodes],
+            signals: vec![0.0; N * N],
+            predictions: vec![0.0; N * N],
+            net,
+        })
+    }
+
+    /// The network (centres and widths).
+    pub fn net(&self) -> &RbfNet<D> {
+        &self.net
+    }
+
+    /// The weight blocks `[M̂, Ĉ, Ĝ]`.
+    pub fn blocks(&self) -> &[WeightBlock; 3] {
+        &self.blocks
+    }
+
+    /// Replaces the weight blocks (e.g. to replay a run with frozen final weights).
+    pub fn set_blocks(&mut self, blocks: [WeightBlock; 3]) -> Result<(), ControlError> {
+        let nodes = self.net.nodes();
+        let outputs = [N * N, N * N, N];
+        for (b, (block, out)) in blocks.iter().zip(outputs).enumerate() {
+            if block.nodes() != nodes || block.outputs() != out {
+                return Err(ControlError::config(
+                    format!("nn.weights[{b}]"),
+                    format!("must be {out} outputs × {nodes} nodes"),
+                ));
+            }
+        }
+        self.blocks = blocks;
+        Ok(())
+    }
+
+    /// Switches adaptation on or off.
+    pub fn set_adapt(&mut self, adapt: bool) {
+        self.adapt = adapt;
+    }
+
+    /// The scaled network input `Z`.
+    fn input(&self, s: &CompensationInput<N>) -> [f64; D] {
+        let mut z = [1.0; D];
+        for i in 0..N {
+            z[i] = (s.q[i] - self.offset[i]) / self.scale[0];
+            z[N + i] = s.qd[i] / self.scale[1];
+            z[2 * N + i] = s.a[i] / self.scale[2];
+            z[3 * N + i] = s.a_dot[i] / self.scale[3];
+        }
+        z
+    }
+
+    /// Predicts block `b` (and adapts it with per-entry signals `s_i · v_j`, or `s_i` when
+    /// `v` is `None`), returning the predictions in `self.predictions[..outputs]`.
+    fn run_block(
+        &mut self,
+        b: usize,
+        adapt: Option<&Adaptation<N>>,
+        v: Option<&SVector<f64, N>>,
+    ) -> Result<(), ControlError> {
+        let outputs = self.blocks[b].outputs();
+        let out = &mut self.predictions[..outputs];
+        match adapt {
+            Some(ad) if self.adapt => {
+                let sig = &mut self.signals[..outputs];
+                for (k, s) in sig.iter_mut().enumerate() {
+                    *s = match v {
+                        Some(v) => ad.signal[k / N] * v[k % N],
+                        None => ad.signal[k],
+                    };
+                }
+                self.blocks[b].predict_adapt(&self.phi, sig, &self.law, ad.dt, out)?;
+            }
+            _ => self.blocks[b].predict_into(&self.phi, out)?,
+        }
+        Ok(())
+    }
+}
+
+impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D> {
+    /// `h = M̂ Ȧ + Ĉ A + Ĝ` with the weights before the step; adaptation (17):
+    /// `ẇ_M,ij = −Γ(φ s_i Ȧ_j + σ w_M,ij)`, `ẇ_C,ij = −Γ(φ s_i A_j + σ w_C,ij)`,
+    /// `ẇ_G,i = −Γ(φ s_i + σ w_G,i)`.
+    fn evaluate(
+        &mut self,
+        input: &CompensationInput<N>,
+        adapt: Option<&Adaptation<N>>,
+    ) -> Result<Estimate<N>, ControlError> {
+        let z = self.input(input);
+        self.net.basis_into(&z, &mut self.phi)?;
+        let mut h = SVector::<f64, N>::zeros();
+        for (b, v) in [(M, Some(&input.a_dot)), (C, Some(&input.a)), (G, None)] {
+            self.run_block(b, adapt, v)?;
+            for i in 0..N {
+                h[i] += match v {
+                    Some(v) => (0..N)
+                        .map(|j| self.predictions[i * N + j] * v[j])
+                        .sum::<f64>(),
+                    None => self.predictions[i],
+                };
+            }
+        }
+        Ok(Estimate { h, inertia: None })
+    }
+
+    fn weight_norms(&self) -> Option<[f64; 3]> {
+        Some([
+            self.blocks[M].norm(),
+            self.blocks[C].norm(),
+            self.blocks[G].norm(),
+        ])
+    }
+}

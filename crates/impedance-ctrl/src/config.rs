@@ -1,0 +1,298 @@
+//! Controller configuration as written in TOML, and its validated form.
+
+use nalgebra::SMatrix;
+use sea_dynamics::Sea;
+use serde::{Deserialize, Serialize};
+
+use crate::ControlError;
+use crate::impedance::ImpedanceTarget;
+use crate::matrix_spec::{MatrixSpec, non_negative, positive};
+
+/// Which reading of the paper's laws to implement (`docs/math.md` §3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Form {
+    /// The consistent backstepping law: `ϑ_d = q + K_p⁻¹(h + τ_f − K_1 z)`,
+    /// `τ = K_p(ϑ − q) + M_p(ϑ̈_d − β ϑ̃̇) − K_2 η − P ϑ̃`; NN updates driven by `z`.
+    Consistent,
+    /// The paper as printed: A9 (with its integral) and A15; NN updates driven by `η`.
+    Literal,
+}
+
+/// The coefficient of `z` in A15 (literal form only).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ZTerm {
+    /// `− z`, as A15 is printed.
+    #[default]
+    Printed,
+    /// `− K_1 z`, as substituting A9 into A13–A14 gives.
+    Derived,
+}
+
+/// The target impedance `D_d ė + K_d e = −τ_f`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImpedanceConfig {
+    /// Desired stiffness `K_d` (N/m); the paper: 20.
+    pub stiffness: MatrixSpec,
+    /// Desired damping `D_d` (N s/m); not given by the paper.
+    pub damping: MatrixSpec,
+}
+
+/// Feedback gains.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GainsConfig {
+    /// Link gain `K_1`; the paper: 30.
+    pub k1: MatrixSpec,
+    /// Actuator gain `K_2` (SEA only); the paper: 40.
+    pub k2: MatrixSpec,
+    /// Actuator error gain `β_ϑ` (scalar, > 0).
+    pub beta: f64,
+    /// Coupling gain `P` of the consistent law (SPD); `β_ϑ P > ½ K_p K_1⁻¹ K_p` is required.
+    pub p: MatrixSpec,
+}
+
+/// What drives the link.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ActuatorConfig {
+    /// A series elastic actuator `M_p ϑ̈ + K_p(ϑ − q) = τ`.
+    Sea {
+        /// Actuator inertia `M_p`; the paper: 1.
+        inertia: MatrixSpec,
+        /// Spring stiffness `K_p`; the paper: 60.
+        stiffness: MatrixSpec,
+    },
+    /// A rigid actuator: the command acts on the link directly.
+    Rigid,
+}
+
+/// The second-order command filter on `ϑ_d`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FilterConfig {
+    /// Natural frequency `ω_n` (rad/s).
+    pub omega: f64,
+    /// Damping ratio `ζ`.
+    pub zeta: f64,
+    /// Limit on each entry of `ϑ̈_d` (none by default): bounds the effort `M_p ϑ̈_d`.
+    #[serde(default)]
+    pub acceleration_limit: Option<f64>,
+}
+
+/// Shape of the robust term `−K_q ψ(s)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum RobustShape {
+    /// `ψ = sgn(s)`, as in B5 (chatters).
+    Sign,
+    /// `ψ = sat(s / ε)`, a boundary layer of width `ε`.
+    Saturation {
+        /// Boundary-layer width `ε`.
+        width: f64,
+    },
+    /// `ψ = tanh(s / ε)`.
+    Tanh {
+        /// Boundary-layer width `ε`.
+        width: f64,
+    },
+}
+
+/// The robust term `−K_q ψ(s)` of the NN law (B5), with `K_q ≥ ‖B‖` in the proof.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobustConfig {
+    /// Gain `K_q ≥ 0`.
+    pub gain: f64,
+    /// Shape `ψ`.
+    pub shape: RobustShape,
+}
+
+/// Everything a law needs besides its link compensation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerConfig {
+    /// Consistent or literal.
+    pub form: Form,
+    /// The `z` coefficient of the literal A15.
+    #[serde(default)]
+    pub literal_z_term: ZTerm,
+    /// The target impedance.
+    pub impedance: ImpedanceConfig,
+    /// Gains.
+    pub gains: GainsConfig,
+    /// The actuator.
+    pub actuator: ActuatorConfig,
+    /// The command filter (SEA only).
+    pub command_filter: FilterConfig,
+    /// Time constant `τ_c` of the force-rate filter (s).
+    pub force_rate_time_constant: f64,
+    /// The robust term (NN laws); none by default.
+    #[serde(default)]
+    pub robust: Option<RobustConfig>,
+    /// Symmetric limit `|τ_i| ≤ limit` on each command entry; none by default.
+    #[serde(default)]
+    pub output_limit: Option<f64>,
+    /// Stiffness of the stiffest wall the robot is expected to meet (N/m): when given, the
+    /// command filter must be faster than the contact pole `(K_d + k_w)/D_d`.
+    #[serde(default)]
+    pub expected_wall_stiffness: Option<f64>,
+}
+
+/// The SEA as the law knows it: `M_p`, `K_p` and `K_p⁻¹`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeaModel<const N: usize> {
+    /// The actuator parameters.
+    pub sea: Sea<N>,
+    /// `K_p⁻¹`.
+    pub stiffness_inv: SMatrix<f64, N, N>,
+}
+
+/// A validated [`ControllerConfig`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerParams<const N: usize> {
+    /// Consistent or literal.
+    pub form: Form,
+    /// The literal `z` coefficient (`I` or `K_1`), as a matrix.
+    pub literal_z_gain: SMatrix<f64, N, N>,
+    /// The target impedance.
+    pub target: ImpedanceTarget<N>,
+    /// `K_1`.
+    pub k1: SMatrix<f64, N, N>,
+    /// `K_2`.
+    pub k2: SMatrix<f64, N, N>,
+    /// `β_ϑ`.
+    pub beta: f64,
+    /// `P`.
+    pub p: SMatrix<f64, N, N>,
+    /// The SEA; `None` for a rigid actuator.
+    pub sea: Option<SeaModel<N>>,
+    /// Command filter settings.
+    pub filter: FilterConfig,
+    /// Force-rate filter time constant.
+    pub force_rate_time_constant: f64,
+    /// Robust term.
+    pub robust: Option<RobustConfig>,
+    /// Output limit.
+    pub output_limit: Option<f64>,
+}
+
+impl ControllerConfig {
+    /// Validates the config for `N` link coordinates. Each failure names the field and rule.
+    pub fn validate<const N: usize>(&self) -> Result<ControllerParams<N>, ControlError> {
+        let stiffness = self.impedance.stiffness.spd::<N>("impedance.stiffness")?;
+        let damping = self.impedance.damping.spd::<N>("impedance.damping")?;
+        let target = ImpedanceTarget::new(stiffness, damping)
+            .ok_or_else(|| ControlError::config("impedance.damping", "must be invertible"))?;
+        let k1 = self.gains.k1.spd::<N>("gains.k1")?;
+        let k2 = self.gains.k2.spd::<N>("gains.k2")?;
+        let beta = positive("gains.beta", self.gains.beta)?;
+        let p = self.gains.p.spd::<N>("gains.p")?;
+        let sea = match &self.actuator {
+            ActuatorConfig::Rigid => None,
+            ActuatorConfig::Sea { inertia, stiffness } => {
+                let sea = Sea::new(
+                    inertia.spd::<N>("actuator.inertia")?,
+                    stiffness.spd::<N>("actuator.stiffness")?,
+                )
+                .map_err(|e| ControlError::config("actuator", e.to_string()))?;
+                let stiffness_inv = sea.stiffness().try_inverse().ok_or_else(|| {
+                    ControlError::config("actuator.stiffness", "must be invertible")
+                })?;
+                Some(SeaModel { sea, stiffness_inv })
+            }
+        };
+        if let (Some(s), Form::Consistent) = (&sea, self.form) {
+            // β_ϑ P − ½ K_p K_1⁻¹ K_p must be positive-definite (docs/math.md §3).
+            let kp = s.sea.stiffness();
+            let k1_inv = k1.try_inverse().expect("SPD is invertible");
+            let m = p * beta - kp * k1_inv * kp * 0.5;
+            let sym = (m + m.transpose()) * 0.5;
+            if sym.cholesky().is_none() {
+                return Err(ControlError::config(
+                    "gains.p",
+                    "β_ϑ P − ½ K_p K_1⁻¹ K_p must be positive-definite",
+                ));
+            }
+        }
+        let filter = FilterConfig {
+            omega: positive("command_filter.omega", self.command_filter.omega)?,
+            zeta: positive("command_filter.zeta", self.command_filter.zeta)?,
+            acceleration_limit: self
+                .command_filter
+                .acceleration_limit
+                .map(|a| positive("command_filter.acceleration_limit", a))
+                .transpose()?,
+        };
+        if let (Some(kw), Some(_)) = (self.expected_wall_stiffness, &sea) {
+            let pole = target.contact_pole(positive("expected_wall_stiffness", kw)?);
+            if filter.omega < pole {
+                return Err(ControlError::config(
+                    "command_filter.omega",
+                    format!(
+                        "must be at least the contact pole (K_d + k_w)/D_d = {pole:.1} rad/s, got {}",
+                        filter.omega
+                    ),
+                ));
+            }
+        }
+        let robust = match self.robust {
+            None => None,
+            Some(r) => {
+                non_negative("robust.gain", r.gain)?;
+                if let RobustShape::Saturation { width } | RobustShape::Tanh { width } = r.shape {
+                    positive("robust.shape.width", width)?;
+                }
+                Some(r)
+            }
+        };
+        let output_limit = self
+            .output_limit
+            .map(|l| positive("output_limit", l))
+            .transpose()?;
+        Ok(ControllerParams {
+            form: self.form,
+            literal_z_gain: match self.literal_z_term {
+                ZTerm::Printed => SMatrix::identity(),
+                ZTerm::Derived => k1,
+            },
+            target,
+            k1,
+            k2,
+            beta,
+            p,
+            sea,
+            filter,
+            force_rate_time_constant: positive(
+                "force_rate_time_constant",
+                self.force_rate_time_constant,
+            )?,
+            robust,
+            output_limit,
+        })
+    }
+}
+
+impl RobustConfig {
+    /// `−K_q ψ(s)` entry-wise.
+    pub fn term<const N: usize>(&self, s: &nalgebra::SVector<f64, N>) -> nalgebra::SVector<f64, N> {
+        s.map(|v| {
+            -self.gain
+                * match self.shape {
+                    RobustShape::Sign => {
+                        if v > 0.0 {
+                            1.0
+                        } else if v < 0.0 {
+                            -1.0
+                        } else {
+                            0.0
+                        }
+                    }
+                    RobustShape::Saturation { width } => (v / width).clamp(-1.0, 1.0),
+                    RobustShape::Tanh { width } => (v / width).tanh(),
+                }
+        })
+    }
+}

@@ -1,0 +1,392 @@
+//! The impedance controller: one type for every law, generic over its link compensation.
+//!
+//! | actuator | form | virtual control `ϑ_d` (raw) | command `τ` |
+//! |---|---|---|---|
+//! | SEA | consistent | `q + K_p⁻¹(h + τ_f − K_1 z + r_z)` | `K_p(ϑ − q) + M_p(ϑ̈_d − β ϑ̃̇) − K_2 η − P ϑ̃` |
+//! | SEA | literal (A9, A15) | `K_p⁻¹(−K_1 z + τ_f + h) + q_d + e(0) − β ∫(e − ϑ̃)` | `−K_2 η + M_p(ϑ̈_d − β ϑ̃̇) − c z + τ_f + h + r_η` |
+//! | rigid | consistent | — | `h + τ_f − K_1 z + r_z` |
+//! | rigid | literal | — | `h + τ_f − c z + r_z` |
+//!
+//! with `h = M Ȧ + C A + G` from the compensation (model or NN), `c = I` (A15 as printed) or
+//! `K_1` (derived), `r_s = −K_q ψ(s)` the robust term, and `ϑ_d, ϑ̇_d, ϑ̈_d` from the command
+//! filter. NN weights adapt on `η` in the literal SEA law and on `z` otherwise
+//! (`docs/math.md` §3–§4).
+
+use nalgebra::SVector;
+
+use crate::ControlError;
+use crate::command_filter::CommandFilter;
+use crate::compensation::{Adaptation, CompensationInput, LinkCompensation};
+use crate::config::{ControllerParams, Form, SeaModel};
+use crate::impedance::ForceRate;
+use crate::signals::{Diagnostics, Measurement, Reference, finite};
+
+/// The controller's evolving state, replaced as a whole at the end of a successful step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LoopState<const N: usize> {
+    force_rate: ForceRate<N>,
+    filter: CommandFilter<N>,
+    /// `e(0)`, captured at the first step (A9).
+    e0: Option<SVector<f64, N>>,
+    /// `∫(e − ϑ̃) dt` of A9.
+    integral_e: SVector<f64, N>,
+    /// `∫(z − η) dt` of the literal Lyapunov function A1.
+    integral_z: SVector<f64, N>,
+}
+
+/// An impedance controller with link compensation `L` on `N` coordinates.
+#[derive(Debug, Clone)]
+pub struct ImpedanceController<L, const N: usize> {
+    params: ControllerParams<N>,
+    compensation: L,
+    state: LoopState<N>,
+    diagnostics: Diagnostics<N>,
+}
+
+/// Everything one step computes before it is committed.
+struct StepResult<const N: usize> {
+    command: SVector<f64, N>,
+    state: LoopState<N>,
+    diagnostics: Diagnostics<N>,
+}
+
+impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
+    /// A controller from validated parameters and a compensation.
+    pub fn new(params: ControllerParams<N>, compensation: L) -> Self {
+        Self {
+            state: LoopState {
+                force_rate: ForceRate::new(params.force_rate_time_constant),
+                filter: {
+                    let f = CommandFilter::new(params.filter.omega, params.filter.zeta);
+                    match params.filter.acceleration_limit {
+                        Some(a) => f.with_acceleration_limit(a),
+                        None => f,
+                    }
+                },
+                e0: None,
+                integral_e: SVector::zeros(),
+                integral_z: SVector::zeros(),
+            },
+            params,
+            compensation,
+            diagnostics: Diagnostics::default(),
+        }
+    }
+
+    /// The validated parameters.
+    pub fn params(&self) -> &ControllerParams<N> {
+        &self.params
+    }
+
+    /// The link compensation (e.g. to read or save NN weights).
+    pub fn compensation(&self) -> &L {
+        &self.compensation
+    }
+
+    /// Mutable access to the link compensation (e.g. to load NN weights).
+    pub fn compensation_mut(&mut self) -> &mut L {
+        &mut self.compensation
+    }
+
+    /// Signals of the last successful step.
+    pub fn diagnostics(&self) -> &Diagnostics<N> {
+        &self.diagnostics
+    }
+
+    /// Where the SEA's actuator should start so that `ϑ̃(0) = 0`: the virtual control `ϑ_d(0)`
+    /// at the first sample (`m.actuator` is not read). `None` for a rigid actuator. Changes
+    /// no state.
+    pub fn initial_actuator_position(
+        &mut self,
+        m: &Measurement<N>,
+        r: &Reference<N>,
+        dt: f64,
+    ) -> Result<Option<SVector<f64, N>>, ControlError> {
+        let Some(sea) = self.params.sea else {
+            return Ok(None);
+        };
+        check_inputs(m, r, dt)?;
+        let link = self.link_signals(m, r, dt);
+        let estimate = self.compensation.evaluate(&link.input, None)?;
+        // At t = 0 both forms agree: A9 gives K_p⁻¹(…) + q_d + e(0) = q + K_p⁻¹(…).
+        Ok(Some(
+            m.q + sea.stiffness_inv * (estimate.h + m.force - self.params.k1 * link.z),
+        ))
+    }
+
+    /// One control step: measurement and reference at `t_k`, sample time `dt` → command `τ`
+    /// to hold over `[t_k, t_k + dt)`. Allocates nothing. On error the state is untouched
+    /// (except NN weights when the output turns out non-finite after adaptation).
+    pub fn step(
+        &mut self,
+        m: &Measurement<N>,
+        r: &Reference<N>,
+        dt: f64,
+    ) -> Result<SVector<f64, N>, ControlError> {
+        check_inputs(m, r, dt)?;
+        let result = match self.params.sea {
+            Some(sea) => self.sea_step(&sea, m, r, dt)?,
+            None => self.rigid_step(m, r, dt)?,
+        };
+        self.state = result.state;
+        self.diagnostics = result.diagnostics;
+        Ok(result.command)
+    }
+
+    /// The link-side signals `e, ė, A, Ȧ, z` and the next force-rate state.
+    fn link_signals(&self, m: &Measurement<N>, r: &Reference<N>, dt: f64) -> LinkSignals<N> {
+        let target = &self.params.target;
+        let e = m.q - r.q;
+        let e_dot = m.qd - r.qd;
+        let (rate, force_rate) = self.state.force_rate.estimate(&m.force, dt);
+        let a = r.qd - target.t * e + target.tau_rl(&m.force);
+        let a_dot = r.qdd - target.t * e_dot + target.tau_rl(&rate);
+        LinkSignals {
+            e,
+            e_dot,
+            z: m.qd - a,
+            input: CompensationInput {
+                q: m.q,
+                qd: m.qd,
+                a,
+                a_dot,
+            },
+            force_rate,
+        }
+    }
+
+    fn robust(&self, s: &SVector<f64, N>) -> SVector<f64, N> {
+        self.params
+            .robust
+            .map_or_else(SVector::zeros, |r| r.term(s))
+    }
+
+    fn sea_step(
+        &mut self,
+        sea: &SeaModel<N>,
+        m: &Measurement<N>,
+        r: &Reference<N>,
+        dt: f64,
+    ) -> Result<StepResult<N>, ControlError> {
+        let act = m.actuator.ok_or(ControlError::MissingActuatorState)?;
+        let p = self.params;
+        let link = self.link_signals(m, r, dt);
+        let (kp, mp) = (sea.sea.stiffness(), sea.sea.inertia());
+        let mut state = self.state;
+        state.force_rate = link.force_rate;
+        let e0 = *state.e0.get_or_insert(link.e);
+        if state.filter.current().is_none() {
+            let start = self
+                .initial_actuator_position(m, r, dt)?
+                .expect("an SEA law has an actuator");
+            state.filter = state.filter.started_at(&start);
+        }
+        let (theta_d, theta_d_dot) = state.filter.current().expect("started above");
+        let theta_tilde = act.theta - theta_d;
+        let theta_tilde_dot = act.theta_dot - theta_d_dot;
+        let eta = theta_tilde_dot + theta_tilde * p.beta;
+        let signal = match p.form {
+            Form::Consistent => link.z,
+            Form::Literal => eta,
+        };
+        let estimate = self
+            .compensation
+            .evaluate(&link.input, Some(&Adaptation { signal, dt }))?;
+        let raw = match p.form {
+            Form::Consistent => consistent_virtual_control(
+                sea,
+                &m.q,
+                &(estimate.h + m.force - p.k1 * link.z + self.robust(&link.z)),
+            ),
+            Form::Literal => {
+                sea.stiffness_inv * (estimate.h + m.force - p.k1 * link.z) + r.q + e0
+                    - state.integral_e * p.beta
+            }
+        };
+        let (out, filter) = state.filter.advance(&raw, dt);
+        state.filter = filter;
+        let command = match p.form {
+            Form::Consistent => consistent_sea_command(
+                &p,
+                sea,
+                &ActuatorErrors {
+                    theta: act.theta,
+                    theta_tilde,
+                    theta_tilde_dot,
+                    theta_d_ddot: out.acceleration,
+                },
+                &m.q,
+            ),
+            Form::Literal => {
+                mp * (out.acceleration - theta_tilde_dot * p.beta)
+                    - p.k2 * eta
+                    - p.literal_z_gain * link.z
+                    + m.force
+                    + estimate.h
+                    + self.robust(&eta)
+            }
+        };
+        let lyapunov = estimate.inertia.map(|inertia| {
+            let link_energy = 0.5 * link.z.dot(&(inertia * link.z));
+            let actuator_energy = 0.5 * eta.dot(&(mp * eta));
+            link_energy
+                + actuator_energy
+                + match p.form {
+                    Form::Consistent => 0.5 * theta_tilde.dot(&(p.p * theta_tilde)),
+                    Form::Literal => 0.5 * state.integral_z.dot(&(kp * state.integral_z)),
+                }
+        });
+        state.integral_e += (link.e - theta_tilde) * dt;
+        state.integral_z += (link.z - eta) * dt;
+        let diagnostics = Diagnostics {
+            eta,
+            theta_d,
+            theta_d_raw: raw,
+            theta_tilde,
+            lyapunov,
+            ..self.base_diagnostics(&link, m)
+        };
+        self.finish(command, state, diagnostics)
+    }
+
+    fn rigid_step(
+        &mut self,
+        m: &Measurement<N>,
+        r: &Reference<N>,
+        dt: f64,
+    ) -> Result<StepResult<N>, ControlError> {
+        let p = self.params;
+        let link = self.link_signals(m, r, dt);
+        let estimate = self
+            .compensation
+            .evaluate(&link.input, Some(&Adaptation { signal: link.z, dt }))?;
+        let z_gain = match p.form {
+            Form::Consistent => p.k1,
+            Form::Literal => p.literal_z_gain,
+        };
+        let command = estimate.h + m.force - z_gain * link.z + self.robust(&link.z);
+        let mut state = self.state;
+        state.force_rate = link.force_rate;
+        let diagnostics = Diagnostics {
+            lyapunov: estimate
+                .inertia
+                .map(|inertia| 0.5 * link.z.dot(&(inertia * link.z))),
+            ..self.base_diagnostics(&link, m)
+        };
+        self.finish(command, state, diagnostics)
+    }
+
+    /// Diagnostics common to every law.
+    fn base_diagnostics(&self, link: &LinkSignals<N>, m: &Measurement<N>) -> Diagnostics<N> {
+        Diagnostics {
+            e: link.e,
+            e_dot: link.e_dot,
+            z: link.z,
+            impedance_residual: self.params.target.residual(&link.e, &link.e_dot, &m.force),
+            weight_norms: self.compensation.weight_norms(),
+            ..Diagnostics::default()
+        }
+    }
+
+    /// Applies the output limit and checks the command.
+    fn finish(
+        &self,
+        command: SVector<f64, N>,
+        state: LoopState<N>,
+        mut diagnostics: Diagnostics<N>,
+    ) -> Result<StepResult<N>, ControlError> {
+        if !finite(&command) {
+            return Err(ControlError::NonFiniteOutput);
+        }
+        diagnostics.command_unsaturated = command;
+        let command = match self.params.output_limit {
+            Some(limit) => {
+                let clipped = command.map(|v| v.clamp(-limit, limit));
+                diagnostics.saturated = clipped != command;
+                clipped
+            }
+            None => command,
+        };
+        Ok(StepResult {
+            command,
+            state,
+            diagnostics,
+        })
+    }
+}
+
+/// The actuator-side signals of the SEA laws at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActuatorErrors<const N: usize> {
+    /// Measured actuator coordinates `ϑ`.
+    pub theta: SVector<f64, N>,
+    /// `ϑ̃ = ϑ − ϑ_d`.
+    pub theta_tilde: SVector<f64, N>,
+    /// `ϑ̃̇ = ϑ̇ − ϑ̇_d`.
+    pub theta_tilde_dot: SVector<f64, N>,
+    /// `ϑ̈_d`.
+    pub theta_d_ddot: SVector<f64, N>,
+}
+
+/// Virtual control of the consistent law, `ϑ_d = q + K_p⁻¹ u_link`, where `u_link` is the
+/// force the link should receive: `h + τ_f − K_1 z` (plus the robust term) for the SEA law,
+/// exactly the command of the rigid law (`docs/math.md` §3.2). With `ϑ = ϑ_d` the spring
+/// delivers `K_p(ϑ_d − q) = u_link`: the SEA law reduces to the rigid law.
+pub fn consistent_virtual_control<const N: usize>(
+    sea: &SeaModel<N>,
+    q: &SVector<f64, N>,
+    u_link: &SVector<f64, N>,
+) -> SVector<f64, N> {
+    q + sea.stiffness_inv * u_link
+}
+
+/// Command of the consistent SEA law (`docs/math.md` §3.2):
+/// `τ = K_p(ϑ − q) + M_p(ϑ̈_d − β ϑ̃̇) − K_2 η − P ϑ̃` with `η = ϑ̃̇ + β ϑ̃`, which gives
+/// `M_p η̇ = −K_2 η − P ϑ̃` on the plant `M_p ϑ̈ + K_p(ϑ − q) = τ`.
+pub fn consistent_sea_command<const N: usize>(
+    p: &ControllerParams<N>,
+    sea: &SeaModel<N>,
+    a: &ActuatorErrors<N>,
+    q: &SVector<f64, N>,
+) -> SVector<f64, N> {
+    let eta = a.theta_tilde_dot + a.theta_tilde * p.beta;
+    sea.sea.stiffness() * (a.theta - q)
+        + sea.sea.inertia() * (a.theta_d_ddot - a.theta_tilde_dot * p.beta)
+        - p.k2 * eta
+        - p.p * a.theta_tilde
+}
+
+/// Link-side signals of one step.
+struct LinkSignals<const N: usize> {
+    e: SVector<f64, N>,
+    e_dot: SVector<f64, N>,
+    z: SVector<f64, N>,
+    input: CompensationInput<N>,
+    force_rate: ForceRate<N>,
+}
+
+/// Rejects non-finite measurements and references and a non-positive or non-finite `dt`.
+fn check_inputs<const N: usize>(
+    m: &Measurement<N>,
+    r: &Reference<N>,
+    dt: f64,
+) -> Result<(), ControlError> {
+    let checks = [
+        (finite(&m.q), "measurement.q"),
+        (finite(&m.qd), "measurement.qd"),
+        (finite(&m.force), "measurement.force"),
+        (
+            m.actuator
+                .is_none_or(|a| finite(&a.theta) && finite(&a.theta_dot)),
+            "measurement.actuator",
+        ),
+        (finite(&r.q), "reference.q"),
+        (finite(&r.qd), "reference.qd"),
+        (finite(&r.qdd), "reference.qdd"),
+        (dt.is_finite() && dt > 0.0, "dt"),
+    ];
+    match checks.iter().find(|(ok, _)| !ok) {
+        Some((_, field)) => Err(ControlError::BadInput { field }),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,124 @@
+//! The control step allocates nothing: a counting global allocator watches `step`.
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use impedance_ctrl::{
+    ActuatorState, Form, ImpedanceController, Measurement, ModelCompensation, NnCompensation,
+    NnConfig, NnInputScale, Reference,
+};
+use nalgebra::Vector2;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    /// Only allocations of the thread under test count (the test harness runs others).
+    static WATCHED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Allocations made by `f` on this thread.
+fn allocations_in(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    WATCHED.with(|w| w.set(true));
+    f();
+    WATCHED.with(|w| w.set(false));
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if WATCHED.with(Cell::get) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System.alloc` with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn nn_config() -> NnConfig {
+    NnConfig {
+        levels: 2,
+        bound: 1.0,
+        width: 3.0,
+        gamma: 100.0,
+        sigma: 0.02,
+        scale: NnInputScale {
+            position_offset: vec![0.0, 0.0],
+            position: 1.0,
+            velocity: 1.0,
+            reference_velocity: 1.0,
+            reference_acceleration: 5.0,
+        },
+        adapt: true,
+        exact_decay: false,
+    }
+}
+
+/// Runs 100 steps after a warm-up step and returns how many allocations they made.
+fn allocations_of_steps<L: impedance_ctrl::LinkCompensation<2>>(
+    c: &mut ImpedanceController<L, 2>,
+) -> usize {
+    let sea = c.params().sea.is_some();
+    let mut m = Measurement {
+        q: Vector2::new(0.85, 0.1),
+        qd: Vector2::new(0.01, -0.02),
+        actuator: sea.then_some(ActuatorState {
+            theta: Vector2::new(0.9, 0.2),
+            theta_dot: Vector2::zeros(),
+        }),
+        force: Vector2::new(0.0, 1.5),
+    };
+    let r = Reference {
+        q: Vector2::new(1.0, 0.0),
+        qd: Vector2::new(0.1, 0.2),
+        qdd: Vector2::zeros(),
+    };
+    c.step(&m, &r, 1e-3).unwrap();
+    allocations_in(|| {
+        for k in 0..100 {
+            m.q[0] += 1e-4 * k as f64;
+            std::hint::black_box(c.step(&m, &r, 1e-3).unwrap());
+        }
+    })
+}
+
+#[test]
+fn every_law_steps_without_allocating() {
+    for form in [Form::Consistent, Form::Literal] {
+        for sea in [true, false] {
+            let params = common::config(form, sea).validate::<2>().unwrap();
+            let mut model =
+                ImpedanceController::new(params, ModelCompensation::new(common::task()));
+            assert_eq!(
+                allocations_of_steps(&mut model),
+                0,
+                "model {form:?} sea={sea}"
+            );
+            let nn = NnCompensation::<2, 9>::new(&nn_config()).unwrap();
+            let mut nn = ImpedanceController::new(params, nn);
+            assert_eq!(allocations_of_steps(&mut nn), 0, "nn {form:?} sea={sea}");
+        }
+    }
+}
+
+/// The counter works: a `Vec` allocation is seen (else the test above could not fail).
+#[test]
+fn the_counter_sees_an_allocation() {
+    assert!(
+        allocations_in(|| {
+            std::hint::black_box(vec![1u8; 16]);
+        }) > 0
+    );
+}

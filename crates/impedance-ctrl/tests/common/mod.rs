@@ -1,0 +1,170 @@
+//! Shared pieces of the impedance-ctrl tests: the paper's settings and a small closed loop.
+#![allow(dead_code)]
+
+use impedance_ctrl::{
+    ActuatorConfig, ActuatorState, ControllerConfig, FilterConfig, Form, GainsConfig,
+    ImpedanceConfig, ImpedanceController, LinkCompensation, Measurement, Reference, ZTerm,
+};
+use nalgebra::Vector2;
+use sea_dynamics::{
+    Elbow, Environment, InverseKinematics, Kinematics, OdeState, PaperPlant, PlanarTwoLink, Plant,
+    RigidPlant, RigidState, Sea, SeaState, TaskSpace,
+};
+
+/// The paper's gains (Appendix C) with our open settings (D_d = 4, β = 10, P = 10).
+pub fn config(form: Form, sea: bool) -> ControllerConfig {
+    ControllerConfig {
+        form,
+        literal_z_term: ZTerm::Derived,
+        impedance: ImpedanceConfig {
+            stiffness: 20.0.into(),
+            damping: 4.0.into(),
+        },
+        gains: GainsConfig {
+            k1: 30.0.into(),
+            k2: 40.0.into(),
+            beta: 10.0,
+            p: 10.0.into(),
+        },
+        actuator: if sea {
+            ActuatorConfig::Sea {
+                inertia: 1.0.into(),
+                stiffness: 60.0.into(),
+            }
+        } else {
+            ActuatorConfig::Rigid
+        },
+        command_filter: FilterConfig {
+            omega: 1000.0,
+            zeta: 1.0,
+            acceleration_limit: None,
+        },
+        force_rate_time_constant: 0.01,
+        robust: None,
+        output_limit: None,
+        expected_wall_stiffness: None,
+    }
+}
+
+pub fn task() -> TaskSpace<PlanarTwoLink, 2> {
+    TaskSpace::new(PlanarTwoLink::paper(), Elbow::Positive)
+}
+
+/// What a closed-loop run produced.
+pub struct Run {
+    pub final_x: Vector2<f64>,
+    pub final_force: Vector2<f64>,
+    pub max_error: f64,
+    pub max_command: f64,
+}
+
+/// Closes the loop of `c` around the paper plant (SEA) or the rigid plant, in task space,
+/// from rest at `x0`, for `duration` s at 1 kHz with 10 RK4 substeps; `reference(t)`.
+pub fn run<L: LinkCompensation<2>, E: Environment<2> + Copy>(
+    c: &mut ImpedanceController<L, 2>,
+    env: E,
+    x0: Vector2<f64>,
+    reference: impl Fn(f64) -> Reference<2>,
+    duration: f64,
+) -> Run {
+    let arm = PlanarTwoLink::paper();
+    let task = task();
+    let dt = 1e-3;
+    let q0 = arm.inverse(&x0, Elbow::Positive).unwrap();
+    let measure = |q: &Vector2<f64>, qd: &Vector2<f64>, act: Option<ActuatorState<2>>| {
+        let ts = task.at_joint(q, qd).unwrap();
+        Measurement {
+            q: ts.x,
+            qd: ts.xd,
+            actuator: act,
+            force: env.contact(&ts.x, &ts.xd).force,
+        }
+    };
+    let mut out = Run {
+        final_x: x0,
+        final_force: Vector2::zeros(),
+        max_error: 0.0,
+        max_command: 0.0,
+    };
+    let steps = (duration / dt).round() as usize;
+    if c.params().sea.is_some() {
+        let plant = PaperPlant {
+            arm,
+            sea: Sea::paper(),
+            env,
+        };
+        let m0 = measure(&q0, &Vector2::zeros(), None);
+        let theta0 = c
+            .initial_actuator_position(&m0, &reference(0.0), dt)
+            .unwrap()
+            .unwrap();
+        let mut y = SeaState {
+            q: q0,
+            qd: Vector2::zeros(),
+            theta: theta0,
+            theta_dot: Vector2::zeros(),
+        };
+        for k in 0..steps {
+            let act = ActuatorState {
+                theta: y.theta,
+                theta_dot: y.theta_dot,
+            };
+            let m = measure(&y.q, &y.qd, Some(act));
+            let u = c.step(&m, &reference(k as f64 * dt), dt).unwrap();
+            record(&mut out, c, &m, &u);
+            y = hold(&plant, y, &u, dt);
+        }
+        out.final_x = arm.forward(&y.q);
+    } else {
+        let plant = RigidPlant { arm, env };
+        let mut y = RigidState {
+            q: q0,
+            qd: Vector2::zeros(),
+        };
+        for k in 0..steps {
+            let m = measure(&y.q, &y.qd, None);
+            let u = c.step(&m, &reference(k as f64 * dt), dt).unwrap();
+            record(&mut out, c, &m, &u);
+            y = hold(&plant, y, &(arm.jacobian(&y.q).transpose() * u), dt);
+        }
+        out.final_x = arm.forward(&y.q);
+    }
+    out
+}
+
+fn record<L: LinkCompensation<2>>(
+    out: &mut Run,
+    c: &ImpedanceController<L, 2>,
+    m: &Measurement<2>,
+    u: &Vector2<f64>,
+) {
+    out.final_force = m.force;
+    out.max_error = out.max_error.max(c.diagnostics().e.norm());
+    out.max_command = out.max_command.max(u.amax());
+}
+
+/// Holds `u` over `dt` with 10 RK4 substeps.
+fn hold<P: Plant<2>>(plant: &P, mut y: P::State, u: &Vector2<f64>, dt: f64) -> P::State {
+    let h = dt / 10.0;
+    for _ in 0..10 {
+        let k1 = plant.derivative(&y, u).unwrap();
+        let k2 = plant.derivative(&y.add_scaled(h / 2.0, &k1), u).unwrap();
+        let k3 = plant.derivative(&y.add_scaled(h / 2.0, &k2), u).unwrap();
+        let k4 = plant.derivative(&y.add_scaled(h, &k3), u).unwrap();
+        y = y
+            .add_scaled(h / 6.0, &k1)
+            .add_scaled(h / 3.0, &k2)
+            .add_scaled(h / 3.0, &k3)
+            .add_scaled(h / 6.0, &k4);
+    }
+    y
+}
+
+/// A constant desired point.
+pub fn fixed(x: Vector2<f64>) -> impl Fn(f64) -> Reference<2> {
+    move |_| Reference {
+        q: x,
+        qd: Vector2::zeros(),
+        qdd: Vector2::zeros(),
+    }
+}

@@ -1,0 +1,115 @@
+//! Bad configurations are rejected with errors that name the field; TOML round trips.
+
+mod common;
+
+use impedance_ctrl::{
+    ControlError, ControllerConfig, Form, MatrixSpec, NnCompensation, NnConfig, NnInputScale,
+};
+
+fn field_of(err: ControlError) -> String {
+    match err {
+        ControlError::Config { field, .. } => field,
+        other => panic!("expected a config error, got {other:?}"),
+    }
+}
+
+#[test]
+fn each_bad_setting_names_its_field() {
+    type Spoil = fn(&mut ControllerConfig);
+    let cases: [(&str, Spoil); 9] = [
+        ("gains.k1", |c| {
+            c.gains.k1 = MatrixSpec::Full(vec![vec![1.0, 2.0], vec![2.0, 1.0]])
+        }),
+        ("gains.k2", |c| {
+            c.gains.k2 = MatrixSpec::Diagonal(vec![40.0])
+        }),
+        ("gains.beta", |c| c.gains.beta = -1.0),
+        ("impedance.damping", |c| c.impedance.damping = 0.0.into()),
+        ("impedance.stiffness", |c| {
+            c.impedance.stiffness = f64::NAN.into()
+        }),
+        ("command_filter.omega", |c| c.command_filter.omega = 0.0),
+        ("force_rate_time_constant", |c| {
+            c.force_rate_time_constant = -0.01
+        }),
+        // β P = 10 < ½ K_p K_1⁻¹ K_p = 60: the consistent law's V̇ is not negative-definite.
+        ("gains.p", |c| c.gains.p = 1.0.into()),
+        // A 1000 N/m wall puts the contact pole at (20 + 1000)/4 = 255 rad/s > ω_n = 100.
+        ("command_filter.omega", |c| {
+            c.command_filter.omega = 100.0;
+            c.expected_wall_stiffness = Some(1000.0);
+        }),
+    ];
+    for (field, spoil) in cases {
+        let mut cfg = common::config(Form::Consistent, true);
+        spoil(&mut cfg);
+        assert_eq!(field_of(cfg.validate::<2>().unwrap_err()), field);
+    }
+}
+
+#[test]
+fn the_paper_settings_validate() {
+    for form in [Form::Consistent, Form::Literal] {
+        for sea in [true, false] {
+            common::config(form, sea).validate::<2>().unwrap();
+        }
+    }
+}
+
+#[test]
+fn toml_round_trip_and_unknown_keys() {
+    let cfg = common::config(Form::Consistent, true);
+    let text = toml::to_string(&cfg).unwrap();
+    let back: ControllerConfig = toml::from_str(&text).unwrap();
+    assert_eq!(back, cfg);
+    let bad = text.replace("beta", "betta");
+    assert!(
+        toml::from_str::<ControllerConfig>(&bad)
+            .unwrap_err()
+            .to_string()
+            .contains("betta")
+    );
+}
+
+#[test]
+fn bad_network_settings_name_their_field() {
+    let good = NnConfig {
+        levels: 2,
+        bound: 1.0,
+        width: 2.0,
+        gamma: 100.0,
+        sigma: 0.02,
+        scale: NnInputScale {
+            position_offset: vec![0.0, 0.0],
+            position: 1.0,
+            velocity: 1.0,
+            reference_velocity: 1.0,
+            reference_acceleration: 5.0,
+        },
+        adapt: true,
+        exact_decay: false,
+    };
+    NnCompensation::<2, 9>::new(&good).unwrap();
+    type Spoil = fn(&mut NnConfig);
+    let cases: [(&str, Spoil); 4] = [
+        ("nn.width", |c| c.width = -2.0),
+        ("nn.gamma", |c| c.gamma = 0.0),
+        ("nn.sigma", |c| c.sigma = -0.1),
+        ("nn.scale.position_offset", |c| {
+            c.scale.position_offset = vec![0.0]
+        }),
+    ];
+    for (field, spoil) in cases {
+        let mut cfg = good.clone();
+        spoil(&mut cfg);
+        assert_eq!(
+            field_of(NnCompensation::<2, 9>::new(&cfg).unwrap_err()),
+            field
+        );
+    }
+    // The input dimension must be 4N + 1.
+    assert_eq!(
+        field_of(NnCompensation::<2, 8>::new(&good).unwrap_err()),
+        "nn"
+    );
+}
