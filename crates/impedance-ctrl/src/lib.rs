@@ -33,3 +33,8 @@ pub use error::ControlError;
 pub use impedance::{ForceRate, ImpedanceTarget};
 pub use matrix_spec::MatrixSpec;
 pub use signals::{ActuatorState, Diagnostics, Measurement, Reference};
+
+/// The README's example, compiled and run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
