@@ -177,8 +177,9 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
         self.adapt = adapt;
     }
 
-    /// The scaled network input `Z`.
-    fn input(&self, s: &CompensationInput<N>) -> [f64; D] {
+    /// The scaled network input `Z = [(q − q₀)/s_q, q̇/s_v, A/s_A, Ȧ/s_Ȧ, 1]` at `s` (e.g. to
+    /// fit the weights offline with [`WeightBlock::fit_ridge`]).
+    pub fn network_input(&self, s: &CompensationInput<N>) -> [f64; D] {
         let mut z = [1.0; D];
         for i in 0..N {
             z[i] = (s.q[i] - self.offset[i]) / self.scale[0];
@@ -225,7 +226,7 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
         input: &CompensationInput<N>,
         adapt: Option<&Adaptation<N>>,
     ) -> Result<Estimate<N>, ControlError> {
-        let z = self.input(input);
+        let z = self.network_input(input);
         self.net.basis_into(&z, &mut self.phi)?;
         let mut h = SVector::<f64, N>::zeros();
         for (b, v) in [(M, Some(&input.a_dot)), (C, Some(&input.a)), (G, None)] {
