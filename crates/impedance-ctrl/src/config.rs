@@ -135,10 +135,19 @@ pub struct ControllerConfig {
     /// Symmetric limit `|τ_i| ≤ limit` on each command entry; none by default.
     #[serde(default)]
     pub output_limit: Option<f64>,
+    /// Feed the measured force back (the impedance law as designed). `false` gives a
+    /// controller that does not expect contact: `τ_f` is taken as 0 in every term, a plain
+    /// position law, for the first-impact comparison (`docs/math.md` §5).
+    #[serde(default = "default_true")]
+    pub force_feedback: bool,
     /// Stiffness of the stiffest wall the robot is expected to meet (N/m): when given, the
     /// command filter must be faster than the contact pole `(K_d + k_w)/D_d`.
     #[serde(default)]
     pub expected_wall_stiffness: Option<f64>,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 /// The SEA as the law knows it: `M_p`, `K_p` and `K_p⁻¹`.
@@ -177,6 +186,8 @@ pub struct ControllerParams<const N: usize> {
     pub robust: Option<RobustConfig>,
     /// Output limit.
     pub output_limit: Option<f64>,
+    /// Whether the measured force is fed back.
+    pub force_feedback: bool,
 }
 
 impl ControllerConfig {
@@ -271,6 +282,7 @@ impl ControllerConfig {
             )?,
             robust,
             output_limit,
+            force_feedback: self.force_feedback,
         })
     }
 }

@@ -106,6 +106,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             return Ok(None);
         };
         check_inputs(m, r, dt)?;
+        let m = &self.law_view(m);
         let link = self.link_signals(m, r, dt);
         let estimate = self.compensation.evaluate(&link.input, None)?;
         // At t = 0 both forms agree: A9 gives K_p⁻¹(…) + q_d + e(0) = q + K_p⁻¹(…).
@@ -124,13 +125,28 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError> {
         check_inputs(m, r, dt)?;
-        let result = match self.params.sea {
-            Some(sea) => self.sea_step(&sea, m, r, dt)?,
-            None => self.rigid_step(m, r, dt)?,
+        let law_m = self.law_view(m);
+        let mut result = match self.params.sea {
+            Some(sea) => self.sea_step(&sea, &law_m, r, dt)?,
+            None => self.rigid_step(&law_m, r, dt)?,
         };
+        let d = &mut result.diagnostics;
+        d.impedance_residual = self.params.target.residual(&d.e, &d.e_dot, &m.force);
         self.state = result.state;
         self.diagnostics = result.diagnostics;
         Ok(result.command)
+    }
+
+    /// The measurement as the law sees it: without the force when force feedback is off.
+    fn law_view(&self, m: &Measurement<N>) -> Measurement<N> {
+        if self.params.force_feedback {
+            *m
+        } else {
+            Measurement {
+                force: SVector::zeros(),
+                ..*m
+            }
+        }
     }
 
     /// The link-side signals `e, ė, A, Ȧ, z` and the next force-rate state.
@@ -244,7 +260,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             theta_d_raw: raw,
             theta_tilde,
             lyapunov,
-            ..self.base_diagnostics(&link, m)
+            ..self.base_diagnostics(&link)
         };
         self.finish(command, state, diagnostics)
     }
@@ -271,18 +287,18 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             lyapunov: estimate
                 .inertia
                 .map(|inertia| 0.5 * link.z.dot(&(inertia * link.z))),
-            ..self.base_diagnostics(&link, m)
+            ..self.base_diagnostics(&link)
         };
         self.finish(command, state, diagnostics)
     }
 
-    /// Diagnostics common to every law.
-    fn base_diagnostics(&self, link: &LinkSignals<N>, m: &Measurement<N>) -> Diagnostics<N> {
+    /// Diagnostics common to every law (the impedance residual is set by `step`, with the
+    /// measured force).
+    fn base_diagnostics(&self, link: &LinkSignals<N>) -> Diagnostics<N> {
         Diagnostics {
             e: link.e,
             e_dot: link.e_dot,
             z: link.z,
-            impedance_residual: self.params.target.residual(&link.e, &link.e_dot, &m.force),
             weight_norms: self.compensation.weight_norms(),
             ..Diagnostics::default()
         }

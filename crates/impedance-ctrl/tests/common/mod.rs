@@ -42,6 +42,7 @@ pub fn config(form: Form, sea: bool) -> ControllerConfig {
         force_rate_time_constant: 0.01,
         robust: None,
         output_limit: None,
+        force_feedback: true,
         expected_wall_stiffness: None,
     }
 }
