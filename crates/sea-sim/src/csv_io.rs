@@ -223,24 +223,14 @@ pub fn write_trace_to<S: TraceColumns, W: Write>(
     Ok(())
 }
 
-/// Writes `samples` to the CSV file at `path` atomically: into a temporary file in the same
-/// directory, synced, then renamed over `path`, so a reader never sees a half-written trace.
+/// Writes `samples` to the CSV file at `path` atomically ([`crate::output::write_atomic`]),
+/// so a reader never sees a half-written trace.
 pub fn write_trace<S: TraceColumns>(path: &Path, samples: &[Sample<S>]) -> Result<(), CsvError> {
-    let io_err = |source| CsvError::Io {
+    crate::output::write_atomic(path, |w| {
+        write_trace_to(w, samples).map_err(std::io::Error::from)
+    })
+    .map_err(|source| CsvError::Io {
         path: path.to_owned(),
         source,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".sea-sim-")
-        .suffix(".csv.tmp")
-        .tempfile_in(dir)
-        .map_err(io_err)?;
-    write_trace_to(tmp.as_file_mut(), samples).map_err(|e| io_err(e.into()))?;
-    tmp.as_file().sync_all().map_err(io_err)?;
-    tmp.persist(path).map_err(|e| io_err(e.error))?;
-    Ok(())
+    })
 }

@@ -1,0 +1,120 @@
+//! `sea-sim simulate`: an open-loop run of a plant under a held command history from CSV.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use nalgebra::Vector2;
+use sea_dynamics::{
+    Environment, FreeSpace, JointSeaPlant, Kinematics, PaperPlant, PlanarTwoLink, Plant,
+    RigidPlant, RigidState, Sea, SeaState, Wall,
+};
+use sea_sim::csv_io::{TraceColumns, read_commands, write_trace};
+use sea_sim::integrate::Rk4;
+use sea_sim::open_loop::{Solver, simulate};
+
+use super::CliError;
+
+/// Arguments of `sea-sim simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// The plant (the paper's arm, SEA `M_p = 1`, `K_p = 60` where it has one).
+    #[arg(long, value_enum)]
+    plant: PlantKind,
+    /// Command history, CSV with header `t,u1,u2`: each row's command held until the next.
+    #[arg(long, value_name = "FILE.csv")]
+    torques: PathBuf,
+    /// Initial joint angles (rad).
+    #[arg(
+        long,
+        value_name = "Q1,Q2",
+        value_delimiter = ',',
+        num_args = 1,
+        required = true,
+        allow_hyphen_values = true
+    )]
+    q0: Vec<f64>,
+    /// Initial joint rates (rad/s); 0 by default.
+    #[arg(
+        long,
+        value_name = "QD1,QD2",
+        value_delimiter = ',',
+        num_args = 1,
+        allow_hyphen_values = true
+    )]
+    qd0: Vec<f64>,
+    /// Free space instead of the paper's wall at y = 0.4 m (500 N/m).
+    #[arg(long)]
+    no_wall: bool,
+    /// Longest RK4 substep (s).
+    #[arg(long, default_value_t = 1e-4)]
+    dt: f64,
+    /// Output trace, CSV `t,q1,q2,qd1,qd2` (+ `theta1,theta2,thetad1,thetad2` for SEA plants).
+    #[arg(long, value_name = "FILE.csv")]
+    out: PathBuf,
+}
+
+/// Which plant to integrate.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum PlantKind {
+    /// Task-level SEA between the actuator point and the end effector (the paper's (1)).
+    Paper,
+    /// One SEA per joint; the inputs are motor torques.
+    JointSea,
+    /// Rigid actuators; the inputs are joint torques.
+    Rigid,
+}
+
+pub fn run(args: SimulateArgs, _out: &mut dyn Write) -> Result<(), CliError> {
+    if args.no_wall {
+        run_in(&args, FreeSpace)
+    } else {
+        run_in(&args, Wall::paper())
+    }
+}
+
+fn run_in<E: Environment<2> + Copy>(args: &SimulateArgs, env: E) -> Result<(), CliError> {
+    let arm = PlanarTwoLink::paper();
+    let pair = |flag: &str, v: &[f64]| match v {
+        &[a, b] if a.is_finite() && b.is_finite() => Ok(Vector2::new(a, b)),
+        _ => Err(CliError::Usage(format!(
+            "{flag} needs two finite numbers A,B"
+        ))),
+    };
+    let q = pair("--q0", &args.q0)?;
+    let qd = if args.qd0.is_empty() {
+        Vector2::zeros()
+    } else {
+        pair("--qd0", &args.qd0)?
+    };
+    let sea = Sea::paper();
+    // The SEA starts with its spring relaxed and its actuator at rest.
+    let sea_state = |theta| SeaState {
+        q,
+        qd,
+        theta,
+        theta_dot: Vector2::zeros(),
+    };
+    match args.plant {
+        PlantKind::Paper => integrate(
+            args,
+            &PaperPlant { arm, sea, env },
+            &sea_state(arm.forward(&q)),
+        ),
+        PlantKind::JointSea => integrate(args, &JointSeaPlant { arm, sea, env }, &sea_state(q)),
+        PlantKind::Rigid => integrate(args, &RigidPlant { arm, env }, &RigidState { q, qd }),
+    }
+}
+
+fn integrate<P>(args: &SimulateArgs, plant: &P, y0: &P::State) -> Result<(), CliError>
+where
+    P: Plant<2>,
+    P::State: TraceColumns,
+{
+    let history = read_commands::<2>(&args.torques)
+        .map_err(|e| CliError::Usage(format!("{}: {e}", args.torques.display())))?;
+    let rk4 = Rk4::new(args.dt).map_err(|e| CliError::Usage(format!("--dt: {e}")))?;
+    let run = simulate(plant, y0, &history, &Solver::Rk4(rk4), None)
+        .map_err(|e| CliError::Usage(format!("simulation failed: {e}")))?;
+    write_trace(&args.out, &run.samples).map_err(|e| CliError::Usage(e.to_string()))
+}

@@ -1,0 +1,164 @@
+//! `sea-sim sweep`: a grid over scenario parameters, optionally times a seeded Monte-Carlo set
+//! of plant mismatches, every run on all cores, one summary row per run as CSV.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::Args;
+use rayon::prelude::*;
+use sea_sim::output::write_atomic;
+use sea_sim::scenario::{PARAMETERS, PlantMismatch, Scenario, ScenarioError, set_parameter};
+
+use super::run::{load, select};
+use super::{CliError, progress_bar};
+
+/// Arguments of `sea-sim sweep`.
+#[derive(Debug, Args)]
+#[command(after_help = parameter_help())]
+pub struct SweepArgs {
+    /// Scenario file (TOML); the embedded paper scenario when omitted.
+    config: Option<PathBuf>,
+    /// A parameter and its values, `NAME=V1,V2,…` (repeatable; the grid is their product).
+    #[arg(long = "param", value_name = "NAME=V1,V2,…")]
+    params: Vec<String>,
+    /// Runs per grid point with random plant mismatch (masses, lengths ±20 %, wall
+    /// stiffness ±50 %); 0 = the nominal plant only.
+    #[arg(long, default_value_t = 0)]
+    monte_carlo: u64,
+    /// Seed of the Monte-Carlo draws.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Run only this variant (repeatable); all eight by default.
+    #[arg(long = "variant", value_name = "NAME")]
+    variants: Vec<String>,
+    /// Simulated time (s), instead of the scenario's.
+    #[arg(long, value_name = "S")]
+    duration: Option<f64>,
+    /// Output CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    out: PathBuf,
+}
+
+fn parameter_help() -> String {
+    let lines: Vec<String> = PARAMETERS
+        .iter()
+        .map(|(n, what)| format!("  {n:<15} {what}"))
+        .collect();
+    format!("Parameters (gains as s·I):\n{}", lines.join("\n"))
+}
+
+/// `NAME=V1,V2,…` → `(NAME, [V1, V2, …])`.
+fn parse_param(text: &str) -> Result<(String, Vec<f64>), CliError> {
+    let bad = |why: &str| CliError::Usage(format!("--param `{text}`: {why}"));
+    let (name, values) = text
+        .split_once('=')
+        .ok_or_else(|| bad("expected NAME=V1,V2,…"))?;
+    let values = values
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .map_err(|_| bad(&format!("`{v}` is not a number")))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((name.trim().to_owned(), values))
+}
+
+/// Every combination of the parameters' values (one empty point without parameters).
+fn grid(params: &[(String, Vec<f64>)]) -> Vec<Vec<f64>> {
+    params.iter().fold(vec![Vec::new()], |points, (_, values)| {
+        points
+            .iter()
+            .flat_map(|p| {
+                values.iter().map(move |v| {
+                    let mut q = p.clone();
+                    q.push(*v);
+                    q
+                })
+            })
+            .collect()
+    })
+}
+
+pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let mut base = load(args.config.as_deref())?;
+    if let Some(d) = args.duration {
+        base.set_duration(d)?;
+    }
+    let variants = select(&args.variants)?;
+    let params = args
+        .params
+        .iter()
+        .map(|p| parse_param(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let scenarios = grid(&params)
+        .into_iter()
+        .map(|point| {
+            let mut cfg = base.config.clone();
+            for ((name, _), v) in params.iter().zip(&point) {
+                set_parameter(&mut cfg, name, *v)?;
+            }
+            Ok((point, Scenario::new(cfg, &base.origin)?))
+        })
+        .collect::<Result<Vec<_>, ScenarioError>>()?;
+    let mismatches: Vec<(u64, PlantMismatch)> = if args.monte_carlo == 0 {
+        vec![(0, PlantMismatch::NOMINAL)]
+    } else {
+        (0..args.monte_carlo)
+            .map(|i| (i, PlantMismatch::sample(args.seed, i)))
+            .collect()
+    };
+    let mut jobs = Vec::new();
+    for s in &scenarios {
+        for m in &mismatches {
+            jobs.extend(variants.iter().map(|v| (s, m, *v)));
+        }
+    }
+    let bar = progress_bar((jobs.len() * base.loop_config().steps) as u64, "sweeping");
+    let tick = |n: usize| bar.inc(n as u64);
+    let rows = jobs
+        .par_iter()
+        .map(|((point, scenario), (draw, mismatch), v)| {
+            let run = scenario.run_variant(*v, mismatch, &tick)?;
+            Ok((point, *draw, *mismatch, run.summary))
+        })
+        .collect::<Result<Vec<_>, ScenarioError>>()?;
+    bar.finish_and_clear();
+    let mut header: Vec<String> = params.iter().map(|(n, _)| n.clone()).collect();
+    header.push("draw".to_owned());
+    header.extend(["m1", "m2", "l1", "l2", "wall_stiffness"].map(|n| format!("mismatch_{n}")));
+    let mut records = Vec::with_capacity(rows.len());
+    for (point, draw, m, summary) in &rows {
+        let serde_json::Value::Object(map) = serde_json::to_value(summary)? else {
+            unreachable!("a summary serialises to an object");
+        };
+        if records.is_empty() {
+            header.extend(map.keys().cloned());
+        }
+        let mut record: Vec<String> = point.iter().map(|v| format!("{v:?}")).collect();
+        record.push(draw.to_string());
+        record.extend([m.m1, m.m2, m.l1, m.l2, m.wall_stiffness].map(|v| format!("{v:?}")));
+        record.extend(map.values().map(|v| match v {
+            serde_json::Value::Null => String::new(),
+            serde_json::Value::String(s) => s.clone(),
+            other => other.to_string(),
+        }));
+        records.push(record);
+    }
+    write_atomic(&args.out, |w| {
+        let mut csv = csv::Writer::from_writer(w);
+        csv.write_record(&header)?;
+        for r in &records {
+            csv.write_record(r)?;
+        }
+        csv.flush()
+    })
+    .map_err(|e| CliError::path(&args.out, e))?;
+    writeln!(
+        out,
+        "{} runs written to {}",
+        records.len(),
+        args.out.display()
+    )?;
+    Ok(())
+}

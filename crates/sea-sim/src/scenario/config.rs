@@ -1,0 +1,90 @@
+//! The scenario file: every setting of a run, as TOML (`scenarios/paper.toml` is the paper's).
+//!
+//! The controller is the `impedance-ctrl` [`ControllerConfig`] itself (`[controller]`, with
+//! the SEA actuator and the consistent form; each variant switches `form` and, for `-rigid`,
+//! `actuator`), the network the [`NnConfig`] itself (`[nn]`). A table
+//! `[overrides.<variant>]` with sub-tables `controller` and/or `nn` is merged key by key into
+//! the variant's tables. Unknown keys are rejected everywhere.
+
+use std::collections::BTreeMap;
+
+use impedance_ctrl::{ControllerConfig, NnConfig};
+use sea_dynamics::{Elbow, TwoLinkParams, Wall};
+use serde::{Deserialize, Serialize};
+
+use crate::closed_loop::{IntegratorConfig, NoiseConfig};
+use crate::metrics::MetricsConfig;
+use crate::reference::HarmonicTrajectory;
+
+/// A whole scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioConfig {
+    /// Name, used in reports.
+    pub name: String,
+    /// One line on what it is.
+    #[serde(default)]
+    pub description: String,
+    /// Elbow branch of the inverse kinematics for the start and the task-space model.
+    pub elbow: Elbow,
+    /// Start position of the end effector (m), at rest.
+    pub start: [f64; 2],
+    /// The arm (the plant's, and the model-based law's model).
+    pub arm: TwoLinkParams,
+    /// The wall.
+    pub wall: Wall<2>,
+    /// Desired trajectory, one `[[trajectory]]` table per task coordinate.
+    pub trajectory: HarmonicTrajectory,
+    /// Timing and integration.
+    pub simulation: SimulationConfig,
+    /// Metric settings.
+    pub metrics: MetricsConfig,
+    /// The controller of every variant before its switches and overrides.
+    pub controller: ControllerConfig,
+    /// The network of the NN variants.
+    pub nn: NnConfig,
+    /// Per-variant overrides.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub overrides: BTreeMap<String, VariantOverride>,
+}
+
+/// Timing, integration and measurement of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationConfig {
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Controller sample rate (Hz).
+    pub control_rate: f64,
+    /// The plant integrator.
+    pub integrator: IntegratorConfig,
+    /// Keep every this many control samples in the CSV trace (metrics use all).
+    pub trace_every: usize,
+    /// Measurement noise (none when absent).
+    #[serde(default)]
+    pub noise: Option<NoiseConfig>,
+}
+
+/// Keys merged into one variant's tables.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariantOverride {
+    /// Merged into `[controller]`.
+    #[serde(default)]
+    pub controller: Option<toml::Table>,
+    /// Merged into `[nn]`.
+    #[serde(default)]
+    pub nn: Option<toml::Table>,
+}
+
+/// Merges `patch` into `base` key by key (tables recursively, other values replaced).
+pub(crate) fn merge(base: &mut toml::Table, patch: &toml::Table) {
+    for (key, value) in patch {
+        match (base.get_mut(key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(p)) => merge(b, p),
+            _ => {
+                base.insert(key.clone(), value.clone());
+            }
+        }
+    }
+}

@@ -1,0 +1,505 @@
+//! Scenarios: a plant, a trajectory and a controller per variant, read from TOML, run to a
+//! summary and a trace. The paper's wall collision (Appendix C) is embedded
+//! ([`Scenario::paper`], `scenarios/paper.toml`).
+
+mod config;
+mod params;
+mod variants;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use impedance_ctrl::{
+    ActuatorConfig, ControllerConfig, ControllerParams, ImpedanceController, LinkCompensation,
+    ModelCompensation, NnCompensation, NnConfig,
+};
+use nalgebra::Vector2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use sea_dynamics::{
+    InverseKinematics, PaperPlant, PlanarTwoLink, RigidPlant, Sea, TaskSpace, TwoLinkParams, Wall,
+};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+pub use config::{ScenarioConfig, SimulationConfig, VariantOverride};
+pub use params::{PARAMETERS, set_parameter};
+pub use variants::{Actuation, Law, Variant};
+
+use crate::closed_loop::{self, LoopConfig, LoopPlant};
+use crate::metrics::{Metrics, RunMetrics};
+use crate::trace::Trace;
+
+/// The paper scenario's TOML text, as shipped in `scenarios/paper.toml`.
+pub const PAPER_TOML: &str = include_str!("../../scenarios/paper.toml");
+
+/// The names of the embedded scenarios.
+pub const EMBEDDED: &[(&str, &str)] = &[("paper", PAPER_TOML)];
+
+/// Why a scenario cannot be read, built or run. Messages name the file (or `<embedded NAME>`)
+/// and the key.
+#[derive(Debug, Error)]
+pub enum ScenarioError {
+    /// The file cannot be read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The TOML is malformed or has an unknown, missing or mistyped key.
+    #[error("{origin}: {message}")]
+    Parse {
+        /// File or embedded name.
+        origin: String,
+        /// The TOML reader's message (line, column, key).
+        message: String,
+    },
+    /// A value breaks a rule.
+    #[error("{origin}: `{key}`: {problem}")]
+    Invalid {
+        /// File or embedded name.
+        origin: String,
+        /// The key.
+        key: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// No variant of that name.
+    #[error("unknown variant `{name}`; valid variants: {}", Variant::valid_names())]
+    UnknownVariant {
+        /// The name given.
+        name: String,
+    },
+    /// No sweep parameter of that name.
+    #[error("unknown parameter `{name}`; valid parameters: {}", params::names())]
+    UnknownParameter {
+        /// The name given.
+        name: String,
+    },
+}
+
+/// A loaded, checked scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// Where it came from (a path, or `<embedded paper>`).
+    pub origin: String,
+    /// Its settings.
+    pub config: ScenarioConfig,
+}
+
+/// Multiplicative model mismatch applied to the plant only (1 = nominal).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlantMismatch {
+    /// Factor on `m1`.
+    pub m1: f64,
+    /// Factor on `m2`.
+    pub m2: f64,
+    /// Factor on `l1`.
+    pub l1: f64,
+    /// Factor on `l2`.
+    pub l2: f64,
+    /// Factor on the wall stiffness.
+    pub wall_stiffness: f64,
+}
+
+impl Default for PlantMismatch {
+    fn default() -> Self {
+        Self::NOMINAL
+    }
+}
+
+impl PlantMismatch {
+    /// No mismatch.
+    pub const NOMINAL: Self = Self {
+        m1: 1.0,
+        m2: 1.0,
+        l1: 1.0,
+        l2: 1.0,
+        wall_stiffness: 1.0,
+    };
+
+    /// Draw `index` of a seeded Monte-Carlo set: masses and lengths uniform in ±20 %, the wall
+    /// stiffness in ±50 %.
+    pub fn sample(seed: u64, index: u64) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(index);
+        let mut f = |half: f64| rng.random_range(1.0 - half..=1.0 + half);
+        Self {
+            m1: f(0.2),
+            m2: f(0.2),
+            l1: f(0.2),
+            l2: f(0.2),
+            wall_stiffness: f(0.5),
+        }
+    }
+}
+
+/// Summary of one variant's run (one object of `summary.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VariantSummary {
+    /// Variant name.
+    pub name: String,
+    /// `"model"` or `"nn"`.
+    pub law: String,
+    /// `"literal"` or `"consistent"`.
+    pub form: String,
+    /// Whether it drives an SEA.
+    pub sea: bool,
+    /// Ran to the end without error, the error within `metrics.bounded_error`.
+    pub bounded: bool,
+    /// Why it stopped early, if it did.
+    pub error: Option<String>,
+    /// The metrics (computed from every control sample).
+    #[serde(flatten)]
+    pub metrics: RunMetrics,
+    /// Plant right-hand side evaluations.
+    pub rhs_evals: u64,
+    /// Wall-clock time of the run (s); the one non-deterministic number.
+    pub wall_time_s: f64,
+}
+
+/// `summary.json`: the scenario's name and one summary per variant run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioSummary {
+    /// Scenario name.
+    pub scenario: String,
+    /// The variants, in run order.
+    pub variants: Vec<VariantSummary>,
+}
+
+/// The result of one variant.
+#[derive(Debug, Clone)]
+pub struct VariantRun {
+    /// The variant.
+    pub variant: Variant,
+    /// Its summary.
+    pub summary: VariantSummary,
+    /// Its decimated trace.
+    pub trace: Trace<2>,
+}
+
+impl Scenario {
+    /// The embedded paper scenario.
+    pub fn paper() -> Self {
+        Self::from_toml(PAPER_TOML, "<embedded paper>").expect("the embedded scenario is valid")
+    }
+
+    /// The embedded scenario `name`, if there is one.
+    pub fn embedded(name: &str) -> Option<Result<Self, ScenarioError>> {
+        EMBEDDED
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(n, text)| Self::from_toml(text, &format!("<embedded {n}>")))
+    }
+
+    /// Reads and checks the scenario file at `path`.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+
+    /// Parses and checks a scenario; `origin` names it in errors.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, ScenarioError> {
+        let config = toml::from_str(text).map_err(|e: toml::de::Error| ScenarioError::Parse {
+            origin: origin.to_owned(),
+            message: e.to_string().trim_end().replace('\n', " "),
+        })?;
+        Self::new(config, origin)
+    }
+
+    /// Checks `config`: the arm, start, timing and every variant's controller and network.
+    pub fn new(config: ScenarioConfig, origin: &str) -> Result<Self, ScenarioError> {
+        let s = Self {
+            origin: origin.to_owned(),
+            config,
+        };
+        s.check()?;
+        Ok(s)
+    }
+
+    fn invalid(&self, key: impl Into<String>, problem: impl ToString) -> ScenarioError {
+        ScenarioError::Invalid {
+            origin: self.origin.clone(),
+            key: key.into(),
+            problem: problem.to_string(),
+        }
+    }
+
+    fn check(&self) -> Result<(), ScenarioError> {
+        let c = &self.config;
+        let arm = PlanarTwoLink::new(c.arm).map_err(|e| self.invalid("arm", e))?;
+        arm.inverse(&Vector2::from(c.start), c.elbow)
+            .map_err(|e| self.invalid("start", e))?;
+        if c.trajectory.coordinates.len() != 2
+            || !c.trajectory.coordinates.iter().all(|t| t.is_finite())
+        {
+            return Err(self.invalid("trajectory", "needs 2 coordinates of finite numbers"));
+        }
+        let sim = &c.simulation;
+        if !(sim.duration.is_finite() && sim.duration >= 0.0) {
+            return Err(self.invalid("simulation.duration", "must be finite and >= 0"));
+        }
+        if !(sim.control_rate.is_finite() && sim.control_rate > 0.0) {
+            return Err(self.invalid("simulation.control_rate", "must be finite and > 0"));
+        }
+        if sim.trace_every == 0 {
+            return Err(self.invalid("simulation.trace_every", "must be >= 1"));
+        }
+        self.loop_config()
+            .validate()
+            .map_err(|e| self.invalid("simulation", e))?;
+        let m = &c.metrics;
+        for (key, v) in [
+            ("metrics.transient", m.transient),
+            ("metrics.first_contact_window", m.first_contact_window),
+            ("metrics.bounded_error", m.bounded_error),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(self.invalid(key, "must be finite and >= 0"));
+            }
+        }
+        if !matches!(c.controller.actuator, ActuatorConfig::Sea { .. }) {
+            return Err(self.invalid(
+                "controller.actuator",
+                "must be the SEA (`kind = \"sea\"`): it is also the plant's SEA",
+            ));
+        }
+        self.plant_sea()?;
+        for name in c.overrides.keys() {
+            if Variant::from_name(name).is_none() {
+                return Err(self.invalid(
+                    format!("overrides.{name}"),
+                    format!(
+                        "no such variant; valid variants: {}",
+                        Variant::valid_names()
+                    ),
+                ));
+            }
+        }
+        for v in Variant::all() {
+            let (ctrl, nn) = self.variant_configs(v)?;
+            ctrl.validate::<2>()
+                .map_err(|e| self.control_error(v, "controller", e))?;
+            if v.law == Law::Nn {
+                NnCompensation::<2, 9>::new(&nn).map_err(|e| self.control_error(v, "", e))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// A controller error as an [`ScenarioError::Invalid`] naming the config key.
+    fn control_error(
+        &self,
+        v: Variant,
+        table: &str,
+        e: impedance_ctrl::ControlError,
+    ) -> ScenarioError {
+        let key = match &e {
+            impedance_ctrl::ControlError::Config { field, .. } if table.is_empty() => field.clone(),
+            impedance_ctrl::ControlError::Config { field, .. } => format!("{table}.{field}"),
+            _ => table.to_owned(),
+        };
+        self.invalid(key, format!("{e} (variant {v})"))
+    }
+
+    /// The plant's SEA: the `[controller.actuator]` table (the paper's law knows it exactly).
+    fn plant_sea(&self) -> Result<Sea<2>, ScenarioError> {
+        let ActuatorConfig::Sea { inertia, stiffness } = &self.config.controller.actuator else {
+            return Err(self.invalid("controller.actuator", "must be the SEA"));
+        };
+        let spd = |m: &impedance_ctrl::MatrixSpec, key: &str| {
+            m.spd::<2>(key)
+                .map_err(|e| self.invalid(format!("controller.{key}"), e))
+        };
+        Sea::new(
+            spd(inertia, "actuator.inertia")?,
+            spd(stiffness, "actuator.stiffness")?,
+        )
+        .map_err(|e| self.invalid("controller.actuator", e))
+    }
+
+    /// The controller and network configs of variant `v`: the base tables with `form`, the
+    /// actuator (rigid for `-rigid`) and the variant's overrides applied.
+    pub fn variant_configs(
+        &self,
+        v: Variant,
+    ) -> Result<(ControllerConfig, NnConfig), ScenarioError> {
+        let c = &self.config;
+        let mut ctrl = c.controller.clone();
+        ctrl.form = v.form;
+        if v.actuation == Actuation::Rigid {
+            ctrl.actuator = ActuatorConfig::Rigid;
+        }
+        let mut nn = c.nn.clone();
+        if let Some(o) = c.overrides.get(&v.to_string()) {
+            let key = |t: &str| format!("overrides.{v}.{t}");
+            if let Some(patch) = &o.controller {
+                ctrl = patched(&ctrl, patch).map_err(|e| self.invalid(key("controller"), e))?;
+            }
+            if let Some(patch) = &o.nn {
+                nn = patched(&nn, patch).map_err(|e| self.invalid(key("nn"), e))?;
+            }
+        }
+        Ok((ctrl, nn))
+    }
+
+    /// The closed-loop timing of the scenario.
+    pub fn loop_config(&self) -> LoopConfig {
+        let sim = &self.config.simulation;
+        let period = 1.0 / sim.control_rate;
+        LoopConfig {
+            period,
+            steps: (sim.duration / period).round() as usize,
+            integrator: sim.integrator,
+            noise: sim.noise,
+        }
+    }
+
+    /// Sets the simulated duration (s).
+    pub fn set_duration(&mut self, duration: f64) -> Result<(), ScenarioError> {
+        if !(duration.is_finite() && duration >= 0.0) {
+            return Err(self.invalid("--duration", "must be finite and >= 0"));
+        }
+        self.config.simulation.duration = duration;
+        Ok(())
+    }
+
+    /// Runs variant `v` on the plant with `mismatch`, reporting progress in control samples.
+    pub fn run_variant(
+        &self,
+        v: Variant,
+        mismatch: &PlantMismatch,
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> Result<VariantRun, ScenarioError> {
+        let c = &self.config;
+        let nominal = PlanarTwoLink::new(c.arm).map_err(|e| self.invalid("arm", e))?;
+        let p = c.arm;
+        let plant_arm = PlanarTwoLink::new(TwoLinkParams {
+            m1: p.m1 * mismatch.m1,
+            m2: p.m2 * mismatch.m2,
+            l1: p.l1 * mismatch.l1,
+            l2: p.l2 * mismatch.l2,
+            ..p
+        })
+        .map_err(|e| self.invalid("arm (with mismatch)", e))?;
+        let wall = c
+            .wall
+            .with_stiffness(c.wall.params().stiffness * mismatch.wall_stiffness)
+            .map_err(|e| self.invalid("wall.stiffness (with mismatch)", e))?;
+        let q0 = plant_arm
+            .inverse(&Vector2::from(c.start), c.elbow)
+            .map_err(|e| self.invalid("start (with mismatch)", e))?;
+        let (ctrl, nn) = self.variant_configs(v)?;
+        let params = ctrl
+            .validate::<2>()
+            .map_err(|e| self.control_error(v, "controller", e))?;
+        let setup = Setup {
+            scenario: self,
+            variant: v,
+            q0,
+            params,
+            wall,
+            plant_arm,
+            progress,
+        };
+        let model = || ModelCompensation::new(TaskSpace::new(nominal, c.elbow));
+        let network = || NnCompensation::<2, 9>::new(&nn).map_err(|e| self.control_error(v, "", e));
+        Ok(match (v.law, v.actuation) {
+            (Law::Model, Actuation::Sea) => setup.run(&setup.sea_plant()?, model()),
+            (Law::Model, Actuation::Rigid) => setup.run(&setup.rigid_plant(), model()),
+            (Law::Nn, Actuation::Sea) => setup.run(&setup.sea_plant()?, network()?),
+            (Law::Nn, Actuation::Rigid) => setup.run(&setup.rigid_plant(), network()?),
+        })
+    }
+}
+
+/// Serialises `base`, merges `patch` into it and reads it back.
+fn patched<T: Serialize + for<'de> Deserialize<'de>>(
+    base: &T,
+    patch: &toml::Table,
+) -> Result<T, String> {
+    let mut table = toml::Table::try_from(base).map_err(|e| e.to_string())?;
+    config::merge(&mut table, patch);
+    toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| e.to_string().trim_end().replace('\n', " "))
+}
+
+/// Everything one variant's run needs besides its plant and compensation.
+struct Setup<'a> {
+    scenario: &'a Scenario,
+    variant: Variant,
+    q0: Vector2<f64>,
+    params: ControllerParams<2>,
+    wall: Wall<2>,
+    plant_arm: PlanarTwoLink,
+    progress: &'a (dyn Fn(usize) + Sync),
+}
+
+impl Setup<'_> {
+    fn sea_plant(&self) -> Result<PaperPlant<PlanarTwoLink, Wall<2>, 2>, ScenarioError> {
+        Ok(PaperPlant {
+            arm: self.plant_arm,
+            sea: self.scenario.plant_sea()?,
+            env: self.wall,
+        })
+    }
+
+    fn rigid_plant(&self) -> RigidPlant<PlanarTwoLink, Wall<2>> {
+        RigidPlant {
+            arm: self.plant_arm,
+            env: self.wall,
+        }
+    }
+
+    /// The one generic run: any plant, any compensation.
+    fn run<P, L>(&self, plant: &P, compensation: L) -> VariantRun
+    where
+        P: LoopPlant<2>,
+        L: LinkCompensation<2>,
+    {
+        let c = &self.scenario.config;
+        let cfg = self.scenario.loop_config();
+        let mut controller = ImpedanceController::new(self.params, compensation);
+        let mut metrics = Metrics::new(c.metrics, Some(self.params.target), cfg.steps);
+        let mut trace = Trace::new(c.simulation.trace_every, cfg.steps);
+        let started = Instant::now();
+        let outcome = closed_loop::run(
+            plant,
+            &mut controller,
+            &c.trajectory,
+            &self.q0,
+            &cfg,
+            &mut (&mut metrics, &mut trace),
+            self.progress,
+        );
+        let wall_time_s = started.elapsed().as_secs_f64();
+        let (error, rhs_evals) = match outcome {
+            Ok(o) => (o.error.map(|e| e.to_string()), o.rhs_evals),
+            Err(e) => (Some(e.to_string()), 0),
+        };
+        let bounded = error.is_none() && metrics.within_bound();
+        let v = self.variant;
+        VariantRun {
+            variant: v,
+            summary: VariantSummary {
+                name: v.to_string(),
+                law: v.law_name().to_owned(),
+                form: v.form_name().to_owned(),
+                sea: v.sea(),
+                bounded,
+                error,
+                metrics: metrics.finish(),
+                rhs_evals,
+                wall_time_s,
+            },
+            trace,
+        }
+    }
+}

@@ -1,0 +1,76 @@
+//! The scenario settings a sweep can vary, by name.
+
+use impedance_ctrl::MatrixSpec;
+
+use super::{ScenarioConfig, ScenarioError};
+
+/// The sweepable parameters: name and the setting it sets (gains as `s · I`).
+pub const PARAMETERS: &[(&str, &str)] = &[
+    ("k1", "controller.gains.k1"),
+    ("k2", "controller.gains.k2"),
+    ("beta", "controller.gains.beta"),
+    ("p", "controller.gains.p"),
+    ("damping", "controller.impedance.damping (D_d)"),
+    ("stiffness", "controller.impedance.stiffness (K_d)"),
+    ("omega", "controller.command_filter.omega"),
+    ("zeta", "controller.command_filter.zeta"),
+    ("force_tau", "controller.force_rate_time_constant"),
+    ("width", "nn.width"),
+    ("gamma", "nn.gamma"),
+    ("sigma", "nn.sigma"),
+    ("scale_acc", "nn.scale.reference_acceleration"),
+    ("wall_stiffness", "wall.stiffness"),
+    ("control_rate", "simulation.control_rate"),
+];
+
+/// The valid names, comma-separated.
+pub(crate) fn names() -> String {
+    PARAMETERS
+        .iter()
+        .map(|(n, _)| *n)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Sets parameter `name` of `cfg` to `value` (before the variants' overrides apply). Values
+/// are checked when the scenario is rebuilt ([`super::Scenario::new`]).
+pub fn set_parameter(
+    cfg: &mut ScenarioConfig,
+    name: &str,
+    value: f64,
+) -> Result<(), ScenarioError> {
+    let c = &mut cfg.controller;
+    let gain = MatrixSpec::Scalar(value);
+    match name {
+        "k1" => c.gains.k1 = gain,
+        "k2" => c.gains.k2 = gain,
+        "beta" => c.gains.beta = value,
+        "p" => c.gains.p = gain,
+        "damping" => c.impedance.damping = gain,
+        "stiffness" => c.impedance.stiffness = gain,
+        "omega" => c.command_filter.omega = value,
+        "zeta" => c.command_filter.zeta = value,
+        "force_tau" => c.force_rate_time_constant = value,
+        "width" => cfg.nn.width = value,
+        "gamma" => cfg.nn.gamma = value,
+        "sigma" => cfg.nn.sigma = value,
+        "scale_acc" => cfg.nn.scale.reference_acceleration = value,
+        "wall_stiffness" => {
+            cfg.wall = cfg
+                .wall
+                .with_stiffness(value)
+                .map_err(|e| ScenarioError::Invalid {
+                    origin: "--param".to_owned(),
+                    key: name.to_owned(),
+                    problem: e.to_string(),
+                })?;
+        }
+        "control_rate" => cfg.simulation.control_rate = value,
+        _ => {
+            return Err(ScenarioError::UnknownParameter {
+                name: name.to_owned(),
+            });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,101 @@
+//! The variants of a scenario: model-based or NN law, literal or consistent form, with or
+//! without SEA; named `<law>-<form>-<sea|rigid>`, e.g. `model-consistent-sea`.
+
+use std::fmt;
+
+use impedance_ctrl::Form;
+use serde::{Deserialize, Serialize};
+
+/// Where the link compensation `h = M Ȧ + C A + G` comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Law {
+    /// The known model (the paper's (14)).
+    Model,
+    /// The adaptive RBF network (the paper's (16)–(18)).
+    Nn,
+}
+
+/// What drives the arm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Actuation {
+    /// The paper plant: a task-level SEA.
+    Sea,
+    /// The rigid arm ("without SEA"), commanded through `Jᵀ τ`.
+    Rigid,
+}
+
+/// One variant of a scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Variant {
+    /// The law.
+    pub law: Law,
+    /// The form of the law.
+    pub form: Form,
+    /// The actuator.
+    pub actuation: Actuation,
+}
+
+impl Variant {
+    /// All eight variants, in the order runs and reports list them.
+    pub fn all() -> [Variant; 8] {
+        let mut out = [Variant {
+            law: Law::Model,
+            form: Form::Consistent,
+            actuation: Actuation::Sea,
+        }; 8];
+        let mut i = 0;
+        for law in [Law::Model, Law::Nn] {
+            for form in [Form::Consistent, Form::Literal] {
+                for actuation in [Actuation::Sea, Actuation::Rigid] {
+                    out[i] = Variant {
+                        law,
+                        form,
+                        actuation,
+                    };
+                    i += 1;
+                }
+            }
+        }
+        out
+    }
+
+    /// The variant named `name`, or `None`.
+    pub fn from_name(name: &str) -> Option<Variant> {
+        Self::all().into_iter().find(|v| v.to_string() == name)
+    }
+
+    /// The valid names, comma-separated (for error messages).
+    pub fn valid_names() -> String {
+        Self::all().map(|v| v.to_string()).join(", ")
+    }
+
+    /// `"model"` or `"nn"`.
+    pub fn law_name(&self) -> &'static str {
+        match self.law {
+            Law::Model => "model",
+            Law::Nn => "nn",
+        }
+    }
+
+    /// `"consistent"` or `"literal"`.
+    pub fn form_name(&self) -> &'static str {
+        match self.form {
+            Form::Consistent => "consistent",
+            Form::Literal => "literal",
+        }
+    }
+
+    /// Whether the variant drives an SEA.
+    pub fn sea(&self) -> bool {
+        self.actuation == Actuation::Sea
+    }
+}
+
+impl fmt::Display for Variant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let act = if self.sea() { "sea" } else { "rigid" };
+        write!(f, "{}-{}-{act}", self.law_name(), self.form_name())
+    }
+}

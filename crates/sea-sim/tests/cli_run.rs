@@ -1,0 +1,153 @@
+//! `sea-sim run` and `sea-sim scenario` as a user calls them.
+
+use std::process::Command;
+
+fn sea_sim(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_sea-sim"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn run_writes_trace_summary_and_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = sea_sim(&[
+        "run",
+        "--duration",
+        "3",
+        "--variant",
+        "model-consistent-rigid",
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8(o.stdout).unwrap();
+    assert!(table.contains("model-consistent-rigid"), "{table}");
+    let csv = std::fs::read_to_string(dir.path().join("model-consistent-rigid.csv")).unwrap();
+    assert!(csv.starts_with(
+        "t,x,y,x_d,y_d,e_x,e_y,f_x,f_y,tau_x,tau_y,z_x,z_y,eta_x,eta_y,V,w_M,w_C,w_G\n"
+    ));
+    assert_eq!(csv.lines().count(), 301);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["scenario"], "paper");
+    let v = &summary["variants"][0];
+    assert_eq!(v["name"], "model-consistent-rigid");
+    assert_eq!(v["law"], "model");
+    assert_eq!(v["form"], "consistent");
+    assert_eq!(v["sea"], false);
+    assert_eq!(v["bounded"], true);
+    assert!(v["final_weight_norm"].is_null());
+    assert!(v["max_command"].is_f64());
+    // Only one half of Figure 1's pair ran: no figure, and no stray temporary files.
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(names.len(), 2, "{names:?}");
+}
+
+#[test]
+fn scenario_show_parses_back() {
+    let o = sea_sim(&["scenario", "show", "paper"]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    let s = sea_sim::scenario::Scenario::from_toml(&text, "stdout").unwrap();
+    assert_eq!(
+        s,
+        sea_sim::scenario::Scenario {
+            origin: "stdout".into(),
+            ..sea_sim::scenario::Scenario::paper()
+        }
+    );
+    let o = sea_sim(&["scenario", "list"]);
+    assert_eq!(String::from_utf8(o.stdout).unwrap(), "paper\n");
+}
+
+#[test]
+fn unknown_variant_lists_the_valid_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = sea_sim(&[
+        "run",
+        "--variant",
+        "nope",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        err.contains("nope") && err.contains("nn-literal-rigid"),
+        "{err}"
+    );
+}
+
+#[test]
+fn config_errors_name_the_file_and_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("missing.toml");
+    let o = sea_sim(&[
+        "run",
+        missing.to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        String::from_utf8(o.stderr)
+            .unwrap()
+            .contains("missing.toml")
+    );
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        sea_sim::scenario::PAPER_TOML.replace("beta = 10.0", "beta = \"ten\""),
+    )
+    .unwrap();
+    let o = sea_sim(&[
+        "run",
+        bad.to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(err.contains("bad.toml") && err.contains("beta"), "{err}");
+}
+
+#[test]
+fn sweep_rejects_unknown_parameters() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.csv");
+    let o = sea_sim(&["sweep", "--param", "kk=1,2", "--out", out.to_str().unwrap()]);
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(err.contains("kk") && err.contains("width"), "{err}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn sweep_writes_one_row_per_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.csv");
+    let o = sea_sim(&[
+        "sweep",
+        "--param",
+        "k1=20,30",
+        "--monte-carlo",
+        "2",
+        "--seed",
+        "1",
+        "--duration",
+        "0.2",
+        "--variant",
+        "model-consistent-rigid",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(text.lines().count(), 5);
+    assert!(text.starts_with("k1,draw,mismatch_m1"));
+}

@@ -1,0 +1,165 @@
+//! The closed loop against the open-loop plant, and its determinism.
+
+use impedance_ctrl::{ControlError, Diagnostics, Measurement, Reference};
+use nalgebra::{SVector, Vector2};
+use sea_dynamics::{Elbow, InverseKinematics, PaperPlant, PlanarTwoLink, RigidPlant, Sea, Wall};
+use sea_sim::closed_loop::{
+    IntegratorConfig, LoopConfig, LoopPlant, LoopSample, Observer, SampledController, run,
+};
+use sea_sim::command::{CommandHistory, CommandRow};
+use sea_sim::integrate::Rk4;
+use sea_sim::open_loop::{Solver, simulate};
+use sea_sim::reference::HarmonicTrajectory;
+
+/// Commands nothing; starts no actuator.
+struct Zero;
+
+impl SampledController<2> for Zero {
+    fn initial_actuator_position(
+        &mut self,
+        _: &Measurement<2>,
+        _: &Reference<2>,
+        _: f64,
+    ) -> Result<Option<SVector<f64, 2>>, ControlError> {
+        Ok(None)
+    }
+    fn step(
+        &mut self,
+        _: &Measurement<2>,
+        _: &Reference<2>,
+        _: f64,
+    ) -> Result<SVector<f64, 2>, ControlError> {
+        Ok(SVector::zeros())
+    }
+    fn diagnostics(&self) -> Diagnostics<2> {
+        Diagnostics::default()
+    }
+}
+
+/// Records the joint-space state sequence through the measured positions.
+#[derive(Default)]
+struct Positions(Vec<Vector2<f64>>);
+
+impl Observer<2> for Positions {
+    fn observe(&mut self, s: &LoopSample<'_, 2>) {
+        self.0.push(s.truth.q);
+    }
+}
+
+fn cfg(steps: usize) -> LoopConfig {
+    LoopConfig {
+        period: 1e-3,
+        steps,
+        integrator: IntegratorConfig::Rk4 { substeps: 10 },
+        noise: None,
+    }
+}
+
+fn q0() -> Vector2<f64> {
+    PlanarTwoLink::paper()
+        .inverse(&Vector2::new(0.85, 0.39), Elbow::Positive)
+        .unwrap()
+}
+
+/// The zero-command loop (falling under gravity into the wall) equals `open_loop::simulate`
+/// with the same held commands, bit for bit, for both plants.
+fn zero_loop_matches_open_loop<P: LoopPlant<2>>(plant: &P)
+where
+    P::State: PartialEq + std::fmt::Debug,
+{
+    let steps = 300;
+    let mut seen = Positions::default();
+    let traj = HarmonicTrajectory::paper();
+    let outcome = run(
+        plant,
+        &mut Zero,
+        &traj,
+        &q0(),
+        &cfg(steps),
+        &mut seen,
+        &|_| {},
+    )
+    .unwrap();
+    assert_eq!(outcome.samples, steps);
+    assert!(outcome.error.is_none());
+    let rows = (0..=steps)
+        .map(|k| CommandRow {
+            t: k as f64 * 1e-3,
+            u: Vector2::zeros(),
+        })
+        .collect();
+    let history = CommandHistory::new(rows).unwrap();
+    let y0 = plant.at_rest(&q0(), None);
+    let open = simulate(
+        plant,
+        &y0,
+        &history,
+        &Solver::Rk4(Rk4::new(1e-4).unwrap()),
+        None,
+    )
+    .unwrap();
+    for (k, x) in seen.0.iter().enumerate() {
+        let expected = plant.measure(&open.samples[k].state).q;
+        assert_eq!(*x, expected, "sample {k}");
+    }
+}
+
+#[test]
+fn zero_command_rigid_equals_open_loop() {
+    zero_loop_matches_open_loop(&RigidPlant {
+        arm: PlanarTwoLink::paper(),
+        env: Wall::paper(),
+    });
+}
+
+#[test]
+fn zero_command_paper_plant_equals_open_loop() {
+    zero_loop_matches_open_loop(&PaperPlant {
+        arm: PlanarTwoLink::paper(),
+        sea: Sea::paper(),
+        env: Wall::paper(),
+    });
+}
+
+#[test]
+fn dopri5_with_guard_agrees_with_rk4() {
+    let plant = RigidPlant {
+        arm: PlanarTwoLink::paper(),
+        env: Wall::paper(),
+    };
+    let traj = HarmonicTrajectory::paper();
+    let mut a = Positions::default();
+    let mut b = Positions::default();
+    run(&plant, &mut Zero, &traj, &q0(), &cfg(300), &mut a, &|_| {}).unwrap();
+    let dp = LoopConfig {
+        integrator: IntegratorConfig::Dopri5 {
+            rtol: 1e-10,
+            atol: 1e-12,
+            wall_guard: true,
+        },
+        ..cfg(300)
+    };
+    let out = run(&plant, &mut Zero, &traj, &q0(), &dp, &mut b, &|_| {}).unwrap();
+    assert!(out.error.is_none());
+    let worst =
+        a.0.iter()
+            .zip(&b.0)
+            .map(|(x, y)| (x - y).amax())
+            .fold(0.0, f64::max);
+    assert!(worst < 1e-7, "RK4 and DP5 differ by {worst} m");
+}
+
+#[test]
+fn invalid_loop_config_is_an_error() {
+    let plant = RigidPlant {
+        arm: PlanarTwoLink::paper(),
+        env: Wall::paper(),
+    };
+    let bad = LoopConfig {
+        integrator: IntegratorConfig::Rk4 { substeps: 0 },
+        ..cfg(10)
+    };
+    let traj = HarmonicTrajectory::paper();
+    let mut seen = Positions::default();
+    assert!(run(&plant, &mut Zero, &traj, &q0(), &bad, &mut seen, &|_| {}).is_err());
+}
