@@ -1,0 +1,457 @@
+//! `cargo xtask validate`: the paper's claims (`docs/math.md` §5), checked with numbers.
+//!
+//! Every threshold is at least as strict as the targets of the project's issues; where a
+//! target is not met the claim is reported as failing, never loosened. Which claims are gates
+//! (a regression fails the command) and which are targets is fixed in [`GATES`]: a claim moves
+//! to the gates when it is met, and never back.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use crate::Error;
+use crate::claims::{Bound, Claim, Kind};
+use crate::report;
+use crate::sim::{self, SeaSim, Summary};
+
+/// Claims (by `claim` text and variant) that hold today and so guard CI. Measured values at
+/// the time each became a gate are in `docs/validation.md`'s history (git log).
+const GATES: &[(&str, &str)] = &[
+    ("1 free-space RMS error", "model-consistent-sea"),
+    ("1 free-space RMS error", "model-consistent-rigid"),
+    ("1 free-space RMS error", "nn-consistent-rigid"),
+    ("2 impedance residual (RMS, rel.)", "model-consistent-sea"),
+    ("2 impedance residual (RMS, rel.)", "model-consistent-rigid"),
+    ("2 impedance residual (RMS, rel.)", "nn-consistent-rigid"),
+    (
+        "2 static contact force vs closed form",
+        "model-consistent-sea",
+    ),
+    (
+        "2 static contact force vs closed form",
+        "model-consistent-rigid",
+    ),
+    (
+        "3 first-impact force, SEA / rigid",
+        "model-consistent, impedance law",
+    ),
+    (
+        "3 first-impact force, SEA / rigid",
+        "model-consistent, no force feedback",
+    ),
+    ("4 final weight norm (bounded)", "nn-consistent-rigid"),
+    ("4 final weight norm (bounded)", "nn-consistent-sea"),
+    (
+        "4 free-space RMS, adaptation off / on",
+        "nn-consistent-rigid",
+    ),
+    (
+        "4 free-space RMS shrinks as K_1, K_2 grow",
+        "nn-consistent-rigid, K = (60, 80) / (30, 40)",
+    ),
+    (
+        "4 free-space RMS shrinks as K_1, K_2 grow",
+        "nn-consistent-rigid, K = (120, 160) / (60, 80)",
+    ),
+    (
+        "6 wall sweep: impedance residual",
+        "model-consistent-sea, k_w = 250.0 N/m",
+    ),
+    (
+        "6 wall sweep: impedance residual",
+        "model-consistent-sea, k_w = 500.0 N/m",
+    ),
+    (
+        "6 wall sweep: impedance residual",
+        "model-consistent-sea, k_w = 1000.0 N/m",
+    ),
+];
+
+/// The thresholds of claims 1 and 2 for the consistent variants: (variant, free-space RMS
+/// in mm, impedance residual in %), from the impedance-ctrl targets.
+const ACCURACY: &[(&str, f64, f64)] = &[
+    ("model-consistent-sea", 10.0, 2.0),
+    ("model-consistent-rigid", 5.0, 1.0),
+    ("nn-consistent-rigid", 10.0, 2.0),
+    ("nn-consistent-sea", 20.0, 5.0),
+];
+
+/// The physically plausible effort target on the SEA plant (N), and the open goal for the NN
+/// law on the SEA plant.
+const EFFORT_MODEL_SEA: f64 = 350.0;
+const EFFORT_NN_SEA: f64 = 500.0;
+
+/// Runs every experiment, prints and writes the report; `Ok(false)` when a gate (or, with
+/// `strict`, any claim) fails.
+pub fn run(root: &Path, quick: bool, strict: bool) -> Result<bool, Error> {
+    let sim = SeaSim::build(root, "validate")?;
+    // `--quick` shortens only the Monte Carlo: every gate is measured on the full 40 s run.
+    let paper = sim::paper_scenario(root)?;
+    let mut claims = Vec::new();
+    let path = sim.write_scenario("paper", &paper)?;
+    let main = sim.run("paper", &path, &[])?;
+    accuracy_claims(&main, &mut claims);
+    effort_claims(&main, &mut claims);
+    first_impact_claims(&sim, &paper, &main, &mut claims)?;
+    static_contact_claims(&sim, &paper, &mut claims)?;
+    adaptation_claims(&sim, &paper, &main, &mut claims)?;
+    gain_sweep_claims(&sim, &path, &mut claims)?;
+    robustness_claims(&sim, &path, quick, &mut claims)?;
+    wall_sweep_claims(&sim, &path, &mut claims)?;
+    classify(&mut claims);
+    let ok = claims.iter().all(|c| match c.kind {
+        Kind::Gate => c.passed() != Some(false),
+        Kind::Target => !strict || c.passed() != Some(false),
+        Kind::Report => true,
+    });
+    report::print(&claims);
+    report::write(root, &claims, &main, quick)?;
+    Ok(ok)
+}
+
+fn claim(
+    name: &str,
+    variant: &str,
+    measured: Option<f64>,
+    unit: &'static str,
+    bound: Option<Bound>,
+) -> Claim {
+    Claim {
+        claim: name.into(),
+        variant: variant.into(),
+        measured,
+        unit,
+        bound,
+        kind: if bound.is_some() {
+            Kind::Target
+        } else {
+            Kind::Report
+        },
+    }
+}
+
+/// Claims 1 and 2: free-space tracking after the transient and the impedance residual in
+/// contact, for every variant (thresholds for the consistent ones).
+fn accuracy_claims(s: &Summary, claims: &mut Vec<Claim>) {
+    for name in s.names() {
+        let limits = ACCURACY.iter().find(|(v, ..)| *v == name);
+        claims.push(claim(
+            "1 free-space RMS error",
+            &name,
+            s.num(&name, "tracking_rms_free_m").map(|m| m * 1e3),
+            "mm",
+            limits.map(|l| Bound::AtMost(l.1)),
+        ));
+        claims.push(claim(
+            "1 free-space max error",
+            &name,
+            s.num(&name, "tracking_max_free_m").map(|m| m * 1e3),
+            "mm",
+            None,
+        ));
+        claims.push(claim(
+            "2 impedance residual (RMS, rel.)",
+            &name,
+            s.num(&name, "impedance_residual_rel").map(|r| r * 1e2),
+            "%",
+            limits.map(|l| Bound::AtMost(l.2)),
+        ));
+    }
+}
+
+/// Claim 6: actuator effort, peak and 99th percentile per variant; the plausibility targets
+/// on the SEA plant.
+fn effort_claims(s: &Summary, claims: &mut Vec<Claim>) {
+    for name in s.names() {
+        let bound = match name.as_str() {
+            "model-consistent-sea" => Some(Bound::AtMost(EFFORT_MODEL_SEA)),
+            "nn-consistent-sea" => Some(Bound::AtMost(EFFORT_NN_SEA)),
+            _ => None,
+        };
+        claims.push(claim(
+            "6 peak |τ|",
+            &name,
+            s.num(&name, "max_command"),
+            "N",
+            bound,
+        ));
+        claims.push(claim(
+            "6 99th percentile |τ|",
+            &name,
+            s.num(&name, "command_p99"),
+            "N",
+            None,
+        ));
+    }
+}
+
+/// Claim 3: the first-impact force with SEA over the force without, per law, with the
+/// impedance law as designed and with a controller that does not expect contact.
+fn first_impact_claims(
+    sim: &SeaSim,
+    paper: &toml::Table,
+    main: &Summary,
+    claims: &mut Vec<Claim>,
+) -> Result<(), Error> {
+    let mut blind = paper.clone();
+    sim::set(&mut blind, "controller.force_feedback", false);
+    let path = sim.write_scenario("no-force-feedback", &blind)?;
+    let variants = [
+        "model-consistent-sea",
+        "model-consistent-rigid",
+        "nn-consistent-sea",
+        "nn-consistent-rigid",
+    ];
+    let blind_run = sim.run("no-force-feedback", &path, &variants)?;
+    for (setting, s) in [("impedance law", main), ("no force feedback", &blind_run)] {
+        for law in ["model", "nn"] {
+            let peak = |plant: &str| {
+                s.num(
+                    &format!("{law}-consistent-{plant}"),
+                    "peak_force_first_contact_n",
+                )
+            };
+            let ratio = peak("sea").zip(peak("rigid")).map(|(a, b)| a / b);
+            claims.push(claim(
+                "3 first-impact force, SEA / rigid",
+                &format!("{law}-consistent, {setting}"),
+                ratio,
+                "ratio",
+                Some(Bound::AtMost(1.0)),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Claim 2 (closed form): a static desired point inside the wall; the end effector must settle
+/// at `y* = (K_d y_d + k_w d)/(K_d + k_w)`, pressing with `k_w (y* − d)`.
+fn static_contact_claims(
+    sim: &SeaSim,
+    paper: &toml::Table,
+    claims: &mut Vec<Claim>,
+) -> Result<(), Error> {
+    let (kd, kw, d, y_d) = (20.0, 500.0, 0.4, 0.5);
+    let mut s = paper.clone();
+    sim::set(
+        &mut s,
+        "start",
+        toml::Value::Array(vec![0.8.into(), 0.3.into()]),
+    );
+    let fixed = |offset: f64| {
+        let mut t = toml::Table::new();
+        t.insert("offset".into(), offset.into());
+        toml::Value::Table(t)
+    };
+    s.insert(
+        "trajectory".into(),
+        toml::Value::Array(vec![fixed(0.8), fixed(y_d)]),
+    );
+    sim::set(&mut s, "simulation.duration", 8.0);
+    let path = sim.write_scenario("static-contact", &s)?;
+    let variants = ["model-consistent-sea", "model-consistent-rigid"];
+    let run = sim.run("static-contact", &path, &variants)?;
+    let force = kw * ((kd * y_d + kw * d) / (kd + kw) - d);
+    for v in variants {
+        let last = report::last_trace_value(&run.dir, v, "f_y")?;
+        claims.push(claim(
+            "2 static contact force vs closed form",
+            v,
+            last.map(|f| (f - force).abs() / force * 1e2),
+            "% error",
+            Some(Bound::AtMost(1.0)),
+        ));
+    }
+    Ok(())
+}
+
+/// Claim 4: the NN law from zero weights keeps its weights bounded, and learning is what
+/// does the work (adaptation off is clearly worse).
+fn adaptation_claims(
+    sim: &SeaSim,
+    paper: &toml::Table,
+    main: &Summary,
+    claims: &mut Vec<Claim>,
+) -> Result<(), Error> {
+    let variants = ["nn-consistent-rigid", "nn-consistent-sea"];
+    for v in variants {
+        claims.push(claim(
+            "4 final weight norm (bounded)",
+            v,
+            main.num(v, "final_weight_norm"),
+            "",
+            Some(Bound::AtMost(1e3)),
+        ));
+    }
+    let mut frozen = paper.clone();
+    sim::set(&mut frozen, "nn.adapt", false);
+    let path = sim.write_scenario("no-adaptation", &frozen)?;
+    let off = sim.run("no-adaptation", &path, &variants)?;
+    for v in variants {
+        let on = main.num(v, "tracking_rms_free_m");
+        let ratio = off
+            .num(v, "tracking_rms_free_m")
+            .zip(on)
+            .map(|(a, b)| a / b);
+        claims.push(claim(
+            "4 free-space RMS, adaptation off / on",
+            v,
+            ratio,
+            "ratio",
+            Some(Bound::AtLeast(2.0)),
+        ));
+    }
+    Ok(())
+}
+
+/// A sweep row's number (`None` if empty, unparsable or the run was unbounded).
+fn row_num(row: &BTreeMap<String, String>, key: &str) -> Option<f64> {
+    if row.get("bounded").map(String::as_str) != Some("true") {
+        return None;
+    }
+    row.get(key)?.parse().ok()
+}
+
+/// Claim 4: the NN law's free-space error shrinks as `K_1`, `K_2` grow together.
+fn gain_sweep_claims(sim: &SeaSim, paper: &Path, claims: &mut Vec<Claim>) -> Result<(), Error> {
+    let pairs = [(30.0, 40.0), (60.0, 80.0), (120.0, 160.0)];
+    let args = vec![
+        "--param".to_string(),
+        "k1=30,60,120".into(),
+        "--param".into(),
+        "k2=40,80,160".into(),
+        "--variant".into(),
+        "nn-consistent-rigid".into(),
+    ];
+    let rows = sim.sweep("gain-sweep", paper, &args)?;
+    let rms = |k1: f64, k2: f64| {
+        rows.iter()
+            .find(|r| row_num(r, "k1") == Some(k1) && row_num(r, "k2") == Some(k2))
+            .and_then(|r| row_num(r, "tracking_rms_free_m"))
+    };
+    for w in pairs.windows(2) {
+        let ratio = rms(w[1].0, w[1].1)
+            .zip(rms(w[0].0, w[0].1))
+            .map(|(a, b)| a / b);
+        claims.push(claim(
+            "4 free-space RMS shrinks as K_1, K_2 grow",
+            &format!(
+                "nn-consistent-rigid, K = ({}, {}) / ({}, {})",
+                w[1].0, w[1].1, w[0].0, w[0].1
+            ),
+            ratio,
+            "ratio",
+            Some(Bound::AtMost(1.0)),
+        ));
+    }
+    Ok(())
+}
+
+/// Claim 5: a seeded Monte Carlo of ±20 % mass and length mismatch and ±50 % wall stiffness;
+/// the fraction of runs that meet claims 1 and 2 (per variant) and claim 3 (per draw, SEA
+/// against rigid).
+fn robustness_claims(
+    sim: &SeaSim,
+    paper: &Path,
+    quick: bool,
+    claims: &mut Vec<Claim>,
+) -> Result<(), Error> {
+    let draws = if quick { 4 } else { 24 };
+    let mut args = vec![
+        "--monte-carlo".to_string(),
+        draws.to_string(),
+        "--seed".into(),
+        "7".into(),
+    ];
+    for (v, ..) in ACCURACY {
+        args.extend(["--variant".into(), (*v).into()]);
+    }
+    let rows = sim.sweep("monte-carlo", paper, &args)?;
+    for (variant, rms_max, residual_max) in ACCURACY {
+        let runs: Vec<_> = rows.iter().filter(|r| r["name"] == *variant).collect();
+        let meeting = runs
+            .iter()
+            .filter(|r| {
+                row_num(r, "tracking_rms_free_m").is_some_and(|m| m * 1e3 <= *rms_max)
+                    && row_num(r, "impedance_residual_rel")
+                        .is_some_and(|m| m * 1e2 <= *residual_max)
+            })
+            .count();
+        claims.push(claim(
+            "5 Monte Carlo: fraction meeting 1 and 2",
+            &format!("{variant} ({} draws)", runs.len()),
+            (!runs.is_empty()).then(|| meeting as f64 / runs.len() as f64),
+            "",
+            None,
+        ));
+    }
+    for law in ["model", "nn"] {
+        let peak = |draw: &str, plant: &str| {
+            rows.iter()
+                .find(|r| r["draw"] == draw && r["name"] == format!("{law}-consistent-{plant}"))
+                .and_then(|r| row_num(r, "peak_force_first_contact_n"))
+        };
+        let draws_seen: Vec<&String> = rows
+            .iter()
+            .filter(|r| r["name"] == format!("{law}-consistent-sea"))
+            .map(|r| &r["draw"])
+            .collect();
+        let smaller = draws_seen
+            .iter()
+            .filter(|d| {
+                peak(d, "sea")
+                    .zip(peak(d, "rigid"))
+                    .is_some_and(|(a, b)| a < b)
+            })
+            .count();
+        claims.push(claim(
+            "5 Monte Carlo: fraction with SEA peak < rigid",
+            &format!("{law}-consistent ({} draws)", draws_seen.len()),
+            (!draws_seen.is_empty()).then(|| smaller as f64 / draws_seen.len() as f64),
+            "",
+            None,
+        ));
+    }
+    Ok(())
+}
+
+/// Claim 6: the same gains on walls from 250 to 1000 N/m (model law, SEA plant): bounded,
+/// residual within 2 %, and the effort each needs.
+fn wall_sweep_claims(sim: &SeaSim, paper: &Path, claims: &mut Vec<Claim>) -> Result<(), Error> {
+    let args: Vec<String> = [
+        "--param",
+        "wall_stiffness=250,500,1000",
+        "--variant",
+        "model-consistent-sea",
+    ]
+    .map(String::from)
+    .to_vec();
+    let rows = sim.sweep("wall-sweep", paper, &args)?;
+    for r in &rows {
+        let k = r.get("wall_stiffness").cloned().unwrap_or_default();
+        let v = format!("model-consistent-sea, k_w = {k} N/m");
+        claims.push(claim(
+            "6 wall sweep: impedance residual",
+            &v,
+            row_num(r, "impedance_residual_rel").map(|x| x * 1e2),
+            "%",
+            Some(Bound::AtMost(2.0)),
+        ));
+        claims.push(claim(
+            "6 wall sweep: peak |τ|",
+            &v,
+            row_num(r, "max_command"),
+            "N",
+            Some(Bound::AtMost(EFFORT_MODEL_SEA)),
+        ));
+    }
+    Ok(())
+}
+
+/// Marks the claims listed in [`GATES`] as gates.
+fn classify(claims: &mut [Claim]) {
+    for c in claims.iter_mut() {
+        if GATES.contains(&(c.claim.as_str(), c.variant.as_str())) {
+            c.kind = Kind::Gate;
+        }
+    }
+}
