@@ -2,9 +2,7 @@
 
 mod common;
 
-use impedance_ctrl::{
-    ControlError, ControllerConfig, Form, MatrixSpec, NnCompensation, NnConfig, NnInputScale,
-};
+use impedance_ctrl::{ControlError, ControllerConfig, Form, MatrixSpec, NnCompensation, NnConfig};
 
 fn field_of(err: ControlError) -> String {
     match err {
@@ -73,22 +71,7 @@ fn toml_round_trip_and_unknown_keys() {
 
 #[test]
 fn bad_network_settings_name_their_field() {
-    let good = NnConfig {
-        levels: 2,
-        bound: 1.0,
-        width: 2.0,
-        gamma: 100.0,
-        sigma: 0.02,
-        scale: NnInputScale {
-            position_offset: vec![0.0, 0.0],
-            position: 1.0,
-            velocity: 1.0,
-            reference_velocity: 1.0,
-            reference_acceleration: 5.0,
-        },
-        adapt: true,
-        exact_decay: false,
-    };
+    let good = common::nn_config();
     NnCompensation::<2, 9>::new(&good).unwrap();
     type Spoil = fn(&mut NnConfig);
     let cases: [(&str, Spoil); 4] = [

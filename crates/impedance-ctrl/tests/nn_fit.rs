@@ -14,7 +14,7 @@ use faer::Mat;
 use impedance_ctrl::compensation::CompensationInput;
 use impedance_ctrl::{
     Form, ImpedanceController, LinkCompensation, ModelCompensation, NnCompensation, NnConfig,
-    NnInputScale, Reference,
+    Reference,
 };
 use nalgebra::Vector2;
 use rbfnn::{Solver, WeightBlock};
@@ -28,22 +28,11 @@ fn reference(t: f64) -> Reference<2> {
     }
 }
 
+/// The common network with its weights frozen (they are fitted, not learnt).
 fn nn_config() -> NnConfig {
     NnConfig {
-        levels: 2,
-        bound: 1.0,
-        width: 3.0,
-        gamma: 100.0,
-        sigma: 0.02,
-        scale: NnInputScale {
-            position_offset: vec![0.0, 0.0],
-            position: 1.0,
-            velocity: 1.0,
-            reference_velocity: 1.0,
-            reference_acceleration: 5.0,
-        },
         adapt: false,
-        exact_decay: false,
+        ..common::nn_config()
     }
 }
 

@@ -3,7 +3,8 @@
 
 use impedance_ctrl::{
     ActuatorConfig, ActuatorState, ControllerConfig, FilterConfig, Form, GainsConfig,
-    ImpedanceConfig, ImpedanceController, LinkCompensation, Measurement, Reference, ZTerm,
+    ImpedanceConfig, ImpedanceController, LinkCompensation, Measurement, NnConfig, NnInputScale,
+    Reference, ZTerm,
 };
 use nalgebra::Vector2;
 use sea_dynamics::{
@@ -44,6 +45,26 @@ pub fn config(form: Form, sea: bool) -> ControllerConfig {
         output_limit: None,
         force_feedback: true,
         expected_wall_stiffness: None,
+    }
+}
+
+/// The paper's network (Appendix C) with our width and input scaling, adapting.
+pub fn nn_config() -> NnConfig {
+    NnConfig {
+        levels: 2,
+        bound: 1.0,
+        width: 3.0,
+        gamma: 100.0,
+        sigma: 0.02,
+        scale: NnInputScale {
+            position_offset: vec![0.0, 0.0],
+            position: 1.0,
+            velocity: 1.0,
+            reference_velocity: 1.0,
+            reference_acceleration: 5.0,
+        },
+        adapt: true,
+        exact_decay: false,
     }
 }
 
