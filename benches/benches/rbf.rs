@@ -1,0 +1,179 @@
+//! `rbfnn` against the straightforward implementation ([`benches::naive_rbf`]), in one run:
+//! single-point basis, the paper's full NN step, batch throughput.
+//!
+//! Run: `cargo bench -p benches --bench rbf` (no `target-cpu` flags: the kernel finds the
+//! instruction set at run time).
+#![allow(
+    missing_docs,
+    reason = "criterion_group! expands to an undocumented function"
+)]
+
+use std::hint::black_box;
+
+use benches::naive_rbf::{NaiveBlock, NaiveNet};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use nalgebra::{DMatrix, DVector};
+use rbfnn::{
+    AdaptLaw, BlockStep, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock, Widths,
+};
+
+const D: usize = 9;
+const L: usize = 256;
+const WIDTH: f64 = 2.0;
+/// M̂ (2×2), Ĉ (2×2), Ĝ (2): 10 outputs, 2,560 weights.
+const OUTPUTS: [usize; 3] = [4, 4, 2];
+
+/// The paper's grid: 2 levels on 8 axes, the 9th a constant bias.
+fn paper_grid() -> Centres<D> {
+    let mut axes = [GridAxis::new(-1.0, 1.0, 2); D];
+    axes[D - 1] = GridAxis::new(1.0, 1.0, 1);
+    Centres::grid(axes).expect("valid grid")
+}
+
+/// Arbitrary centres (no structure to exploit), same box.
+fn scattered() -> Centres<D> {
+    Centres::latin_hypercube(L, [(-1.0, 1.0); D], 7).expect("valid box")
+}
+
+fn point(t: f64) -> [f64; D] {
+    core::array::from_fn(|a| (0.37 * a as f64 + t).sin() * 0.9)
+}
+
+/// 64 precomputed inputs, cycled through by the timed loops (so no `sin` is timed and the
+/// branch predictor does not see one input forever).
+fn inputs() -> Vec<[f64; D]> {
+    (0..64).map(|i| point(f64::from(i) * 0.1)).collect()
+}
+
+fn naive_net(centres: &Centres<D>) -> NaiveNet {
+    NaiveNet {
+        centres: DMatrix::from_fn(centres.len(), D, |k, a| centres.point(k).expect("k < L")[a]),
+        width: WIDTH,
+    }
+}
+
+fn single_point(c: &mut Criterion) {
+    let mut group = c.benchmark_group("basis_single_L256_D9");
+    let zs = inputs();
+    let mut phi = vec![0.0; L];
+    for (name, centres) in [("scattered", scattered()), ("grid", paper_grid())] {
+        let net = RbfNet::new(centres, Widths::Uniform(WIDTH)).expect("valid net");
+        group.bench_function(BenchmarkId::new("rbfnn", name), |b| {
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) % zs.len();
+                net.basis_into(black_box(&zs[i]), &mut phi).expect("ok");
+            });
+        });
+    }
+    let naive = naive_net(&scattered());
+    let zv: Vec<DVector<f64>> = zs.iter().map(|z| DVector::from_column_slice(z)).collect();
+    group.bench_function(BenchmarkId::new("naive", "scattered"), |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) % zv.len();
+            naive.basis(black_box(&zv[i]))
+        });
+    });
+    group.finish();
+}
+
+fn nn_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("nn_step_2560_weights");
+    let law = AdaptLaw::new(Gain::Scalar(100.0), 0.02, Discretisation::Euler).expect("valid");
+    let dt = 1e-3;
+    let signals = [
+        [0.3, -0.2, 0.1, 0.05],
+        [0.2, 0.1, -0.3, 0.4],
+        [0.5, -0.5, 0.0, 0.0],
+    ];
+    for (name, centres) in [("scattered", scattered()), ("grid", paper_grid())] {
+        let net = RbfNet::new(centres, Widths::Uniform(WIDTH)).expect("valid net");
+        let mut blocks = OUTPUTS.map(|n| WeightBlock::zeros(n, L));
+        let mut phi = vec![0.0; L];
+        let mut out = [[0.0; 4]; 3];
+        let zs = inputs();
+        let mut i = 0;
+        group.bench_function(BenchmarkId::new("rbfnn", name), |b| {
+            b.iter(|| {
+                i = (i + 1) % zs.len();
+                let [m, cc, g] = &mut blocks;
+                let [om, oc, og] = &mut out;
+                let mut steps = [
+                    BlockStep {
+                        block: m,
+                        law: &law,
+                        signals: &signals[0],
+                        out: om,
+                    },
+                    BlockStep {
+                        block: cc,
+                        law: &law,
+                        signals: &signals[1],
+                        out: oc,
+                    },
+                    BlockStep {
+                        block: g,
+                        law: &law,
+                        signals: &signals[2][..2],
+                        out: &mut og[..2],
+                    },
+                ];
+                net.predict_adapt(black_box(&zs[i]), dt, &mut phi, &mut steps)
+                    .expect("ok");
+            });
+        });
+    }
+    let naive = naive_net(&scattered());
+    let mut blocks = OUTPUTS.map(|n| NaiveBlock {
+        w: DMatrix::zeros(n, L),
+    });
+    let sig: Vec<DVector<f64>> = signals
+        .iter()
+        .zip(OUTPUTS)
+        .map(|(s, n)| DVector::from_column_slice(&s[..n]))
+        .collect();
+    let zs: Vec<DVector<f64>> = inputs()
+        .iter()
+        .map(|z| DVector::from_column_slice(z))
+        .collect();
+    let mut i = 0;
+    group.bench_function(BenchmarkId::new("naive", "scattered"), |b| {
+        b.iter(|| {
+            i = (i + 1) % zs.len();
+            let phi = naive.basis(black_box(&zs[i]));
+            for (block, s) in blocks.iter_mut().zip(&sig) {
+                black_box(block.predict_adapt(&phi, s, 100.0, 0.02, dt));
+            }
+        });
+    });
+    group.finish();
+}
+
+fn batch(c: &mut Criterion) {
+    let mut group = c.benchmark_group("batch_4096x256");
+    let rows = 4096;
+    group.throughput(Throughput::Elements((rows * L) as u64));
+    let points = faer::Mat::from_fn(rows, D, |i, a| point(i as f64 * 0.01)[a]);
+    let net = RbfNet::new(scattered(), Widths::Uniform(WIDTH)).expect("valid net");
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("pool");
+    group.bench_function("rbfnn_1_core", |b| {
+        b.iter(|| one.install(|| net.basis_batch(points.as_ref()).expect("ok")));
+    });
+    let cores = rayon::current_num_threads();
+    group.bench_function(format!("rbfnn_{cores}_cores"), |b| {
+        b.iter(|| net.basis_batch(points.as_ref()).expect("ok"));
+    });
+    let naive = naive_net(&scattered());
+    let pts = DMatrix::from_fn(rows, D, |i, a| points[(i, a)]);
+    group.bench_function("naive_1_core", |b| {
+        b.iter(|| naive.basis_batch(black_box(&pts)))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, single_point, nn_step, batch);
+criterion_main!(benches);

@@ -1,0 +1,131 @@
+//! The σ-modified adaptation law `ẇ_i = −Γ(φ s_i + σ w_i)` and its discretisation.
+
+use serde::{Deserialize, Serialize};
+
+use crate::RbfError;
+
+/// The adaptation gain Γ (positive definite, diagonal).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Gain {
+    /// Γ = γ·I.
+    Scalar(f64),
+    /// Γ = diag(γ_0, …, γ_{L−1}), one entry per node.
+    Diagonal(Vec<f64>),
+}
+
+/// How one step of length `dt` is taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Discretisation {
+    /// Forward Euler: `w ← (1 − Γσ dt)·w − Γ dt·φ s`.
+    Euler,
+    /// Exact for `φ s` held over the step (zero-order hold):
+    /// `w ← e^{−Γσ dt}·w − ((1 − e^{−Γσ dt})/σ)·φ s` (and `Γ dt` in place of the second
+    /// factor when σ = 0). Unconditionally stable in the σ term.
+    ExactDecay,
+}
+
+/// The law (17) of the paper for one weight block: `ẇ_i = −Γ(φ(Z)·s_i + σ·w_i)`, where
+/// `s_i` is the block's scalar signal for output `i` (e.g. `Ȧ_j η_i` for entry `(i, j)` of
+/// M̂), σ ≥ 0 the σ-modification.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AdaptLaw {
+    /// Γ.
+    pub gain: Gain,
+    /// σ (≥ 0).
+    pub sigma: f64,
+    /// Time discretisation.
+    pub scheme: Discretisation,
+}
+
+/// Per-node coefficients of one step: `w ← decay·w − step·φ s`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct StepCoefficients {
+    /// Factor on the old weight.
+    pub decay: f64,
+    /// Factor on `φ s` (with the minus sign left to the caller).
+    pub step: f64,
+}
+
+impl AdaptLaw {
+    /// A validated law.
+    ///
+    /// # Errors
+    /// [`RbfError::InvalidParameter`] if a gain is not positive and finite, or σ is negative
+    /// or not finite.
+    pub fn new(gain: Gain, sigma: f64, scheme: Discretisation) -> Result<Self, RbfError> {
+        let law = Self {
+            gain,
+            sigma,
+            scheme,
+        };
+        law.validate(None)?;
+        Ok(law)
+    }
+
+    /// Checks the law, and the length of a diagonal gain against `nodes` if given.
+    ///
+    /// # Errors
+    /// As [`AdaptLaw::new`], plus [`RbfError::LengthMismatch`] for a diagonal of the wrong
+    /// length.
+    pub fn validate(&self, nodes: Option<usize>) -> Result<(), RbfError> {
+        if !(self.sigma >= 0.0 && self.sigma.is_finite()) {
+            return Err(RbfError::InvalidParameter {
+                what: "sigma",
+                value: self.sigma,
+                rule: ">= 0 and finite",
+            });
+        }
+        let check = |g: f64| {
+            if g > 0.0 && g.is_finite() {
+                Ok(())
+            } else {
+                Err(RbfError::InvalidParameter {
+                    what: "gain",
+                    value: g,
+                    rule: "> 0 and finite",
+                })
+            }
+        };
+        match &self.gain {
+            Gain::Scalar(g) => check(*g),
+            Gain::Diagonal(g) => {
+                if let Some(nodes) = nodes {
+                    crate::check_len("gain diagonal", nodes, g.len())?;
+                }
+                g.iter().try_for_each(|&g| check(g))
+            }
+        }
+    }
+
+    /// The step coefficients for gain `gamma` over `dt`.
+    pub(crate) fn coefficients(&self, gamma: f64, dt: f64) -> StepCoefficients {
+        let rate = gamma * self.sigma * dt;
+        match self.scheme {
+            Discretisation::Euler => StepCoefficients {
+                decay: 1.0 - rate,
+                step: gamma * dt,
+            },
+            Discretisation::ExactDecay if self.sigma > 0.0 => StepCoefficients {
+                decay: (-rate).exp(),
+                step: -(-rate).exp_m1() / self.sigma,
+            },
+            Discretisation::ExactDecay => StepCoefficients {
+                decay: 1.0,
+                step: gamma * dt,
+            },
+        }
+    }
+}
+
+/// Checks a time step.
+pub(crate) fn check_dt(dt: f64) -> Result<(), RbfError> {
+    if dt > 0.0 && dt.is_finite() {
+        Ok(())
+    } else {
+        Err(RbfError::InvalidParameter {
+            what: "dt",
+            value: dt,
+            rule: "> 0 and finite",
+        })
+    }
+}

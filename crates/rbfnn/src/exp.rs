@@ -1,0 +1,98 @@
+//! Vectorised `exp` for the Gaussian basis.
+//!
+//! # Algorithm
+//!
+//! 1. Clamp `x` to `[X_MIN, X_MAX] = [−746, 710]` (NaN passes through). Below
+//!    `ln(2⁻¹⁰⁷⁵) ≈ −745.133` every result rounds to `+0`; above `ln(f64::MAX) ≈ 709.78`
+//!    every result is `+∞`; the clamp keeps both limits and lets `−∞ ↦ 0`.
+//! 2. `k = round(x·log₂e)`, `r = x − k·ln2` by Cody–Waite with `ln2 = LN2_HI + LN2_LO`
+//!    (`LN2_HI` has 32 significant bits, so `k·LN2_HI` and `x − k·LN2_HI` are exact);
+//!    `|r| ≤ ½ln2 + 2⁻⁴⁰`.
+//! 3. `p = Σ_{n=0}^{13} rⁿ/n!` by Estrin's scheme for the terms n ≥ 3 and Horner for the last three
+//!    (truncation `|r|¹⁴/14! < 4·10⁻¹⁸`, far below an ulp).
+//! 4. `exp(x) = p·2ᵏ`, with one correctly rounded scaling, so results in the subnormal range
+//!    (`x < −708.4`) are rounded once, to the nearest subnormal.
+//!
+//! # Error bound
+//!
+//! For every finite `x ≤ 0`, and every instruction set: `|exp(x) − eˣ| ≤ 1 ulp` of the
+//! result, measured against `f64::exp` over `[−745.2, 0]`, subnormals included (the test
+//! `tests/exp.rs` samples the range densely and asserts the bound; the README reports the
+//! measured maximum). Two paths (FMA and no FMA) can therefore differ by at most 2 ulp; on the
+//! same path every lane is identical. The basis only ever needs `x ≤ 0`; `0 < x ≤ 709.78`
+//! is computed by the same formula and `x > 709.78` gives `+∞`.
+
+use crate::kernel::Simd;
+use crate::kernel::scalar::Scalar;
+
+/// Arguments below this give `+0` (the true value is below half the smallest subnormal).
+pub(crate) const X_MIN: f64 = -746.0;
+/// Arguments above this give `+∞`.
+pub(crate) const X_MAX: f64 = 710.0;
+/// High part of ln 2: 32 significant bits (fdlibm's `ln2HI`).
+const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+/// `ln 2 − LN2_HI` to double precision (fdlibm's `ln2LO`).
+const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+
+/// Taylor coefficients 1/n!, n = 0..=13.
+const INV_FACTORIAL: [f64; 14] = [
+    1.0,
+    1.0,
+    1.0 / 2.0,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5_040.0,
+    1.0 / 40_320.0,
+    1.0 / 362_880.0,
+    1.0 / 3_628_800.0,
+    1.0 / 39_916_800.0,
+    1.0 / 479_001_600.0,
+    1.0 / 6_227_020_800.0,
+];
+
+/// `exp` of every lane of `x` (see the module documentation for the algorithm and bound).
+#[inline(always)]
+pub(crate) fn exp_v<S: Simd>(s: S, x: S::V) -> S::V {
+    let x = s.clamp(x, X_MIN, X_MAX);
+    let k = s.round(s.mul(x, s.splat(core::f64::consts::LOG2_E)));
+    let r = s.mul_add(k, s.splat(-LN2_HI), x);
+    let r = s.mul_add(k, s.splat(-LN2_LO), r);
+    s.ldexp(polynomial(s, r), k)
+}
+
+/// `Σ_{n=0}^{13} rⁿ/n!`: the tail `u = Σ_{n≥3} c_n r^{n−3}` by Estrin's scheme (four levels
+/// of `mul_add` instead of a chain of ten, so one vector's latency does not limit
+/// throughput), then `((u·r + c₂)·r + c₁)·r + c₀` by Horner, which keeps the rounding of the
+/// large low-order terms, and so the accuracy, of a full Horner evaluation (u's error is
+/// scaled by `|r|³ ≤ 0.042`).
+#[inline(always)]
+fn polynomial<S: Simd>(s: S, r: S::V) -> S::V {
+    let c = |n: usize| s.splat(INV_FACTORIAL[n]);
+    let pair = |n: usize| s.mul_add(c(n + 1), r, c(n));
+    let r2 = s.mul(r, r);
+    let r4 = s.mul(r2, r2);
+    let r8 = s.mul(r4, r4);
+    let s0 = s.mul_add(pair(5), r2, pair(3));
+    let s1 = s.mul_add(pair(9), r2, pair(7));
+    let s2 = s.mul_add(c(13), r2, pair(11));
+    let u = s.mul_add(s2, r8, s.mul_add(s1, r4, s0));
+    let u = s.mul_add(u, r, c(2));
+    let u = s.mul_add(u, r, c(1));
+    s.mul_add(u, r, c(0))
+}
+
+/// `eˣ` by the crate's own algorithm on the scalar path (no FMA): the reference the vector
+/// paths are compared with, within 1 ulp of `f64::exp` for `x ≤ 0` (see the module docs).
+///
+/// ```
+/// let x = -3.25_f64;
+/// let ulps = (rbfnn::exp::exp(x).to_bits() as i64 - x.exp().to_bits() as i64).abs();
+/// assert!(ulps <= 1);
+/// assert_eq!(rbfnn::exp::exp(-746.0), 0.0);
+/// ```
+#[must_use]
+pub fn exp(x: f64) -> f64 {
+    exp_v(Scalar, x)
+}

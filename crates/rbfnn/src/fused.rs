@@ -1,0 +1,50 @@
+//! The hot path of the NN law: one basis evaluation shared by several weight blocks.
+
+use crate::{AdaptLaw, RbfError, RbfNet, WeightBlock, check_len};
+
+/// One block's part of a fused step: its weights, law, per-output signals `s_i`, and where
+/// its predictions `ŷ_i = w_iᵀ φ` (pre-update) go.
+#[derive(Debug)]
+pub struct BlockStep<'a> {
+    /// The weights, updated in place.
+    pub block: &'a mut WeightBlock,
+    /// The adaptation law of this block.
+    pub law: &'a AdaptLaw,
+    /// `s_i`, one per output.
+    pub signals: &'a [f64],
+    /// Receives `ŷ_i`, one per output.
+    pub out: &'a mut [f64],
+}
+
+impl<const D: usize> RbfNet<D> {
+    /// The NN law's step, allocation-free: `φ = φ(z)` once into `phi` (length L), then for
+    /// every block, `out_i = w_iᵀ φ` and one step of `ẇ_i = −Γ(φ s_i + σ w_i)` over `dt`,
+    /// each in a single pass over the weights.
+    ///
+    /// For the paper (M̂: 4 outputs, Ĉ: 4, Ĝ: 2; L = 256) pass three [`BlockStep`]s.
+    ///
+    /// # Errors
+    /// Everything is checked before anything is written: the errors of
+    /// [`RbfNet::basis_into`] and [`WeightBlock::predict_adapt`], and
+    /// [`RbfError::LengthMismatch`] for a block whose node count is not L. On error no
+    /// weight has changed.
+    pub fn predict_adapt(
+        &self,
+        z: &[f64; D],
+        dt: f64,
+        phi: &mut [f64],
+        steps: &mut [BlockStep<'_>],
+    ) -> Result<(), RbfError> {
+        for step in steps.iter() {
+            check_len("block nodes", self.nodes(), step.block.nodes())?;
+            check_len("out", step.block.outputs(), step.out.len())?;
+            step.block.check_step(phi, step.signals, step.law, dt)?;
+        }
+        self.basis_into(z, phi)?;
+        for step in steps.iter_mut() {
+            step.block
+                .step_unchecked(phi, step.signals, step.law, dt, Some(step.out));
+        }
+        Ok(())
+    }
+}

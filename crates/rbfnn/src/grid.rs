@@ -1,0 +1,112 @@
+//! Tensor-grid centres.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{Centres, RbfError};
+
+/// One axis of a tensor grid: `levels` equally spaced values over `[lo, hi]`.
+///
+/// Level `j` is `lo + j·(hi − lo)/(levels − 1)` for `levels ≥ 2` (both ends included);
+/// `levels == 1` gives the single midpoint `(lo + hi)/2` (e.g. a constant bias input).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GridAxis {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end (`≥ lo`; `> lo` when `levels ≥ 2`).
+    pub hi: f64,
+    /// Number of levels (`≥ 1`).
+    pub levels: usize,
+}
+
+impl GridAxis {
+    /// `levels` levels over `[lo, hi]`.
+    #[must_use]
+    pub fn new(lo: f64, hi: f64, levels: usize) -> Self {
+        Self { lo, hi, levels }
+    }
+
+    /// The level values, or why there are none.
+    fn values(&self, axis: usize) -> Result<Vec<f64>, RbfError> {
+        let fail = |reason| Err(RbfError::InvalidGridAxis { axis, reason });
+        if !(self.lo.is_finite() && self.hi.is_finite()) {
+            return fail("bounds must be finite");
+        }
+        match self.levels {
+            0 => fail("levels must be >= 1"),
+            1 => Ok(vec![0.5 * (self.lo + self.hi)]),
+            _ if self.lo >= self.hi => fail("lo < hi is required for 2 or more levels"),
+            m => {
+                let step = (self.hi - self.lo) / (m - 1) as f64;
+                Ok((0..m)
+                    .map(|j| {
+                        if j + 1 == m {
+                            self.hi
+                        } else {
+                            self.lo + j as f64 * step
+                        }
+                    })
+                    .collect())
+            }
+        }
+    }
+}
+
+impl<const D: usize> Centres<D> {
+    /// The tensor grid `levels_0 × … × levels_{D−1}`; L = Π_a levels_a.
+    ///
+    /// # Node ordering
+    /// The **first axis varies fastest** (column-major): node
+    /// `k = j_0 + m_0·(j_1 + m_1·(j_2 + …))` sits at `(level_0[j_0], level_1[j_1], …)`.
+    /// The paper's grid, `[GridAxis::new(-1., 1., 2); 8]` plus a bias axis
+    /// `GridAxis::new(1., 1., 1)`, has 2⁸ = 256 nodes; node 1 is `(1, −1, …, −1, 1)`.
+    ///
+    /// With one width for all nodes, [`RbfNet`](crate::RbfNet) evaluates such a grid by the
+    /// separable fast path.
+    ///
+    /// # Errors
+    /// [`RbfError::InvalidGridAxis`] for a malformed axis, [`RbfError::NodeCount`] if the
+    /// product overflows.
+    pub fn grid(axes: [GridAxis; D]) -> Result<Self, RbfError> {
+        // The count first, so a huge `levels` is an error rather than an allocation failure.
+        axes.iter()
+            .try_fold(1usize, |n, axis| n.checked_mul(axis.levels))
+            .ok_or(RbfError::NodeCount {
+                what: "overflows usize",
+            })?;
+        let mut levels: [Vec<f64>; D] = core::array::from_fn(|_| Vec::new());
+        for (a, (axis, out)) in axes.iter().zip(&mut levels).enumerate() {
+            *out = axis.values(a)?;
+        }
+        Self::grid_from_levels(levels)
+    }
+
+    /// The tensor grid of arbitrary (finite, strictly increasing) level values per axis, with
+    /// the ordering of [`Centres::grid`].
+    ///
+    /// # Errors
+    /// [`RbfError::InvalidGridAxis`] for an empty, non-finite or non-increasing axis,
+    /// [`RbfError::NodeCount`] if the product overflows.
+    pub fn grid_from_levels(levels: [Vec<f64>; D]) -> Result<Self, RbfError> {
+        let mut len: usize = 1;
+        for (axis, values) in levels.iter().enumerate() {
+            let fail = |reason| Err(RbfError::InvalidGridAxis { axis, reason });
+            if values.is_empty() {
+                return fail("levels must be >= 1");
+            }
+            if values.iter().any(|v| !v.is_finite()) {
+                return fail("levels must be finite");
+            }
+            if values.windows(2).any(|w| w[0] >= w[1]) {
+                return fail("levels must be strictly increasing");
+            }
+            len = len.checked_mul(values.len()).ok_or(RbfError::NodeCount {
+                what: "overflows usize",
+            })?;
+        }
+        let coord = |a: usize, k: usize| {
+            let below: usize = levels[..a].iter().map(Vec::len).product();
+            levels[a][(k / below) % levels[a].len()]
+        };
+        Self::from_axes_fn(len, Some(levels.to_vec()), coord)
+    }
+}

@@ -1,0 +1,91 @@
+//! Gaussian radial-basis-function networks for adaptive control.
+//!
+//! `φ_k(Z) = exp(−‖Z − c_k‖² / b_k²)`, `k < L`, `Z ∈ ℝ^D`, and estimates `ŷ_i = w_iᵀ φ(Z)`
+//! whose weights adapt by `ẇ_i = −Γ(φ(Z) s_i + σ w_i)` (Ge–Lee layout, σ-modification).
+//!
+//! * [`Centres`] (structure of arrays; [`Centres::grid`], [`Centres::from_points`],
+//!   [`Centres::latin_hypercube`]) and [`Widths`] make an [`RbfNet`];
+//! * [`RbfNet::basis_into`] evaluates one point allocation-free; [`RbfNet::basis_batch`]
+//!   a batch into a `faer` matrix, in parallel;
+//! * [`WeightBlock`] holds one weight vector per output; [`WeightBlock::predict_adapt`]
+//!   predicts and takes one [`AdaptLaw`] step in one pass; [`RbfNet::predict_adapt`] shares
+//!   one basis evaluation among several blocks (the NN law's hot path);
+//! * [`WeightBlock::fit_ridge`] fits weights by ridge least squares.
+//!
+//! The SIMD kernel ([`Kernel`]) picks AVX-512F, AVX2+FMA, NEON or scalar code at run time;
+//! its `exp` ([`exp`]) is within 1 ulp of `f64::exp`. See the README for the layout, error
+//! bounds and measured speed.
+//!
+//! ```
+//! use rbfnn::{AdaptLaw, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock, Widths};
+//!
+//! // The paper's network: a 2-level grid on 8 axes plus a constant bias axis: 256 nodes.
+//! let mut axes = [GridAxis::new(-1.0, 1.0, 2); 9];
+//! axes[8] = GridAxis::new(1.0, 1.0, 1);
+//! let net = RbfNet::new(Centres::grid(axes)?, Widths::Uniform(2.0))?;
+//! assert_eq!(net.nodes(), 256);
+//!
+//! let mut phi = vec![0.0; net.nodes()];
+//! net.basis_into(&[0.1, -0.2, 0.3, 0.0, 0.5, -0.5, 0.2, 0.1, 1.0], &mut phi)?;
+//!
+//! // Ĝ: two outputs; one adaptation step with Γ = 100·I, σ = 0.02, dt = 1 ms.
+//! let law = AdaptLaw::new(Gain::Scalar(100.0), 0.02, Discretisation::Euler)?;
+//! let mut g_hat = WeightBlock::zeros(2, net.nodes());
+//! let mut estimate = [0.0; 2];
+//! g_hat.predict_adapt(&phi, &[0.3, -0.1], &law, 1e-3, &mut estimate)?;
+//! assert_eq!(estimate, [0.0, 0.0]); // predictions use the weights before the step
+//! assert!(g_hat.norm() > 0.0);
+//! # Ok::<(), rbfnn::RbfError>(())
+//! ```
+
+mod adapt;
+mod centres;
+mod error;
+pub mod exp;
+mod fit;
+mod fused;
+mod grid;
+pub mod kernel;
+mod lhs;
+mod net;
+mod weights;
+mod widths;
+
+pub use adapt::{AdaptLaw, Discretisation, Gain};
+pub use centres::Centres;
+pub use error::RbfError;
+pub use fit::{ErrorStats, Solver};
+pub use fused::BlockStep;
+pub use grid::GridAxis;
+pub use kernel::{Isa, Kernel};
+pub use net::{MAX_GRID_LEVELS, RbfNet};
+pub use weights::WeightBlock;
+pub use widths::Widths;
+
+/// `Err(LengthMismatch)` unless `got == expected`.
+pub(crate) fn check_len(what: &'static str, expected: usize, got: usize) -> Result<(), RbfError> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(RbfError::LengthMismatch {
+            what,
+            expected,
+            got,
+        })
+    }
+}
+
+/// `Err(NonFinite)` naming the first non-finite value, if any. The common all-finite case is
+/// a branch-free (vectorisable) scan.
+pub(crate) fn check_finite(what: &'static str, values: &[f64]) -> Result<(), RbfError> {
+    if values.iter().fold(true, |ok, v| ok & v.is_finite()) {
+        return Ok(());
+    }
+    let index = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
+    Err(RbfError::NonFinite { what, index })
+}
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

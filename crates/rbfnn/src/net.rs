@@ -1,0 +1,274 @@
+//! The Gaussian RBF network: centres, widths and basis evaluation.
+
+use faer::{Mat, MatRef};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::kernel::{Kernel, dispatch, ops};
+use crate::{Centres, RbfError, Widths};
+
+/// The separable path keeps `Σ_a levels_a` values on the stack, at most this many (e.g. 8
+/// axes of 8 levels: 16.7 M nodes); larger grids use the direct path.
+pub const MAX_GRID_LEVELS: usize = 64;
+
+/// Rows per task of [`RbfNet::basis_batch`].
+const BATCH_ROWS: usize = 64;
+
+/// A Gaussian RBF network over `ℝ^D`: `φ_k(Z) = exp(−‖Z − c_k‖² / b_k²)`, `k < L`.
+///
+/// Immutable once built (the *model*); evaluation writes into caller buffers. Serialises as
+/// its centres and widths; the instruction set is chosen again on loading.
+///
+/// # Evaluation paths
+/// * **Direct**: per node, `x_k = −‖Z − c_k‖²·(1/b_k²)` then the vectorised `exp`
+///   ([`crate::exp`]), 8 nodes per AVX-512 vector.
+/// * **Separable grid** (automatic when the centres are a tensor grid with
+///   [`Widths::Uniform`] and `Σ_a levels_a ≤` [`MAX_GRID_LEVELS`]): `φ_k = Π_a e_{a,j_a}`
+///   with `e_{a,j} = exp(−(Z_a − level_a[j])²/b²)`: `Σ_a levels_a` exps (17 for the paper's
+///   grid instead of 256) and about `2L` products.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(try_from = "NetRepr<D>", into = "NetRepr<D>")]
+pub struct RbfNet<const D: usize> {
+    centres: Centres<D>,
+    widths: Widths,
+    /// `−1/b_k²`, padded with zeros like the centres.
+    neg_q: Vec<f64>,
+    grid: Option<GridPath>,
+    kernel: Kernel,
+}
+
+/// Data of the separable path.
+#[derive(Debug, Clone)]
+struct GridPath {
+    /// Levels of all axes, concatenated.
+    levels: Vec<f64>,
+    /// Number of levels per axis.
+    counts: Vec<usize>,
+    /// `−1/b²`.
+    neg_q: f64,
+}
+
+impl<const D: usize> RbfNet<D> {
+    /// A network with the given centres and widths, on the widest instruction set of this CPU.
+    ///
+    /// # Errors
+    /// [`RbfError::InvalidWidth`] if a width is not positive and finite or so small that
+    /// `1/b²` overflows; [`RbfError::LengthMismatch`] if per-node widths do not match the
+    /// centres.
+    pub fn new(centres: Centres<D>, widths: Widths) -> Result<Self, RbfError> {
+        widths.validate(centres.len())?;
+        let (_, stride) = centres.padded();
+        let mut neg_q = vec![0.0; stride];
+        for (k, q) in neg_q[..centres.len()].iter_mut().enumerate() {
+            let b = widths.get(k).unwrap_or(f64::NAN);
+            *q = -1.0 / (b * b);
+            if !q.is_finite() {
+                return Err(RbfError::InvalidWidth { node: k, value: b });
+            }
+        }
+        let grid = match (&widths, centres.grid_levels()) {
+            (Widths::Uniform(b), Some(levels))
+                if levels.iter().map(Vec::len).sum::<usize>() <= MAX_GRID_LEVELS =>
+            {
+                Some(GridPath {
+                    levels: levels.concat(),
+                    counts: levels.iter().map(Vec::len).collect(),
+                    neg_q: -1.0 / (b * b),
+                })
+            }
+            _ => None,
+        };
+        Ok(Self {
+            centres,
+            widths,
+            neg_q,
+            grid,
+            kernel: Kernel::detect(),
+        })
+    }
+
+    /// The same network on another instruction set (see [`Kernel::new`]).
+    #[must_use]
+    pub fn with_kernel(mut self, kernel: Kernel) -> Self {
+        self.kernel = kernel;
+        self
+    }
+
+    /// The instruction set in use.
+    #[must_use]
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
+    /// Number of nodes L.
+    #[must_use]
+    pub fn nodes(&self) -> usize {
+        self.centres.len()
+    }
+
+    /// The centres.
+    #[must_use]
+    pub fn centres(&self) -> &Centres<D> {
+        &self.centres
+    }
+
+    /// The widths.
+    #[must_use]
+    pub fn widths(&self) -> &Widths {
+        &self.widths
+    }
+
+    /// Whether [`RbfNet::basis_into`] takes the separable grid path.
+    #[must_use]
+    pub fn uses_grid_path(&self) -> bool {
+        self.grid.is_some()
+    }
+
+    /// `out[k] = φ_k(z) = exp(−‖z − c_k‖² / b_k²)`: the control-loop path, allocation-free.
+    ///
+    /// # Accuracy
+    /// Relative to the exact Gaussian of the same `z`, `c_k`, `b_k`, every path is within
+    /// `(1 + (D + 2)·|x_k|)` ulp, `x_k = −‖z − c_k‖²/b_k²` (the exp bound of [`crate::exp`]
+    /// plus the rounding of the argument, which exp amplifies by `|x_k|`); subnormal results
+    /// are within that bound or 1 subnormal ulp. The separable grid path adds at most
+    /// `(2D − 1)` ulp (D factors, D − 1 products). The tests assert these bounds on every
+    /// path the machine has.
+    ///
+    /// # Errors
+    /// [`RbfError::LengthMismatch`] if `out.len() != nodes()`, [`RbfError::NonFinite`] if a
+    /// coordinate of `z` is not finite. `out` is unchanged on error.
+    pub fn basis_into(&self, z: &[f64; D], out: &mut [f64]) -> Result<(), RbfError> {
+        self.check_point(z, out)?;
+        match &self.grid {
+            Some(grid) => self.grid_basis(grid, z, out),
+            None => self.direct_basis(z, out),
+        }
+        Ok(())
+    }
+
+    /// [`RbfNet::basis_into`] by the direct path even on a grid (for comparison and
+    /// benchmarks).
+    ///
+    /// # Errors
+    /// As [`RbfNet::basis_into`].
+    pub fn basis_direct_into(&self, z: &[f64; D], out: &mut [f64]) -> Result<(), RbfError> {
+        self.check_point(z, out)?;
+        self.direct_basis(z, out);
+        Ok(())
+    }
+
+    /// The basis matrix `Φ[i, k] = φ_k(points[i, ·])` (points × nodes) of a batch of points
+    /// (one per row, `D` columns), split over the rayon thread pool in blocks of 64 rows.
+    ///
+    /// # Errors
+    /// [`RbfError::LengthMismatch`] if `points.ncols() != D`, [`RbfError::NonFinite`] for a
+    /// non-finite coordinate (index `row·D + col`).
+    pub fn basis_batch(&self, points: MatRef<'_, f64>) -> Result<Mat<f64>, RbfError> {
+        crate::check_len("points columns", D, points.ncols())?;
+        for i in 0..points.nrows() {
+            for a in 0..D {
+                if !points[(i, a)].is_finite() {
+                    return Err(RbfError::NonFinite {
+                        what: "points",
+                        index: i * D + a,
+                    });
+                }
+            }
+        }
+        let nodes = self.nodes();
+        let mut phi = Mat::<f64>::zeros(points.nrows(), nodes);
+        phi.as_mut()
+            .par_row_chunks_mut(BATCH_ROWS)
+            .enumerate()
+            .for_each_init(
+                || vec![0.0; BATCH_ROWS * nodes],
+                |rows, (chunk, mut block)| {
+                    let rows = &mut rows[..block.nrows() * nodes];
+                    for (r, row) in rows.chunks_exact_mut(nodes).enumerate() {
+                        let i = chunk * BATCH_ROWS + r;
+                        let z: [f64; D] = core::array::from_fn(|a| points[(i, a)]);
+                        match &self.grid {
+                            Some(grid) => self.grid_basis(grid, &z, row),
+                            None => self.direct_basis(&z, row),
+                        }
+                    }
+                    // Transpose into the column-major block in tiles of 8 nodes: each row's
+                    // tile is one cache line, each column's writes are sequential.
+                    for k0 in (0..nodes).step_by(8) {
+                        let k1 = (k0 + 8).min(nodes);
+                        for (r, row) in rows.chunks_exact(nodes).enumerate() {
+                            for (k, &v) in (k0..k1).zip(&row[k0..k1]) {
+                                block[(r, k)] = v;
+                            }
+                        }
+                    }
+                },
+            );
+        Ok(phi)
+    }
+
+    fn check_point(&self, z: &[f64; D], out: &[f64]) -> Result<(), RbfError> {
+        crate::check_len("out", self.nodes(), out.len())?;
+        crate::check_finite("z", z)
+    }
+
+    fn direct_basis(&self, z: &[f64; D], out: &mut [f64]) {
+        let (coords, stride) = self.centres.padded();
+        let neg_q = &self.neg_q;
+        dispatch!(self.kernel, |s| ops::basis(
+            s, coords, stride, neg_q, z, out
+        ));
+    }
+
+    fn grid_basis(&self, grid: &GridPath, z: &[f64; D], out: &mut [f64]) {
+        let mut x = [0.0; MAX_GRID_LEVELS];
+        let mut offset = 0;
+        for (&za, &m) in z.iter().zip(&grid.counts) {
+            for (x, &level) in x[offset..offset + m]
+                .iter_mut()
+                .zip(&grid.levels[offset..offset + m])
+            {
+                let d = za - level;
+                *x = d * d * grid.neg_q;
+            }
+            offset += m;
+        }
+        let x = &x[..offset];
+        dispatch!(self.kernel, |s| {
+            let mut e = [0.0; MAX_GRID_LEVELS];
+            let e = &mut e[..x.len()];
+            ops::exp_slice(s, x, e);
+            out[0] = 1.0;
+            let (mut len, mut offset) = (1, 0);
+            for &m in &grid.counts {
+                ops::expand(s, out, len, &e[offset..offset + m]);
+                len *= m;
+                offset += m;
+            }
+        });
+    }
+}
+
+/// Serialised form of [`RbfNet`].
+#[derive(Serialize, Deserialize)]
+struct NetRepr<const D: usize> {
+    centres: Centres<D>,
+    widths: Widths,
+}
+
+impl<const D: usize> From<RbfNet<D>> for NetRepr<D> {
+    fn from(net: RbfNet<D>) -> Self {
+        Self {
+            centres: net.centres,
+            widths: net.widths,
+        }
+    }
+}
+
+impl<const D: usize> TryFrom<NetRepr<D>> for RbfNet<D> {
+    type Error = RbfError;
+
+    fn try_from(repr: NetRepr<D>) -> Result<Self, RbfError> {
+        RbfNet::new(repr.centres, repr.widths)
+    }
+}

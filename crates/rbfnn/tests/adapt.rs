@@ -1,0 +1,255 @@
+//! The adaptation law: convergence, σ fixed point, discretisations, fused = separate.
+
+mod common;
+
+use common::{Rng, paper_grid};
+use rbfnn::{
+    AdaptLaw, Centres, Discretisation, Gain, Kernel, RbfError, RbfNet, WeightBlock, Widths,
+};
+
+fn law(gain: f64, sigma: f64, scheme: Discretisation) -> AdaptLaw {
+    AdaptLaw::new(Gain::Scalar(gain), sigma, scheme).unwrap()
+}
+
+/// ẇ = −Γ φ (ŷ − y) on a realisable target (y = w*ᵀφ): the error over the training points
+/// goes to zero with σ = 0.
+#[test]
+fn gradient_adaptation_drives_a_realisable_error_to_zero() {
+    let mut rng = Rng(5);
+    let axis = rbfnn::GridAxis::new(-1.0, 1.0, 4);
+    let net = RbfNet::new(Centres::grid([axis; 2]).unwrap(), Widths::Uniform(0.4)).unwrap();
+    let nodes = net.nodes();
+    let target: Vec<f64> = (0..2 * nodes).map(|_| rng.uniform(-1.0, 1.0)).collect();
+    let target = WeightBlock::from_weights(2, nodes, target).unwrap();
+    // The centres (so every node is excited) and as many random points.
+    let mut points: Vec<[f64; 2]> = (0..nodes).filter_map(|k| net.centres().point(k)).collect();
+    points.extend((0..nodes).map(|_| rng.point::<2>(-1.0, 1.0)));
+    let mut block = WeightBlock::zeros(2, nodes);
+    let law = law(6.0, 0.0, Discretisation::Euler);
+    let (mut phi, mut y, mut y_hat) = (vec![0.0; nodes], [0.0; 2], [0.0; 2]);
+    let max_error = |block: &WeightBlock, phi: &mut Vec<f64>| {
+        let mut worst = 0.0_f64;
+        for z in &points {
+            let (mut y, mut y_hat) = ([0.0; 2], [0.0; 2]);
+            net.basis_into(z, phi).unwrap();
+            target.predict_into(phi, &mut y).unwrap();
+            block.predict_into(phi, &mut y_hat).unwrap();
+            worst = worst
+                .max((y[0] - y_hat[0]).abs())
+                .max((y[1] - y_hat[1]).abs());
+        }
+        worst
+    };
+    let initial = max_error(&block, &mut phi);
+    for sweep in 0..20_000 {
+        let z = &points[sweep % points.len()];
+        net.basis_into(z, &mut phi).unwrap();
+        target.predict_into(&phi, &mut y).unwrap();
+        block.predict_into(&phi, &mut y_hat).unwrap();
+        let s = [y_hat[0] - y[0], y_hat[1] - y[1]];
+        block.adapt(&phi, &s, &law, 0.05).unwrap();
+    }
+    let last = max_error(&block, &mut phi);
+    assert!(initial > 0.1, "{initial}");
+    assert!(last < 1e-6 * initial, "{initial} -> {last}");
+}
+
+/// With constant φ and s, ẇ = −Γ(φ s + σ w) has the fixed point w* = −φ s / σ; both schemes
+/// converge to it and stay bounded on the way.
+#[test]
+fn sigma_modification_bounds_the_weights_at_the_expected_fixed_point() {
+    let phi = [0.9, 0.1, 0.4, 0.0, 1.0];
+    let s = [2.0, -3.0];
+    let sigma = 0.5;
+    for scheme in [Discretisation::Euler, Discretisation::ExactDecay] {
+        let mut block = WeightBlock::zeros(2, 5);
+        let law = law(10.0, sigma, scheme);
+        // Every weight moves monotonically from 0 to its fixed point: ‖W‖ ≤ ‖φ‖‖s‖/σ.
+        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let bound = norm(&phi) * norm(&s) / sigma;
+        for _ in 0..2_000 {
+            block.adapt(&phi, &s, &law, 0.01).unwrap();
+            assert!(block.norm() <= bound * (1.0 + 1e-12));
+        }
+        for (i, &si) in s.iter().enumerate() {
+            for (k, &p) in phi.iter().enumerate() {
+                let want = -p * si / sigma;
+                let got = block.weights(i)[k];
+                assert!(
+                    (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+                    "{scheme:?} w[{i}][{k}] = {got}, want {want}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn one_step_matches_the_closed_forms() {
+    let phi = [0.25, 0.5, 1.0];
+    let w0 = vec![1.0, -2.0, 0.5];
+    let (gamma, sigma, dt, s): (f64, f64, f64, f64) = (3.0, 0.2, 0.1, 0.7);
+    for (scheme, decay, step) in [
+        (Discretisation::Euler, 1.0 - gamma * sigma * dt, gamma * dt),
+        (
+            Discretisation::ExactDecay,
+            (-gamma * sigma * dt).exp(),
+            (1.0 - (-gamma * sigma * dt).exp()) / sigma,
+        ),
+    ] {
+        let mut block = WeightBlock::from_weights(1, 3, w0.clone()).unwrap();
+        block
+            .adapt(&phi, &[s], &law(gamma, sigma, scheme), dt)
+            .unwrap();
+        for k in 0..3 {
+            let want = decay * w0[k] - step * phi[k] * s;
+            approx::assert_relative_eq!(block.weights(0)[k], want, max_relative = 1e-14);
+        }
+    }
+    // σ = 0: both schemes are the plain Euler step of ẇ = −Γ φ s.
+    for scheme in [Discretisation::Euler, Discretisation::ExactDecay] {
+        let mut block = WeightBlock::from_weights(1, 3, w0.clone()).unwrap();
+        block
+            .adapt(&phi, &[s], &law(gamma, 0.0, scheme), dt)
+            .unwrap();
+        for k in 0..3 {
+            approx::assert_relative_eq!(
+                block.weights(0)[k],
+                w0[k] - gamma * dt * phi[k] * s,
+                max_relative = 1e-15
+            );
+        }
+    }
+}
+
+#[test]
+fn fused_step_equals_predict_then_adapt_on_every_kernel() {
+    let mut rng = Rng(6);
+    let net = RbfNet::new(paper_grid(), Widths::Uniform(2.0)).unwrap();
+    let mut phi = vec![0.0; 256];
+    net.basis_into(&rng.point(-1.0, 1.0), &mut phi).unwrap();
+    for kernel in Kernel::available() {
+        for nodes in [256, 13] {
+            let phi = &phi[..nodes];
+            let w: Vec<f64> = (0..3 * nodes).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            let law = law(100.0, 0.02, Discretisation::ExactDecay);
+            let mut fused = WeightBlock::from_weights(3, nodes, w.clone())
+                .unwrap()
+                .with_kernel(kernel);
+            let mut separate = fused.clone();
+            let s = [0.1, -0.2, 0.3];
+            let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
+            fused.predict_adapt(phi, &s, &law, 1e-3, &mut a).unwrap();
+            separate.predict_into(phi, &mut b).unwrap();
+            separate.adapt(phi, &s, &law, 1e-3).unwrap();
+            assert_eq!(a, b, "{:?}", kernel.isa());
+            assert_eq!(fused, separate);
+            // The prediction is w·φ of the weights on entry.
+            let naive: f64 = w[..nodes].iter().zip(phi).map(|(w, p)| w * p).sum();
+            approx::assert_relative_eq!(a[0], naive, max_relative = 1e-12, epsilon = 1e-14);
+        }
+    }
+}
+
+#[test]
+fn diagonal_gain_with_equal_entries_equals_scalar_gain() {
+    let mut rng = Rng(7);
+    let nodes = 150; // more than one coefficient chunk, and a partial vector
+    let phi: Vec<f64> = (0..nodes).map(|_| rng.uniform(0.0, 1.0)).collect();
+    let w: Vec<f64> = (0..2 * nodes).map(|_| rng.uniform(-1.0, 1.0)).collect();
+    for scheme in [Discretisation::Euler, Discretisation::ExactDecay] {
+        let scalar = law(5.0, 0.1, scheme);
+        let diagonal = AdaptLaw::new(Gain::Diagonal(vec![5.0; nodes]), 0.1, scheme).unwrap();
+        let mut a = WeightBlock::from_weights(2, nodes, w.clone()).unwrap();
+        let mut b = a.clone();
+        let (mut ya, mut yb) = ([0.0; 2], [0.0; 2]);
+        a.predict_adapt(&phi, &[0.3, -0.4], &scalar, 0.01, &mut ya)
+            .unwrap();
+        b.predict_adapt(&phi, &[0.3, -0.4], &diagonal, 0.01, &mut yb)
+            .unwrap();
+        for (x, y) in a.as_slice().iter().zip(b.as_slice()) {
+            approx::assert_relative_eq!(x, y, max_relative = 1e-14, epsilon = 1e-16);
+        }
+        approx::assert_relative_eq!(ya[..], yb[..], max_relative = 1e-13);
+    }
+}
+
+#[test]
+fn a_diagonal_gain_scales_each_node() {
+    let phi = [1.0, 1.0];
+    let law = AdaptLaw::new(Gain::Diagonal(vec![1.0, 4.0]), 0.0, Discretisation::Euler).unwrap();
+    let mut block = WeightBlock::zeros(1, 2);
+    block.adapt(&phi, &[1.0], &law, 0.5).unwrap();
+    assert_eq!(block.weights(0), &[-0.5, -2.0]);
+}
+
+#[test]
+fn invalid_laws_steps_and_sizes_are_errors_and_change_nothing() {
+    assert!(AdaptLaw::new(Gain::Scalar(0.0), 0.0, Discretisation::Euler).is_err());
+    assert!(AdaptLaw::new(Gain::Scalar(1.0), -0.1, Discretisation::Euler).is_err());
+    assert!(
+        AdaptLaw::new(
+            Gain::Diagonal(vec![1.0, f64::NAN]),
+            0.0,
+            Discretisation::Euler
+        )
+        .is_err()
+    );
+    let good = law(1.0, 0.1, Discretisation::Euler);
+    let mut block = WeightBlock::from_weights(2, 3, vec![1.0; 6]).unwrap();
+    let before = block.clone();
+    let phi = [0.5; 3];
+    let mut out = [0.0; 2];
+    assert_eq!(
+        block.adapt(&phi, &[1.0], &good, 0.1).unwrap_err(),
+        RbfError::LengthMismatch {
+            what: "signals",
+            expected: 2,
+            got: 1
+        }
+    );
+    assert!(matches!(
+        block.adapt(&phi[..2], &[1.0, 1.0], &good, 0.1),
+        Err(RbfError::LengthMismatch { what: "phi", .. })
+    ));
+    assert!(matches!(
+        block.adapt(&phi, &[1.0, 1.0], &good, 0.0),
+        Err(RbfError::InvalidParameter { what: "dt", .. })
+    ));
+    assert!(matches!(
+        block.adapt(&phi, &[1.0, f64::NAN], &good, 0.1),
+        Err(RbfError::NonFinite {
+            what: "signals",
+            index: 1
+        })
+    ));
+    assert!(matches!(
+        block.adapt(&[0.5, f64::INFINITY, 0.5], &[1.0, 1.0], &good, 0.1),
+        Err(RbfError::NonFinite {
+            what: "phi",
+            index: 1
+        })
+    ));
+    let wrong_diag =
+        AdaptLaw::new(Gain::Diagonal(vec![1.0; 4]), 0.0, Discretisation::Euler).unwrap();
+    assert!(matches!(
+        block.adapt(&phi, &[1.0, 1.0], &wrong_diag, 0.1),
+        Err(RbfError::LengthMismatch {
+            what: "gain diagonal",
+            ..
+        })
+    ));
+    let mut tampered = good.clone();
+    tampered.sigma = f64::NAN;
+    assert!(
+        block
+            .predict_adapt(&phi, &[1.0, 1.0], &tampered, 0.1, &mut out)
+            .is_err()
+    );
+    assert!(
+        block
+            .predict_adapt(&phi, &[1.0, 1.0], &good, 0.1, &mut [0.0; 3])
+            .is_err()
+    );
+    assert_eq!(block, before);
+}

@@ -1,0 +1,107 @@
+//! The control-loop paths allocate nothing: a counting global allocator proves it.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rbfnn::{
+    AdaptLaw, BlockStep, Centres, Discretisation, Gain, GridAxis, Kernel, RbfNet, WeightBlock,
+    Widths,
+};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+// One test function only: the counter is global and tests run in parallel threads.
+#[test]
+fn single_point_and_fused_paths_do_not_allocate() {
+    let mut axes = [GridAxis::new(-1.0, 1.0, 2); 9];
+    axes[8] = GridAxis::new(1.0, 1.0, 1);
+    let nets = [
+        RbfNet::new(Centres::grid(axes).unwrap(), Widths::Uniform(2.0)).unwrap(),
+        RbfNet::new(
+            Centres::latin_hypercube(250, [(-1.0, 1.0); 9], 3).unwrap(),
+            Widths::Uniform(2.0),
+        )
+        .unwrap(),
+    ];
+    let laws = [
+        AdaptLaw::new(Gain::Scalar(100.0), 0.02, Discretisation::Euler).unwrap(),
+        AdaptLaw::new(
+            Gain::Diagonal(vec![100.0; 256]),
+            0.02,
+            Discretisation::ExactDecay,
+        )
+        .unwrap(),
+    ];
+    for kernel in Kernel::available() {
+        for net in &nets {
+            let net = net.clone().with_kernel(kernel);
+            let l = net.nodes();
+            let law = if l == 256 { &laws[1] } else { &laws[0] };
+            let mut m = WeightBlock::zeros(4, l).with_kernel(kernel);
+            let mut g = WeightBlock::zeros(2, l).with_kernel(kernel);
+            let mut phi = vec![0.0; l];
+            let (mut m_hat, mut g_hat) = ([0.0; 4], [0.0; 2]);
+            let z = [0.1, -0.2, 0.3, 0.4, -0.5, 0.6, 0.7, -0.8, 1.0];
+            let n = allocations_during(|| {
+                for _ in 0..10 {
+                    net.basis_into(&z, &mut phi).unwrap();
+                    net.basis_direct_into(&z, &mut phi).unwrap();
+                    m.predict_into(&phi, &mut m_hat).unwrap();
+                    m.adapt(&phi, &[0.1; 4], law, 1e-3).unwrap();
+                    g.predict_adapt(&phi, &[0.1, 0.2], law, 1e-3, &mut g_hat)
+                        .unwrap();
+                    let mut steps = [
+                        BlockStep {
+                            block: &mut m,
+                            law,
+                            signals: &[0.1; 4],
+                            out: &mut m_hat,
+                        },
+                        BlockStep {
+                            block: &mut g,
+                            law,
+                            signals: &[0.3, 0.4],
+                            out: &mut g_hat,
+                        },
+                    ];
+                    net.predict_adapt(&z, 1e-3, &mut phi, &mut steps).unwrap();
+                    // Error paths do not allocate either.
+                    assert!(net.basis_into(&[f64::NAN; 9], &mut phi).is_err());
+                }
+            });
+            assert_eq!(n, 0, "{:?}, L = {l}", kernel.isa());
+            assert!(m.norm() > 0.0);
+        }
+    }
+    // The counter works.
+    assert!(allocations_during(|| drop(std::hint::black_box(vec![1u8; 10]))) > 0);
+}

@@ -1,0 +1,178 @@
+//! Basis values on every instruction set against the textbook formula.
+
+mod common;
+
+use common::{Rng, gaussian, paper_grid, within_bound};
+use proptest::prelude::*;
+use rbfnn::{Centres, Isa, Kernel, RbfNet, Widths};
+
+/// Nets with node counts around every vector width, per-node and uniform widths.
+fn nets(rng: &mut Rng) -> Vec<RbfNet<9>> {
+    let mut nets = Vec::new();
+    for (i, &l) in [1usize, 2, 7, 8, 9, 13, 64, 255, 256, 300]
+        .iter()
+        .enumerate()
+    {
+        let centres = Centres::latin_hypercube(l, [(-1.0, 1.0); 9], i as u64).unwrap();
+        let widths = if i % 2 == 0 {
+            Widths::Uniform(rng.uniform(0.3, 3.0))
+        } else {
+            Widths::PerNode((0..l).map(|_| rng.uniform(0.05, 3.0)).collect())
+        };
+        nets.push(RbfNet::new(centres, widths).unwrap());
+    }
+    nets
+}
+
+fn check_against_formula(net: &RbfNet<9>, z: &[f64; 9], phi: &[f64], extra_ulps: f64) {
+    for (k, &got) in phi.iter().enumerate() {
+        let c = net.centres().point(k).unwrap();
+        let b = net.widths().get(k).unwrap();
+        let (want, x) = gaussian(z, &c, b);
+        assert!(
+            within_bound(got, want, x, 9, extra_ulps),
+            "{:?} node {k}: {got:e} vs {want:e} (x = {x})",
+            net.kernel().isa()
+        );
+    }
+}
+
+#[test]
+fn every_kernel_matches_the_formula_on_random_points_and_centres() {
+    let mut rng = Rng(1);
+    for kernel in Kernel::available() {
+        for net in nets(&mut rng) {
+            let net = net.with_kernel(kernel);
+            let mut phi = vec![f64::NAN; net.nodes()];
+            // Points near the centres and far outside the box (deep underflow included).
+            for scale in [0.5, 2.0, 20.0, 1e3] {
+                let z: [f64; 9] = rng.point(-scale, scale);
+                net.basis_into(&z, &mut phi).unwrap();
+                check_against_formula(&net, &z, &phi, 0.0);
+            }
+        }
+    }
+}
+
+#[test]
+fn every_kernel_agrees_with_the_scalar_kernel() {
+    let mut rng = Rng(2);
+    let scalar = Kernel::new(Isa::Scalar).unwrap();
+    for net in nets(&mut rng) {
+        let z: [f64; 9] = rng.point(-1.5, 1.5);
+        let mut reference = vec![0.0; net.nodes()];
+        net.clone()
+            .with_kernel(scalar)
+            .basis_into(&z, &mut reference)
+            .unwrap();
+        for kernel in Kernel::available() {
+            let mut phi = vec![0.0; net.nodes()];
+            net.clone()
+                .with_kernel(kernel)
+                .basis_into(&z, &mut phi)
+                .unwrap();
+            for (k, (&a, &b)) in phi.iter().zip(&reference).enumerate() {
+                let c = net.centres().point(k).unwrap();
+                let (_, x) = gaussian(&z, &c, net.widths().get(k).unwrap());
+                assert!(within_bound(a, b, x, 9, 0.0), "{:?} node {k}", kernel.isa());
+            }
+        }
+    }
+}
+
+#[test]
+fn grid_path_matches_direct_path_and_formula_on_every_kernel() {
+    let mut rng = Rng(3);
+    for kernel in Kernel::available() {
+        let net = RbfNet::new(paper_grid(), Widths::Uniform(1.7))
+            .unwrap()
+            .with_kernel(kernel);
+        assert!(net.uses_grid_path());
+        let (mut fast, mut direct) = (vec![0.0; 256], vec![0.0; 256]);
+        for scale in [0.3, 1.0, 3.0, 30.0] {
+            let z: [f64; 9] = rng.point(-scale, scale);
+            net.basis_into(&z, &mut fast).unwrap();
+            net.basis_direct_into(&z, &mut direct).unwrap();
+            // D factors and D − 1 products: 2D − 1 ulp on top of the direct bound.
+            check_against_formula(&net, &z, &fast, 2.0 * 9.0 - 1.0);
+            check_against_formula(&net, &z, &direct, 0.0);
+        }
+    }
+}
+
+#[test]
+fn per_node_widths_or_large_grids_take_the_direct_path() {
+    let per_node = RbfNet::new(paper_grid(), Widths::PerNode(vec![1.0; 256])).unwrap();
+    assert!(!per_node.uses_grid_path());
+    let scattered = Centres::from_points(&[[0.0; 9], [1.0; 9]]).unwrap();
+    assert!(
+        !RbfNet::new(scattered, Widths::Uniform(1.0))
+            .unwrap()
+            .uses_grid_path()
+    );
+    let big = Centres::<1>::grid([rbfnn::GridAxis::new(0.0, 1.0, 65)]).unwrap();
+    assert!(
+        !RbfNet::new(big, Widths::Uniform(1.0))
+            .unwrap()
+            .uses_grid_path()
+    );
+}
+
+#[test]
+fn value_at_a_centre_is_one_and_far_away_is_zero() {
+    for kernel in Kernel::available() {
+        let net = RbfNet::new(paper_grid(), Widths::Uniform(1.0))
+            .unwrap()
+            .with_kernel(kernel);
+        let mut phi = vec![0.0; 256];
+        let c = net.centres().point(77).unwrap();
+        net.basis_into(&c, &mut phi).unwrap();
+        assert_eq!(phi[77], 1.0);
+        net.basis_into(&[1e200; 9], &mut phi).unwrap();
+        assert!(phi.iter().all(|&p| p == 0.0));
+    }
+}
+
+#[test]
+fn batch_rows_equal_single_point_evaluations() {
+    let mut rng = Rng(4);
+    for net in [
+        RbfNet::new(paper_grid(), Widths::Uniform(2.0)).unwrap(),
+        RbfNet::new(
+            Centres::latin_hypercube(37, [(-1.0, 1.0); 9], 9).unwrap(),
+            Widths::Uniform(0.8),
+        )
+        .unwrap(),
+    ] {
+        let points: Vec<[f64; 9]> = (0..150).map(|_| rng.point(-1.2, 1.2)).collect();
+        let mat = faer::Mat::from_fn(points.len(), 9, |i, a| points[i][a]);
+        let phi = net.basis_batch(mat.as_ref()).unwrap();
+        assert_eq!((phi.nrows(), phi.ncols()), (150, net.nodes()));
+        let mut row = vec![0.0; net.nodes()];
+        for (i, z) in points.iter().enumerate() {
+            net.basis_into(z, &mut row).unwrap();
+            for (k, &v) in row.iter().enumerate() {
+                assert_eq!(phi[(i, k)].to_bits(), v.to_bits(), "row {i} node {k}");
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn detected_kernel_matches_formula(
+        z in prop::array::uniform3(-5.0f64..5.0),
+        c in prop::collection::vec(prop::array::uniform3(-5.0f64..5.0), 1..40),
+        b in 0.05f64..10.0,
+    ) {
+        let net = RbfNet::new(Centres::from_points(&c).unwrap(), Widths::Uniform(b)).unwrap();
+        let mut phi = vec![0.0; c.len()];
+        net.basis_into(&z, &mut phi).unwrap();
+        for (k, ck) in c.iter().enumerate() {
+            let (want, x) = gaussian(&z, ck, b);
+            prop_assert!(within_bound(phi[k], want, x, 3, 0.0), "node {}: {} vs {}", k, phi[k], want);
+        }
+    }
+}
