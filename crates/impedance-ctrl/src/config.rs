@@ -135,6 +135,10 @@ pub struct ControllerConfig {
     /// Symmetric limit `|τ_i| ≤ limit` on each command entry; none by default.
     #[serde(default)]
     pub output_limit: Option<f64>,
+    /// Soft start over this many seconds: the law tracks a reference that begins on the
+    /// robot and blends into `q_d` ([`crate::StartBlend`]); none by default.
+    #[serde(default)]
+    pub start_blend: Option<f64>,
     /// Feed the measured force back (the impedance law as designed). `false` gives a
     /// controller that does not expect contact: `τ_f` is taken as 0 in every term, a plain
     /// position law, for the first-impact comparison (`docs/math.md` §5).
@@ -188,6 +192,8 @@ pub struct ControllerParams<const N: usize> {
     pub output_limit: Option<f64>,
     /// Whether the measured force is fed back.
     pub force_feedback: bool,
+    /// Soft-start duration (s).
+    pub start_blend: Option<f64>,
 }
 
 impl ControllerConfig {
@@ -283,6 +289,10 @@ impl ControllerConfig {
             robust,
             output_limit,
             force_feedback: self.force_feedback,
+            start_blend: self
+                .start_blend
+                .map(|d| positive("start_blend", d))
+                .transpose()?,
         })
     }
 }

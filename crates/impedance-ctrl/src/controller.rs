@@ -20,6 +20,7 @@ use crate::compensation::{Adaptation, CompensationInput, LinkCompensation};
 use crate::config::{ControllerParams, Form, SeaModel};
 use crate::impedance::ForceRate;
 use crate::signals::{Diagnostics, Measurement, Reference, finite};
+use crate::start_blend::StartBlend;
 
 /// The controller's evolving state, replaced as a whole at the end of a successful step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,6 +33,8 @@ struct LoopState<const N: usize> {
     integral_e: SVector<f64, N>,
     /// `∫(z − η) dt` of the literal Lyapunov function A1.
     integral_z: SVector<f64, N>,
+    /// The soft start, if configured.
+    blend: Option<StartBlend<N>>,
 }
 
 /// An impedance controller with link compensation `L` on `N` coordinates.
@@ -66,6 +69,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
                 e0: None,
                 integral_e: SVector::zeros(),
                 integral_z: SVector::zeros(),
+                blend: params.start_blend.map(StartBlend::new),
             },
             params,
             compensation,
@@ -107,7 +111,8 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         };
         check_inputs(m, r, dt)?;
         let m = &self.law_view(m);
-        let link = self.link_signals(m, r, dt);
+        let (r, _) = self.shaped_reference(m, r, dt);
+        let link = self.link_signals(m, &r, dt);
         let estimate = self.compensation.evaluate(&link.input, None)?;
         // At t = 0 both forms agree: A9 gives K_p⁻¹(…) + q_d + e(0) = q + K_p⁻¹(…).
         Ok(Some(
@@ -126,15 +131,33 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     ) -> Result<SVector<f64, N>, ControlError> {
         check_inputs(m, r, dt)?;
         let law_m = self.law_view(m);
+        let (r, blend) = self.shaped_reference(&law_m, r, dt);
         let mut result = match self.params.sea {
-            Some(sea) => self.sea_step(&sea, &law_m, r, dt)?,
-            None => self.rigid_step(&law_m, r, dt)?,
+            Some(sea) => self.sea_step(&sea, &law_m, &r, dt)?,
+            None => self.rigid_step(&law_m, &r, dt)?,
         };
         let d = &mut result.diagnostics;
         d.impedance_residual = self.params.target.residual(&d.e, &d.e_dot, &m.force);
+        result.state.blend = blend;
         self.state = result.state;
         self.diagnostics = result.diagnostics;
         Ok(result.command)
+    }
+
+    /// The reference the law tracks (soft start, if configured) and the blend after the step.
+    fn shaped_reference(
+        &self,
+        m: &Measurement<N>,
+        r: &Reference<N>,
+        dt: f64,
+    ) -> (Reference<N>, Option<StartBlend<N>>) {
+        match self.state.blend {
+            Some(b) => {
+                let (shaped, next) = b.shape(m, r, dt);
+                (shaped, Some(next))
+            }
+            None => (*r, None),
+        }
     }
 
     /// The measurement as the law sees it: without the force when force feedback is off.

@@ -17,6 +17,7 @@ mod error;
 mod impedance;
 mod matrix_spec;
 mod signals;
+mod start_blend;
 
 pub use command_filter::{CommandFilter, FilterOutput};
 pub use compensation::{
@@ -33,6 +34,7 @@ pub use error::ControlError;
 pub use impedance::{ForceRate, ImpedanceTarget};
 pub use matrix_spec::MatrixSpec;
 pub use signals::{ActuatorState, Diagnostics, Measurement, Reference};
+pub use start_blend::StartBlend;
 
 /// The README's example, compiled and run as a doctest.
 #[doc = include_str!("../README.md")]

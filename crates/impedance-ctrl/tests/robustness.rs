@@ -44,7 +44,8 @@ fn non_finite_measurement_is_rejected_and_changes_nothing() {
     let mut c = controller();
     c.step(&measurement(), &reference(), 1e-3).unwrap();
     let mut twin = c.clone();
-    let cases: [(&str, fn(&mut Measurement<2>)); 4] = [
+    type Spoil = fn(&mut Measurement<2>);
+    let cases: [(&str, Spoil); 4] = [
         ("measurement.q", |m| m.q[0] = f64::NAN),
         ("measurement.qd", |m| m.qd[1] = f64::INFINITY),
         ("measurement.force", |m| m.force[1] = f64::NAN),

@@ -43,6 +43,7 @@ pub fn config(form: Form, sea: bool) -> ControllerConfig {
         force_rate_time_constant: 0.01,
         robust: None,
         output_limit: None,
+        start_blend: None,
         force_feedback: true,
         expected_wall_stiffness: None,
     }

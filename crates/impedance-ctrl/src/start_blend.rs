@@ -1,0 +1,111 @@
+//! Soft start: the reference the law tracks begins on the robot and blends into `q_d`.
+//!
+//! A robot that starts off its trajectory (the paper's start is 0.18 m from `x_d(0)`, at rest
+//! while `ẋ_d(0) ≠ 0`) has `z(0) ≠ 0`, and the SEA laws answer with a burst of effort whose
+//! size grows with the command filter's bandwidth. With a blend of duration `T_b`, the law
+//! tracks `q_r = q_d + s(t/T_b) (e₀ + ė₀ t)` with `e₀ = q(0) − q_d(0)`, `ė₀ = q̇(0) − q̇_d(0)`
+//! and the quintic `s(τ) = 1 − 10τ³ + 15τ⁴ − 6τ⁵` (`s(0) = 1`, `s(1) = 0`, first and second
+//! derivatives zero at both ends): `q_r(0) = q(0)`, `q̇_r(0) = q̇(0)`, so `z(0) = 0`, and
+//! `q_r = q_d` from `T_b` on (`docs/math.md` §3.5).
+
+use nalgebra::SVector;
+
+use crate::signals::{Measurement, Reference};
+
+/// The blend's state: its duration, the start offsets once known, and the time elapsed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StartBlend<const N: usize> {
+    duration: f64,
+    start: Option<(SVector<f64, N>, SVector<f64, N>)>,
+    elapsed: f64,
+}
+
+/// `s(τ)`, `ṡ`, `s̈` of the quintic blend at `t` for duration `d` (derivatives in time).
+fn quintic(t: f64, d: f64) -> (f64, f64, f64) {
+    if t >= d {
+        return (0.0, 0.0, 0.0);
+    }
+    let u = t / d;
+    let s = 1.0 - u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+    let ds = -30.0 * u * u * (1.0 - u) * (1.0 - u) / d;
+    let dds = -60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (d * d);
+    (s, ds, dds)
+}
+
+impl<const N: usize> StartBlend<N> {
+    /// A blend over `duration` s (> 0, checked by the caller).
+    pub fn new(duration: f64) -> Self {
+        Self {
+            duration,
+            start: None,
+            elapsed: 0.0,
+        }
+    }
+
+    /// The reference the law tracks at this sample, and the blend after a step of `dt`. The
+    /// first call fixes the start offsets from `m` and `r`.
+    pub fn shape(&self, m: &Measurement<N>, r: &Reference<N>, dt: f64) -> (Reference<N>, Self) {
+        let (e0, ed0) = self.start.unwrap_or((m.q - r.q, m.qd - r.qd));
+        let t = self.elapsed;
+        let (s, ds, dds) = quintic(t, self.duration);
+        let p = e0 + ed0 * t;
+        let shaped = Reference {
+            q: r.q + p * s,
+            qd: r.qd + p * ds + ed0 * s,
+            qdd: r.qdd + p * dds + ed0 * (2.0 * ds),
+        };
+        let next = Self {
+            start: Some((e0, ed0)),
+            elapsed: t + dt,
+            ..*self
+        };
+        (shaped, next)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The blend's derivatives against central differences, and its end conditions.
+    #[test]
+    fn quintic_derivatives_and_ends() {
+        let d = 1.5;
+        assert_eq!(quintic(0.0, d), (1.0, 0.0, 0.0));
+        assert_eq!(quintic(d, d), (0.0, 0.0, 0.0));
+        let h = 1e-5;
+        for t in [0.1, 0.5, 0.75, 1.2, 1.4] {
+            let (_, ds, dds) = quintic(t, d);
+            let fd = (quintic(t + h, d).0 - quintic(t - h, d).0) / (2.0 * h);
+            let fdd = (quintic(t + h, d).1 - quintic(t - h, d).1) / (2.0 * h);
+            assert!((ds - fd).abs() < 1e-8, "ṡ at {t}");
+            assert!((dds - fdd).abs() < 1e-6, "s̈ at {t}");
+        }
+    }
+
+    /// The shaped reference starts on the robot and is `q_d` after the blend.
+    #[test]
+    fn starts_on_the_robot_and_ends_on_the_reference() {
+        let m = Measurement {
+            q: SVector::from([0.85, 0.1]),
+            qd: SVector::zeros(),
+            actuator: None,
+            force: SVector::zeros(),
+        };
+        let r = |t: f64| Reference {
+            q: SVector::from([t.cos(), 0.2 * t]),
+            qd: SVector::from([-t.sin(), 0.2]),
+            qdd: SVector::from([-t.cos(), 0.0]),
+        };
+        let blend = StartBlend::<2>::new(1.0);
+        let (first, mut b) = blend.shape(&m, &r(0.0), 1e-3);
+        assert!((first.q - m.q).norm() < 1e-15 && (first.qd - m.qd).norm() < 1e-15);
+        let mut last = first;
+        for k in 1..=1100 {
+            let (shaped, next) = b.shape(&m, &r(k as f64 * 1e-3), 1e-3);
+            last = shaped;
+            b = next;
+        }
+        assert_eq!(last, r(1.1));
+    }
+}
