@@ -29,7 +29,13 @@ pub fn print(claims: &[Claim]) {
 }
 
 /// Writes `docs/validation.md` and copies the run's figures to `docs/figures/`.
-pub fn write(root: &Path, claims: &[Claim], main: &Summary, quick: bool) -> Result<(), Error> {
+pub fn write(
+    root: &Path,
+    claims: &[Claim],
+    main: &Summary,
+    quick: bool,
+    extra: &str,
+) -> Result<(), Error> {
     let figures = root.join("docs/figures");
     fs::create_dir_all(&figures)?;
     let mut figure_names = Vec::new();
@@ -102,6 +108,7 @@ pub fn write(root: &Path, claims: &[Claim], main: &Summary, quick: bool) -> Resu
             c.kind
         )?;
     }
+    md.push_str(extra);
     md.push_str(include_str!("thresholds.md"));
     if !figure_names.is_empty() {
         md.push_str("\n## Figures\n\n");

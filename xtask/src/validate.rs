@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::Error;
-use crate::claims::{Bound, Claim, Kind};
+use crate::claims::{Bound, Claim, Kind, fmt_num};
 use crate::report;
 use crate::sim::{self, SeaSim, Summary};
 
@@ -97,6 +97,7 @@ pub fn run(root: &Path, quick: bool, strict: bool) -> Result<bool, Error> {
     gain_sweep_claims(&sim, &path, &mut claims)?;
     robustness_claims(&sim, &path, quick, &mut claims)?;
     wall_sweep_claims(&sim, &path, &mut claims)?;
+    let tradeoff = tradeoff_table(&sim, &path)?;
     classify(&mut claims);
     let ok = claims.iter().all(|c| match c.kind {
         Kind::Gate => c.passed() != Some(false),
@@ -104,7 +105,7 @@ pub fn run(root: &Path, quick: bool, strict: bool) -> Result<bool, Error> {
         Kind::Report => true,
     });
     report::print(&claims);
-    report::write(root, &claims, &main, quick)?;
+    report::write(root, &claims, &main, quick, &tradeoff)?;
     Ok(ok)
 }
 
@@ -445,6 +446,44 @@ fn wall_sweep_claims(sim: &SeaSim, paper: &Path, claims: &mut Vec<Claim>) -> Res
         ));
     }
     Ok(())
+}
+
+/// Claim 6, the trade-off: free-space error, residual and effort of the model law on the SEA
+/// plant over command-filter bandwidths and force-rate time constants, as a markdown table.
+fn tradeoff_table(sim: &SeaSim, paper: &Path) -> Result<String, Error> {
+    let args: Vec<String> = [
+        "--param",
+        "omega=200,300,500,1000",
+        "--param",
+        "force_tau=0.01,0.05,0.2",
+        "--variant",
+        "model-consistent-sea",
+    ]
+    .map(String::from)
+    .to_vec();
+    let rows = sim.sweep("tradeoff", paper, &args)?;
+    let mut md = String::from(
+        "\n## Effort against accuracy (model law, SEA plant)\n\n\
+         `sea-sim sweep --param omega=200,300,500,1000 --param force_tau=0.01,0.05,0.2 \
+         --variant model-consistent-sea` on the paper scenario (soft start 1.5 s):\n\n\
+         | ω_n (rad/s) | τ_c (s) | free RMS (mm) | residual (%) | peak abs τ (N) | p99 abs τ (N) |\n\
+         |---:|---:|---:|---:|---:|---:|\n",
+    );
+    let cell = |r: &BTreeMap<String, String>, key: &str, scale: f64| {
+        row_num(r, key).map_or_else(|| "diverges".into(), |v| fmt_num(v * scale))
+    };
+    for r in &rows {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} |\n",
+            r["omega"],
+            r["force_tau"],
+            cell(r, "tracking_rms_free_m", 1e3),
+            cell(r, "impedance_residual_rel", 1e2),
+            cell(r, "max_command", 1.0),
+            cell(r, "command_p99", 1.0),
+        ));
+    }
+    Ok(md)
 }
 
 /// Marks the claims listed in [`GATES`] as gates.
