@@ -38,6 +38,10 @@ const GATES: &[(&str, &str)] = &[
         "3 first-impact force, SEA / rigid",
         "model-consistent, no force feedback",
     ),
+    (
+        "3 first-impact force, SEA / rigid",
+        "nn-consistent, no force feedback",
+    ),
     ("4 final weight norm (bounded)", "nn-consistent-rigid"),
     ("4 final weight norm (bounded)", "nn-consistent-sea"),
     (
