@@ -21,7 +21,8 @@ struct Measured {
 /// Runs the benchmarks and writes the report.
 pub fn run(root: &Path, quick: bool) -> Result<(), Error> {
     let mut cmd = Command::new(env!("CARGO"));
-    cmd.current_dir(root).args(["bench", "-p", "benches", "--"]);
+    cmd.current_dir(root)
+        .args(["bench", "-p", "benches", "--bench", "rbf", "--"]);
     if quick {
         cmd.args(["--warm-up-time", "1", "--measurement-time", "2"]);
     }
@@ -122,14 +123,15 @@ fn render(measured: &[Measured], closed_loop: f64) -> Result<String, Error> {
     }
     writeln!(
         md,
-        "\n## The NN step's floor\n\nThe paper's NN update (L = 256 nodes, D = 9 inputs, \
-         10 weight vectors: M̂ 4, Ĉ 4, Ĝ 2, 2,560 weights): the basis costs 256 × (9 sub + 9 \
-         mul + 8 add + 1 scale) ≈ 7 kflop and 256 `exp`; predicting and adapting each weight \
-         costs a multiply-add for the prediction and two for the update, ≈ 2,560 × 6 ≈ 15 kflop: \
-         about 22 kflop and 256 `exp` in all. At 16 double-precision flops per cycle (AVX-512 \
-         FMA, one port) and ~1.35 cycles per vectorised `exp` value that is a floor of about \
-         1,400 + 350 cycles, ≈ 0.5 µs at 3.5 GHz before memory traffic; the separable grid \
-         path replaces the 256 `exp` by 17 and products. See `crates/rbfnn/README.md`.\n"
+        "\n## The NN step's floor\n\nThe paper's NN update: L = 256 nodes, D = 9 inputs, 10 \
+         weight vectors (M̂ 4, Ĉ 4, Ĝ 2: 2,560 weights). The basis is 256 × 9 × (sub + FMA) \
+         plus 256 `exp`; the weight pass is 2,560 × (FMA for the prediction + 2 for the \
+         update): about 20 kflop and 256 `exp`. On this machine class (two 512-bit FMA ports, \
+         8 doubles a vector, ≈ 3.4 GHz): basis 256 × 9 × 2 / 8 / 2 ≈ 290 cycles, 256 `exp` at \
+         ≈ 1.35 cycles ≈ 345 cycles, weight pass 2,560 × 3 / 8 / 2 ≈ 480 cycles: ≈ 1,100 cycles \
+         ≈ 0.33 µs direct; on the separable grid path (17 `exp` and products) the weight pass \
+         is the floor, ≈ 0.16 µs. The targets are ≤ 0.5 µs direct and ≤ 0.3 µs on the grid \
+         path (`crates/rbfnn/README.md`).\n"
     )?;
     writeln!(
         md,

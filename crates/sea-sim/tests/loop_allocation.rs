@@ -1,0 +1,86 @@
+//! The closed loop allocates nothing per step: with the paper's NN law on the SEA plant, a run
+//! of 2,000 samples allocates exactly as often as a run of 200 (a counting global allocator,
+//! restricted to this thread).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use impedance_ctrl::{ImpedanceController, NnCompensation};
+use sea_dynamics::{Elbow, InverseKinematics, PaperPlant, PlanarTwoLink, Sea, Wall};
+use sea_sim::closed_loop::{IntegratorConfig, LoopConfig, LoopSample, Observer, run};
+use sea_sim::reference::HarmonicTrajectory;
+use sea_sim::scenario::Scenario;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    static WATCHED: Cell<bool> = const { Cell::new(false) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if WATCHED.with(Cell::get) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System.alloc` with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Sums the measured positions (so the loop's output is used) without storing anything.
+struct Sum(f64);
+
+impl Observer<2> for Sum {
+    fn observe(&mut self, s: &LoopSample<'_, 2>) {
+        self.0 += s.truth.q.sum();
+    }
+}
+
+/// Allocations of one closed-loop run of `steps` samples, controller built beforehand.
+fn allocations_of_run(steps: usize) -> usize {
+    let scenario = Scenario::paper();
+    let params = scenario.config.controller.validate::<2>().unwrap();
+    let nn = NnCompensation::<2, 9>::new(&scenario.config.nn).unwrap();
+    let mut controller = ImpedanceController::new(params, nn);
+    let arm = PlanarTwoLink::paper();
+    let plant = PaperPlant {
+        arm,
+        sea: Sea::paper(),
+        env: Wall::paper(),
+    };
+    let q0 = arm
+        .inverse(&nalgebra::Vector2::new(0.85, 0.1), Elbow::Positive)
+        .unwrap();
+    let cfg = LoopConfig {
+        period: 1e-3,
+        steps,
+        integrator: IntegratorConfig::Rk4 { substeps: 10 },
+        noise: None,
+    };
+    let trajectory = HarmonicTrajectory::paper();
+    let mut sum = Sum(0.0);
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    WATCHED.with(|w| w.set(true));
+    let outcome = run(&plant, &mut controller, &trajectory, &q0, &cfg, &mut sum, &|_| {});
+    WATCHED.with(|w| w.set(false));
+    let outcome = outcome.unwrap();
+    assert!(outcome.error.is_none() && sum.0.is_finite());
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn allocations_do_not_grow_with_the_run() {
+    let short = allocations_of_run(200);
+    let long = allocations_of_run(2_000);
+    assert_eq!(short, long, "200 steps: {short} allocations, 2000 steps: {long}");
+}
