@@ -71,7 +71,15 @@ fn allocations_of_run(steps: usize) -> usize {
     let mut sum = Sum(0.0);
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     WATCHED.with(|w| w.set(true));
-    let outcome = run(&plant, &mut controller, &trajectory, &q0, &cfg, &mut sum, &|_| {});
+    let outcome = run(
+        &plant,
+        &mut controller,
+        &trajectory,
+        &q0,
+        &cfg,
+        &mut sum,
+        &|_| {},
+    );
     WATCHED.with(|w| w.set(false));
     let outcome = outcome.unwrap();
     assert!(outcome.error.is_none() && sum.0.is_finite());
@@ -82,5 +90,8 @@ fn allocations_of_run(steps: usize) -> usize {
 fn allocations_do_not_grow_with_the_run() {
     let short = allocations_of_run(200);
     let long = allocations_of_run(2_000);
-    assert_eq!(short, long, "200 steps: {short} allocations, 2000 steps: {long}");
+    assert_eq!(
+        short, long,
+        "200 steps: {short} allocations, 2000 steps: {long}"
+    );
 }
