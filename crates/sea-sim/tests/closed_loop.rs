@@ -163,3 +163,68 @@ fn invalid_loop_config_is_an_error() {
     let mut seen = Positions::default();
     assert!(run(&plant, &mut Zero, &traj, &q0(), &bad, &mut seen, &|_| {}).is_err());
 }
+
+/// Fails with a typed model error from sample `fail_at` on.
+struct FailsAt {
+    fail_at: usize,
+    taken: usize,
+}
+
+impl SampledController<2> for FailsAt {
+    fn initial_actuator_position(
+        &mut self,
+        _: &Measurement<2>,
+        _: &Reference<2>,
+        _: f64,
+    ) -> Result<Option<SVector<f64, 2>>, ControlError> {
+        Ok(None)
+    }
+    fn step(
+        &mut self,
+        _: &Measurement<2>,
+        _: &Reference<2>,
+        _: f64,
+    ) -> Result<SVector<f64, 2>, ControlError> {
+        self.taken += 1;
+        if self.taken > self.fail_at {
+            Err(ControlError::Model(sea_dynamics::ModelError::Singular {
+                sigma_bound: 0.0,
+                threshold: 1e-3,
+            }))
+        } else {
+            Ok(SVector::zeros())
+        }
+    }
+    fn diagnostics(&self) -> Diagnostics<2> {
+        Diagnostics::default()
+    }
+}
+
+/// A controller error mid-run ends the run cleanly: the samples before it are observed, the
+/// error is recorded, nothing panics.
+#[test]
+fn controller_error_mid_run_is_recorded() {
+    let plant = RigidPlant {
+        arm: PlanarTwoLink::paper(),
+        env: Wall::paper(),
+    };
+    let mut seen = Positions::default();
+    let mut controller = FailsAt {
+        fail_at: 50,
+        taken: 0,
+    };
+    let outcome = run(
+        &plant,
+        &mut controller,
+        &HarmonicTrajectory::paper(),
+        &q0(),
+        &cfg(300),
+        &mut seen,
+        &|_| {},
+    )
+    .unwrap();
+    assert_eq!(outcome.samples, 50);
+    assert_eq!(seen.0.len(), 50);
+    let message = outcome.error.expect("the error is recorded").to_string();
+    assert!(message.contains("singular"), "{message}");
+}
