@@ -19,9 +19,11 @@ const GATES: &[(&str, &str)] = &[
     ("1 free-space RMS error", "model-consistent-sea"),
     ("1 free-space RMS error", "model-consistent-rigid"),
     ("1 free-space RMS error", "nn-consistent-rigid"),
+    ("1 free-space RMS error", "nn-consistent-sea"),
     ("2 impedance residual (RMS, rel.)", "model-consistent-sea"),
     ("2 impedance residual (RMS, rel.)", "model-consistent-rigid"),
     ("2 impedance residual (RMS, rel.)", "nn-consistent-rigid"),
+    ("2 impedance residual (RMS, rel.)", "nn-consistent-sea"),
     (
         "2 static contact force vs closed form",
         "model-consistent-sea",
@@ -47,6 +49,11 @@ const GATES: &[(&str, &str)] = &[
     (
         "4 free-space RMS, adaptation off / on",
         "nn-consistent-rigid",
+    ),
+    ("4 free-space RMS, adaptation off / on", "nn-consistent-sea"),
+    (
+        "3 first-impact force, SEA / rigid",
+        "nn-consistent, impedance law",
     ),
     (
         "4 free-space RMS shrinks as K_1, K_2 grow",

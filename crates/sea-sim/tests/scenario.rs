@@ -119,18 +119,23 @@ fn config_errors_name_file_and_key() {
 #[test]
 fn overrides_apply_to_one_variant() {
     let text = format!(
-        "{}\n[overrides.nn-consistent-sea.nn]\nwidth = 1.5\n",
+        "{}\n[overrides.nn-literal-sea.nn]\nwidth = 1.5\n",
         sea_sim::scenario::PAPER_TOML
     );
     let s = Scenario::from_toml(&text, "x").unwrap();
     let (_, nn) = s
-        .variant_configs(Variant::from_name("nn-consistent-sea").unwrap())
+        .variant_configs(Variant::from_name("nn-literal-sea").unwrap())
         .unwrap();
     assert_eq!(nn.width, 1.5);
     let (_, nn) = s
-        .variant_configs(Variant::from_name("nn-literal-sea").unwrap())
+        .variant_configs(Variant::from_name("nn-literal-rigid").unwrap())
         .unwrap();
     assert_eq!(nn.width, 3.0);
+    // The shipped scenario's own override of the NN width on the SEA plant.
+    let (_, nn) = s
+        .variant_configs(Variant::from_name("nn-consistent-sea").unwrap())
+        .unwrap();
+    assert_eq!(nn.width, 2.4);
 }
 
 #[test]
