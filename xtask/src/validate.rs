@@ -300,16 +300,27 @@ fn adaptation_claims(
     let off = sim.run("no-adaptation", &path, &variants)?;
     for v in variants {
         let on = main.num(v, "tracking_rms_free_m");
-        let ratio = off
-            .num(v, "tracking_rms_free_m")
-            .zip(on)
-            .map(|(a, b)| a / b);
+        let off = off.num(v, "tracking_rms_free_m");
         claims.push(claim(
             "4 free-space RMS, adaptation off / on",
             v,
-            ratio,
+            off.zip(on).map(|(a, b)| a / b),
             "ratio",
             Some(Bound::AtLeast(2.0)),
+        ));
+        // The share of the learning's gain that a replay with the final weights frozen keeps:
+        // (off − frozen) / (off − on); a network that only tracked keeps about none of it.
+        let frozen = main.num(v, "frozen_replay_tracking_rms_free_m");
+        let kept = match (off, on, frozen) {
+            (Some(off), Some(on), Some(frozen)) => Some((off - frozen) / (off - on)),
+            _ => None,
+        };
+        claims.push(claim(
+            "4 frozen-weight replay: share of the gain kept",
+            v,
+            kept,
+            "",
+            Some(Bound::AtLeast(0.5)),
         ));
     }
     Ok(())

@@ -59,4 +59,14 @@ pub trait LinkCompensation<const N: usize> {
 
     /// Frobenius norms of the weight blocks `[M̂, Ĉ, Ĝ]`, for a learning compensation.
     fn weight_norms(&self) -> Option<[f64; 3]>;
+
+    /// For a learning compensation, a copy with its current weights and adaptation off (to
+    /// replay a run with the learnt weights frozen: a network that learnt keeps most of its
+    /// gain, one that only tracked does not). `None` for a fixed model.
+    fn frozen(&self) -> Option<Self>
+    where
+        Self: Sized,
+    {
+        None
+    }
 }

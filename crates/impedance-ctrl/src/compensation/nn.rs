@@ -250,4 +250,10 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
             self.blocks[G].norm(),
         ])
     }
+
+    fn frozen(&self) -> Option<Self> {
+        let mut copy = self.clone();
+        copy.set_adapt(false);
+        Some(copy)
+    }
 }

@@ -155,6 +155,9 @@ pub struct VariantSummary {
     /// The metrics (computed from every control sample).
     #[serde(flatten)]
     pub metrics: RunMetrics,
+    /// NN laws: the free-space RMS error of a replay of the run with the final weights frozen
+    /// (null for model-based laws or when the replay is unbounded).
+    pub frozen_replay_tracking_rms_free_m: Option<f64>,
     /// Plant right-hand side evaluations.
     pub rhs_evals: u64,
     /// Wall-clock time of the run (s); the one non-deterministic number.
@@ -458,6 +461,54 @@ impl Setup<'_> {
         }
     }
 
+    /// Closes the loop of the variant's controller with `compensation` around `plant`, every
+    /// sample to `observer`; returns the outcome and the controller as it ended.
+    fn close_loop<P, L, O>(
+        &self,
+        plant: &P,
+        compensation: L,
+        observer: &mut O,
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> (
+        Result<closed_loop::LoopOutcome, closed_loop::LoopConfigError>,
+        ImpedanceController<L, 2>,
+    )
+    where
+        P: LoopPlant<2>,
+        L: LinkCompensation<2>,
+        O: closed_loop::Observer<2>,
+    {
+        let c = &self.scenario.config;
+        let mut controller = ImpedanceController::new(self.params, compensation);
+        let outcome = closed_loop::run(
+            plant,
+            &mut controller,
+            &c.trajectory,
+            &self.q0,
+            &self.scenario.loop_config(),
+            observer,
+            progress,
+        );
+        (outcome, controller)
+    }
+
+    /// Free-space RMS error of the run replayed with `compensation` (no trace), `None` when the
+    /// replay fails or is unbounded.
+    fn replay<P, L>(&self, plant: &P, compensation: L) -> Option<f64>
+    where
+        P: LoopPlant<2>,
+        L: LinkCompensation<2>,
+    {
+        let c = &self.scenario.config;
+        let steps = self.scenario.loop_config().steps;
+        let mut metrics = Metrics::new(c.metrics, Some(self.params.target), steps);
+        let (outcome, _) = self.close_loop(plant, compensation, &mut metrics, &|_| {});
+        let clean = outcome.ok()?.error.is_none() && metrics.within_bound();
+        clean
+            .then(|| metrics.finish().tracking_rms_free_m)
+            .flatten()
+    }
+
     /// The one generic run: any plant, any compensation.
     fn run<P, L>(&self, plant: &P, compensation: L) -> VariantRun
     where
@@ -465,17 +516,13 @@ impl Setup<'_> {
         L: LinkCompensation<2>,
     {
         let c = &self.scenario.config;
-        let cfg = self.scenario.loop_config();
-        let mut controller = ImpedanceController::new(self.params, compensation);
-        let mut metrics = Metrics::new(c.metrics, Some(self.params.target), cfg.steps);
-        let mut trace = Trace::new(c.simulation.trace_every, cfg.steps);
+        let steps = self.scenario.loop_config().steps;
+        let mut metrics = Metrics::new(c.metrics, Some(self.params.target), steps);
+        let mut trace = Trace::new(c.simulation.trace_every, steps);
         let started = Instant::now();
-        let outcome = closed_loop::run(
+        let (outcome, controller) = self.close_loop(
             plant,
-            &mut controller,
-            &c.trajectory,
-            &self.q0,
-            &cfg,
+            compensation,
             &mut (&mut metrics, &mut trace),
             self.progress,
         );
@@ -485,6 +532,10 @@ impl Setup<'_> {
             Err(e) => (Some(e.to_string()), 0),
         };
         let bounded = error.is_none() && metrics.within_bound();
+        let frozen_replay_tracking_rms_free_m = controller
+            .compensation()
+            .frozen()
+            .and_then(|frozen| self.replay(plant, frozen));
         let v = self.variant;
         VariantRun {
             variant: v,
@@ -496,6 +547,7 @@ impl Setup<'_> {
                 bounded,
                 error,
                 metrics: metrics.finish(),
+                frozen_replay_tracking_rms_free_m,
                 rhs_evals,
                 wall_time_s,
             },
