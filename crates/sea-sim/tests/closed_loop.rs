@@ -11,8 +11,13 @@ use sea_sim::integrate::Rk4;
 use sea_sim::open_loop::{Solver, simulate};
 use sea_sim::reference::HarmonicTrajectory;
 
-/// Commands nothing; starts no actuator.
-struct Zero;
+/// Commands nothing and starts no actuator; fails with a typed model error after
+/// `fail_after` samples, if set.
+#[derive(Default)]
+struct Zero {
+    fail_after: Option<usize>,
+    taken: usize,
+}
 
 impl SampledController<2> for Zero {
     fn initial_actuator_position(
@@ -29,7 +34,16 @@ impl SampledController<2> for Zero {
         _: &Reference<2>,
         _: f64,
     ) -> Result<SVector<f64, 2>, ControlError> {
-        Ok(SVector::zeros())
+        self.taken += 1;
+        match self.fail_after {
+            Some(n) if self.taken > n => {
+                Err(ControlError::Model(sea_dynamics::ModelError::Singular {
+                    sigma_bound: 0.0,
+                    threshold: 1e-3,
+                }))
+            }
+            _ => Ok(SVector::zeros()),
+        }
     }
     fn diagnostics(&self) -> Diagnostics<2> {
         Diagnostics::default()
@@ -72,7 +86,7 @@ where
     let traj = HarmonicTrajectory::paper();
     let outcome = run(
         plant,
-        &mut Zero,
+        &mut Zero::default(),
         &traj,
         &q0(),
         &cfg(steps),
@@ -130,7 +144,16 @@ fn dopri5_with_guard_agrees_with_rk4() {
     let traj = HarmonicTrajectory::paper();
     let mut a = Positions::default();
     let mut b = Positions::default();
-    run(&plant, &mut Zero, &traj, &q0(), &cfg(300), &mut a, &|_| {}).unwrap();
+    run(
+        &plant,
+        &mut Zero::default(),
+        &traj,
+        &q0(),
+        &cfg(300),
+        &mut a,
+        &|_| {},
+    )
+    .unwrap();
     let dp = LoopConfig {
         integrator: IntegratorConfig::Dopri5 {
             rtol: 1e-10,
@@ -139,7 +162,16 @@ fn dopri5_with_guard_agrees_with_rk4() {
         },
         ..cfg(300)
     };
-    let out = run(&plant, &mut Zero, &traj, &q0(), &dp, &mut b, &|_| {}).unwrap();
+    let out = run(
+        &plant,
+        &mut Zero::default(),
+        &traj,
+        &q0(),
+        &dp,
+        &mut b,
+        &|_| {},
+    )
+    .unwrap();
     assert!(out.error.is_none());
     let worst =
         a.0.iter()
@@ -161,43 +193,18 @@ fn invalid_loop_config_is_an_error() {
     };
     let traj = HarmonicTrajectory::paper();
     let mut seen = Positions::default();
-    assert!(run(&plant, &mut Zero, &traj, &q0(), &bad, &mut seen, &|_| {}).is_err());
-}
-
-/// Fails with a typed model error from sample `fail_at` on.
-struct FailsAt {
-    fail_at: usize,
-    taken: usize,
-}
-
-impl SampledController<2> for FailsAt {
-    fn initial_actuator_position(
-        &mut self,
-        _: &Measurement<2>,
-        _: &Reference<2>,
-        _: f64,
-    ) -> Result<Option<SVector<f64, 2>>, ControlError> {
-        Ok(None)
-    }
-    fn step(
-        &mut self,
-        _: &Measurement<2>,
-        _: &Reference<2>,
-        _: f64,
-    ) -> Result<SVector<f64, 2>, ControlError> {
-        self.taken += 1;
-        if self.taken > self.fail_at {
-            Err(ControlError::Model(sea_dynamics::ModelError::Singular {
-                sigma_bound: 0.0,
-                threshold: 1e-3,
-            }))
-        } else {
-            Ok(SVector::zeros())
-        }
-    }
-    fn diagnostics(&self) -> Diagnostics<2> {
-        Diagnostics::default()
-    }
+    assert!(
+        run(
+            &plant,
+            &mut Zero::default(),
+            &traj,
+            &q0(),
+            &bad,
+            &mut seen,
+            &|_| {}
+        )
+        .is_err()
+    );
 }
 
 /// A controller error mid-run ends the run cleanly: the samples before it are observed, the
@@ -209,8 +216,8 @@ fn controller_error_mid_run_is_recorded() {
         env: Wall::paper(),
     };
     let mut seen = Positions::default();
-    let mut controller = FailsAt {
-        fail_at: 50,
+    let mut controller = Zero {
+        fail_after: Some(50),
         taken: 0,
     };
     let outcome = run(
