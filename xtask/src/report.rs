@@ -99,8 +99,8 @@ pub fn write(
         writeln!(
             md,
             "| {} | {} | {} | {} | {} | {} | {} |",
-            c.claim,
-            c.variant,
+            cell(&c.claim),
+            cell(&c.variant),
             c.measured_text(),
             c.threshold_text(),
             c.unit,
@@ -118,6 +118,11 @@ pub fn write(
     }
     fs::write(root.join("docs/validation.md"), md)?;
     Ok(())
+}
+
+/// Text for a markdown table cell (a `|` would end the cell).
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|")
 }
 
 /// The value of `column` in the last row of variant `variant`'s trace (`<dir>/<variant>.csv`).
