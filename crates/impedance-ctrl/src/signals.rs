@@ -38,7 +38,8 @@ pub struct Reference<const N: usize> {
 /// Internal signals of the last step, readable without allocation (`docs/math.md` §2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Diagnostics<const N: usize> {
-    /// Tracking error `e = q − q_d`.
+    /// Tracking error `e = q − q_d` against the reference the law tracks (during a soft start,
+    /// the blended reference of [`crate::StartBlend`]; `q_d` itself after it).
     pub e: SVector<f64, N>,
     /// Its rate `ė`.
     pub e_dot: SVector<f64, N>,
