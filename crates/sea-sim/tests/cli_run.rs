@@ -1,13 +1,8 @@
 //! `sea-sim run` and `sea-sim scenario` as a user calls them.
 
-use std::process::Command;
+mod common;
 
-fn sea_sim(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sea-sim"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use common::sea_sim;
 
 #[test]
 fn run_writes_trace_summary_and_table() {

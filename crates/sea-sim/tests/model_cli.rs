@@ -1,7 +1,11 @@
 //! The `sea-sim model` commands, run as a user runs them: the built binary, its stdout, its
 //! stderr and its exit status, checked against `sea_dynamics` called directly.
 
-use std::process::{Command, Output};
+mod common;
+
+use common::sea_sim;
+
+use std::process::Output;
 
 use approx::relative_eq;
 use nalgebra::{Matrix2, Vector2};
@@ -9,13 +13,6 @@ use sea_dynamics::{
     Elbow, Kinematics, LinkDynamics, MassDistribution, PlanarTwoLink, TaskSpace, TwoLinkParams,
 };
 use serde_json::Value;
-
-fn sea_sim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sea-sim"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
 
 fn stdout(o: &Output) -> &str {
     std::str::from_utf8(&o.stdout).unwrap()

@@ -1,13 +1,8 @@
 //! `sea-sim simulate`: open loop from a command CSV.
 
-use std::process::Command;
+mod common;
 
-fn sea_sim(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sea-sim"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use common::sea_sim;
 
 #[test]
 fn simulates_every_plant() {

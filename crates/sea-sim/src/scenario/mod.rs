@@ -492,6 +492,16 @@ impl Setup<'_> {
         (outcome, controller)
     }
 
+    /// A fresh metrics accumulator for one run of this variant.
+    fn metrics(&self) -> Metrics<2> {
+        let steps = self.scenario.loop_config().steps;
+        Metrics::new(
+            self.scenario.config.metrics,
+            Some(self.params.target),
+            steps,
+        )
+    }
+
     /// Free-space RMS error of the run replayed with `compensation` (no trace), `None` when the
     /// replay fails or is unbounded.
     fn replay<P, L>(&self, plant: &P, compensation: L) -> Option<f64>
@@ -499,9 +509,7 @@ impl Setup<'_> {
         P: LoopPlant<2>,
         L: LinkCompensation<2>,
     {
-        let c = &self.scenario.config;
-        let steps = self.scenario.loop_config().steps;
-        let mut metrics = Metrics::new(c.metrics, Some(self.params.target), steps);
+        let mut metrics = self.metrics();
         let (outcome, _) = self.close_loop(plant, compensation, &mut metrics, &|_| {});
         let clean = outcome.ok()?.error.is_none() && metrics.within_bound();
         clean
@@ -516,9 +524,8 @@ impl Setup<'_> {
         L: LinkCompensation<2>,
     {
         let c = &self.scenario.config;
-        let steps = self.scenario.loop_config().steps;
-        let mut metrics = Metrics::new(c.metrics, Some(self.params.target), steps);
-        let mut trace = Trace::new(c.simulation.trace_every, steps);
+        let mut metrics = self.metrics();
+        let mut trace = Trace::new(c.simulation.trace_every, self.scenario.loop_config().steps);
         let started = Instant::now();
         let (outcome, controller) = self.close_loop(
             plant,
