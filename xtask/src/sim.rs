@@ -19,7 +19,9 @@ pub struct SeaSim {
 }
 
 impl SeaSim {
-    /// Builds `sea-sim` in release mode; scratch files go under `target/xtask/<task>`.
+    /// Builds `sea-sim` in release mode; scratch files go under `<target>/xtask/<task>`, with
+    /// `<target>` the workspace's `target/` or `CARGO_TARGET_DIR` (relative to the workspace),
+    /// where the build puts the program.
     pub fn build(root: &Path, task: &str) -> Result<Self, Error> {
         let status = Command::new(env!("CARGO"))
             .current_dir(root)
@@ -28,10 +30,13 @@ impl SeaSim {
         if !status.success() {
             return Err("building sea-sim failed".into());
         }
-        let work = root.join("target").join("xtask").join(task);
+        let target = std::env::var_os("CARGO_TARGET_DIR")
+            .filter(|d| !d.is_empty())
+            .map_or_else(|| root.join("target"), |d| root.join(d));
+        let work = target.join("xtask").join(task);
         fs::create_dir_all(&work)?;
         Ok(Self {
-            bin: root.join("target").join("release").join("sea-sim"),
+            bin: target.join("release").join("sea-sim"),
             work,
         })
     }

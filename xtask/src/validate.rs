@@ -75,15 +75,29 @@ const GATES: &[(&str, &str)] = &[
         "6 wall sweep: impedance residual",
         "model-consistent-sea, k_w = 1000.0 N/m",
     ),
+    ("1 free-space RMS error", "model-consistent-joint-sea"),
+    ("1 free-space RMS error", "nn-consistent-joint-sea"),
+    (
+        "2 impedance residual (RMS, rel.)",
+        "model-consistent-joint-sea",
+    ),
+    (
+        "2 impedance residual (RMS, rel.)",
+        "nn-consistent-joint-sea",
+    ),
 ];
 
 /// The thresholds of claims 1 and 2 for the consistent variants: (variant, free-space RMS
-/// in mm, impedance residual in %), from the impedance-ctrl targets.
+/// in mm, impedance residual in %), from the impedance-ctrl targets; for the joint-SEA plant
+/// (not in the paper) what the 40 s run reaches with a margin (2.97 mm, 0.94 %; 11.7 mm,
+/// 3.7 % when they became gates).
 const ACCURACY: &[(&str, f64, f64)] = &[
     ("model-consistent-sea", 10.0, 2.0),
     ("model-consistent-rigid", 5.0, 1.0),
     ("nn-consistent-rigid", 10.0, 2.0),
     ("nn-consistent-sea", 20.0, 5.0),
+    ("model-consistent-joint-sea", 5.0, 2.0),
+    ("nn-consistent-joint-sea", 20.0, 5.0),
 ];
 
 /// The physically plausible effort target on the SEA plant (N), and the open goal for the NN

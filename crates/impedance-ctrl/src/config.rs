@@ -50,7 +50,8 @@ pub struct GainsConfig {
     pub k2: MatrixSpec,
     /// Actuator error gain `β_ϑ` (scalar, > 0).
     pub beta: f64,
-    /// Coupling gain `P` of the consistent law (SPD); `β_ϑ P > ½ K_p K_1⁻¹ K_p` is required.
+    /// Coupling gain `P` of the consistent law (SPD); `β_ϑ P > ½ K_p K_1⁻¹ K_p` is required
+    /// (for SEAs in joint coordinates, see [`ControllerConfig::coupling_gain_bound`]).
     pub p: MatrixSpec,
 }
 
@@ -148,6 +149,13 @@ pub struct ControllerConfig {
     /// command filter must be faster than the contact pole `(K_d + k_w)/D_d`.
     #[serde(default)]
     pub expected_wall_stiffness: Option<f64>,
+    /// For SEAs acting in joint coordinates (measurements with a [`crate::Transmission`]): a
+    /// bound `b ≥ ‖J⁻ᵀ K_p‖₂` over the workspace. The consistent law's condition then reads
+    /// `β_ϑ P > ½ b² λ_min(K_1)⁻¹ I` and is checked so (`docs/math.md` §3.2). `None` (the
+    /// default): the condition of the task-level SEA, `J = I`, `β_ϑ P > ½ K_p K_1⁻¹ K_p`,
+    /// which says nothing about a joint-space SEA.
+    #[serde(default)]
+    pub coupling_gain_bound: Option<f64>,
 }
 
 fn default_true() -> bool {
@@ -222,16 +230,34 @@ impl ControllerConfig {
             }
         };
         if let (Some(s), Form::Consistent) = (&sea, self.form) {
-            // β_ϑ P − ½ K_p K_1⁻¹ K_p must be positive-definite (docs/math.md §3).
-            let kp = s.sea.stiffness();
-            let k1_inv = k1.try_inverse().expect("SPD is invertible");
-            let m = p * beta - kp * k1_inv * kp * 0.5;
+            // The cross term zᵀ J⁻ᵀ K_p ϑ̃ of V̇ is dominated through P (docs/math.md §3.2):
+            // β_ϑ P − ½ K_p K_1⁻¹ K_p (J = I), or β_ϑ P − ½ b² λ_min(K_1)⁻¹ I, must be
+            // positive-definite.
+            let (cross, rule) = match self.coupling_gain_bound {
+                None => {
+                    let kp = s.sea.stiffness();
+                    let k1_inv = k1.try_inverse().expect("SPD is invertible");
+                    (
+                        kp * k1_inv * kp * 0.5,
+                        "β_ϑ P − ½ K_p K_1⁻¹ K_p must be positive-definite",
+                    )
+                }
+                Some(b) => {
+                    let b = positive("coupling_gain_bound", b)?;
+                    // Construction time: a dynamic copy for the eigen-solver (any N).
+                    let k1_min = nalgebra::DMatrix::from_column_slice(N, N, k1.as_slice())
+                        .symmetric_eigenvalues()
+                        .min();
+                    (
+                        SMatrix::identity() * (0.5 * b * b / k1_min),
+                        "β_ϑ P − ½ b² λ_min(K_1)⁻¹ I (b = coupling_gain_bound) must be positive-definite",
+                    )
+                }
+            };
+            let m = p * beta - cross;
             let sym = (m + m.transpose()) * 0.5;
             if sym.cholesky().is_none() {
-                return Err(ControlError::config(
-                    "gains.p",
-                    "β_ϑ P − ½ K_p K_1⁻¹ K_p must be positive-definite",
-                ));
+                return Err(ControlError::config("gains.p", rule));
             }
         }
         let filter = FilterConfig {

@@ -2,7 +2,7 @@
 //!
 //! | actuator | form | virtual control `ϑ_d` (raw) | command `τ` |
 //! |---|---|---|---|
-//! | SEA | consistent | `q + K_p⁻¹(h + τ_f − K_1 z + r_z)` | `K_p(ϑ − q) + M_p(ϑ̈_d − β ϑ̃̇) − K_2 η − P ϑ̃` |
+//! | SEA | consistent | `q_a + K_p⁻¹ Jᵀ(h + τ_f − K_1 z + r_z)` | `K_p(ϑ − q_a) + M_p(ϑ̈_d − β ϑ̃̇) − K_2 η − P ϑ̃` |
 //! | SEA | literal (A9, A15) | `K_p⁻¹(−K_1 z + τ_f + h) + q_d + e(0) − β ∫(e − ϑ̃)` | `−K_2 η + M_p(ϑ̈_d − β ϑ̃̇) − c z + τ_f + h + r_η` |
 //! | rigid | consistent | — | `h + τ_f − K_1 z + r_z` |
 //! | rigid | literal | — | `h + τ_f − c z + r_z` |
@@ -11,6 +11,12 @@
 //! `K_1` (derived), `r_s = −K_q ψ(s)` the robust term, and `ϑ_d, ϑ̇_d, ϑ̈_d` from the command
 //! filter. NN weights adapt on `η` in the literal SEA law and on `z` otherwise
 //! (`docs/math.md` §3–§4).
+//!
+//! `q_a` is where the SEA's spring meets the link in actuator coordinates and `Jᵀ` maps task
+//! forces to actuator forces ([`Measurement::sea_link_position`],
+//! [`Measurement::sea_actuator_force`]): `q_a = q`, `Jᵀ = I` for the paper's task-level SEA;
+//! `q_a = q_j`, the joint Jacobian's `Jᵀ` for one SEA per joint (a
+//! [`crate::Transmission`]). The literal law is defined for the task-level SEA only.
 
 use nalgebra::SVector;
 
@@ -98,8 +104,9 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     }
 
     /// Where the SEA's actuator should start so that `ϑ̃(0) = 0`: the virtual control `ϑ_d(0)`
-    /// at the first sample (`m.actuator` is not read). `None` for a rigid actuator. Changes
-    /// no state.
+    /// at the first sample, in actuator coordinates. Of `m.actuator` only the transmission is
+    /// read (`ϑ`, `ϑ̇` are not; `None` means the task-level SEA). `None` for a rigid actuator.
+    /// Changes no state.
     pub fn initial_actuator_position(
         &mut self,
         m: &Measurement<N>,
@@ -110,14 +117,17 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             return Ok(None);
         };
         check_inputs(m, r, dt)?;
+        self.check_coordinates(m)?;
         let m = &self.law_view(m);
         let (r, _) = self.shaped_reference(m, r, dt);
         let link = self.link_signals(m, &r, dt);
         let estimate = self.compensation.evaluate(&link.input, None)?;
         // At t = 0 both forms agree: A9 gives K_p⁻¹(…) + q_d + e(0) = q + K_p⁻¹(…).
-        Ok(Some(
-            m.q + sea.stiffness_inv * (estimate.h + m.force - self.params.k1 * link.z),
-        ))
+        Ok(Some(consistent_virtual_control(
+            &sea,
+            &m.sea_link_position(),
+            &m.sea_actuator_force(&(estimate.h + m.force - self.params.k1 * link.z)),
+        )))
     }
 
     /// One control step: measurement and reference at `t_k`, sample time `dt` → command `τ`
@@ -130,6 +140,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError> {
         check_inputs(m, r, dt)?;
+        self.check_coordinates(m)?;
         let law_m = self.law_view(m);
         let (r, blend) = self.shaped_reference(&law_m, r, dt);
         let mut result = match self.params.sea {
@@ -158,6 +169,16 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             }
             None => (*r, None),
         }
+    }
+
+    /// Refuses a joint transmission for the literal SEA law (A9 is defined in task
+    /// coordinates only, `docs/math.md` §3.1).
+    fn check_coordinates(&self, m: &Measurement<N>) -> Result<(), ControlError> {
+        let literal_sea = self.params.sea.is_some() && self.params.form == Form::Literal;
+        if literal_sea && m.transmission().is_some() {
+            return Err(ControlError::LiteralNeedsTaskLevelSea);
+        }
+        Ok(())
     }
 
     /// The measurement as the law sees it: without the force when force feedback is off.
@@ -231,11 +252,14 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         let estimate = self
             .compensation
             .evaluate(&link.input, Some(&Adaptation { signal, dt }))?;
+        let link_position = m.sea_link_position();
         let raw = match p.form {
             Form::Consistent => consistent_virtual_control(
                 sea,
-                &m.q,
-                &(estimate.h + m.force - p.k1 * link.z + self.robust(&link.z)),
+                &link_position,
+                &m.sea_actuator_force(
+                    &(estimate.h + m.force - p.k1 * link.z + self.robust(&link.z)),
+                ),
             ),
             Form::Literal => {
                 sea.stiffness_inv * (estimate.h + m.force - p.k1 * link.z) + r.q + e0
@@ -254,7 +278,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
                     theta_tilde_dot,
                     theta_d_ddot: out.acceleration,
                 },
-                &m.q,
+                &link_position,
             ),
             Form::Literal => {
                 mp * (out.acceleration - theta_tilde_dot * p.beta)
@@ -367,29 +391,33 @@ pub struct ActuatorErrors<const N: usize> {
     pub theta_d_ddot: SVector<f64, N>,
 }
 
-/// Virtual control of the consistent law, `ϑ_d = q + K_p⁻¹ u_link`, where `u_link` is the
-/// force the link should receive: `h + τ_f − K_1 z` (plus the robust term) for the SEA law,
-/// exactly the command of the rigid law (`docs/math.md` §3.2). With `ϑ = ϑ_d` the spring
-/// delivers `K_p(ϑ_d − q) = u_link`: the SEA law reduces to the rigid law.
+/// Virtual control of the consistent law in actuator coordinates, `ϑ_d = q_a + K_p⁻¹ u_a`
+/// (`docs/math.md` §3.2). `q_a` is where the spring meets the link and `u_a` the actuator-side
+/// force the link should receive: `u_a = Jᵀ u_x` with `u_x = h + τ_f − K_1 z` (plus the robust
+/// term), exactly the command of the rigid law. For the paper's task-level SEA `q_a = x` and
+/// `u_a = u_x`; for one SEA per joint `q_a = q_j` and `J` the arm's Jacobian
+/// ([`Measurement::sea_link_position`], [`Measurement::sea_actuator_force`]). With `ϑ = ϑ_d`
+/// the springs deliver `K_p(ϑ_d − q_a) = u_a`: the SEA law reduces to the rigid law.
 pub fn consistent_virtual_control<const N: usize>(
     sea: &SeaModel<N>,
-    q: &SVector<f64, N>,
-    u_link: &SVector<f64, N>,
+    q_a: &SVector<f64, N>,
+    u_a: &SVector<f64, N>,
 ) -> SVector<f64, N> {
-    q + sea.stiffness_inv * u_link
+    q_a + sea.stiffness_inv * u_a
 }
 
-/// Command of the consistent SEA law (`docs/math.md` §3.2):
-/// `τ = K_p(ϑ − q) + M_p(ϑ̈_d − β ϑ̃̇) − K_2 η − P ϑ̃` with `η = ϑ̃̇ + β ϑ̃`, which gives
-/// `M_p η̇ = −K_2 η − P ϑ̃` on the plant `M_p ϑ̈ + K_p(ϑ − q) = τ`.
+/// Command of the consistent SEA law in actuator coordinates (`docs/math.md` §3.2):
+/// `τ = K_p(ϑ − q_a) + M_p(ϑ̈_d − β ϑ̃̇) − K_2 η − P ϑ̃` with `η = ϑ̃̇ + β ϑ̃`, which gives
+/// `M_p η̇ = −K_2 η − P ϑ̃` on the actuator `M_p ϑ̈ + K_p(ϑ − q_a) = τ`; `q_a` is the link
+/// position in actuator coordinates (`x` for the task-level SEA, `q_j` for joint SEAs).
 pub fn consistent_sea_command<const N: usize>(
     p: &ControllerParams<N>,
     sea: &SeaModel<N>,
     a: &ActuatorErrors<N>,
-    q: &SVector<f64, N>,
+    q_a: &SVector<f64, N>,
 ) -> SVector<f64, N> {
     let eta = a.theta_tilde_dot + a.theta_tilde * p.beta;
-    sea.sea.stiffness() * (a.theta - q)
+    sea.sea.stiffness() * (a.theta - q_a)
         + sea.sea.inertia() * (a.theta_d_ddot - a.theta_tilde_dot * p.beta)
         - p.k2 * eta
         - p.p * a.theta_tilde
@@ -418,6 +446,11 @@ fn check_inputs<const N: usize>(
             m.actuator
                 .is_none_or(|a| finite(&a.theta) && finite(&a.theta_dot)),
             "measurement.actuator",
+        ),
+        (
+            m.transmission()
+                .is_none_or(|t| finite(&t.link_position) && finite(&t.jacobian)),
+            "measurement.actuator.transmission",
         ),
         (finite(&r.q), "reference.q"),
         (finite(&r.qd), "reference.qd"),

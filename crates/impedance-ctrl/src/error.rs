@@ -27,6 +27,13 @@ pub enum ControlError {
     /// The law needs the actuator state (ϑ, ϑ̇) but the measurement has none.
     #[error("this law drives an SEA and needs the actuator state in the measurement")]
     MissingActuatorState,
+    /// The paper-literal SEA law (A9 mixes task and actuator coordinates) was given a
+    /// measurement whose SEA acts in joint coordinates (`ActuatorState::transmission` set); it
+    /// is defined for the task-level SEA only. The consistent form serves both.
+    #[error(
+        "the paper-literal SEA law (A9) is defined for the task-level SEA only, but the measurement has a joint transmission; use the consistent form"
+    )]
+    LiteralNeedsTaskLevelSea,
     /// The link model failed (e.g. a task-space view near a singularity).
     #[error("link model: {0}")]
     Model(#[from] ModelError),

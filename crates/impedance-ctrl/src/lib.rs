@@ -33,7 +33,7 @@ pub use controller::{
 pub use error::ControlError;
 pub use impedance::{ForceRate, ImpedanceTarget};
 pub use matrix_spec::MatrixSpec;
-pub use signals::{ActuatorState, Diagnostics, Measurement, Reference};
+pub use signals::{ActuatorState, Diagnostics, Measurement, Reference, Transmission};
 pub use start_blend::StartBlend;
 
 /// The README's example, compiled and run as a doctest.

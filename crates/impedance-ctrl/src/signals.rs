@@ -1,14 +1,58 @@
 //! What goes into a control step and what comes out besides the command.
 
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
-/// The actuator state of an SEA-driven robot: `ϑ` and `ϑ̇`.
+/// The actuator state of an SEA-driven robot: `ϑ`, `ϑ̇`, and where the SEAs act.
+///
+/// Two kinds of SEA are served (`docs/math.md` §1):
+///
+/// - `transmission: None`: the paper's task-level SEA, `M_p ϑ̈ + K_p(ϑ − x) = τ` with `ϑ` a
+///   point in the law's (task) coordinates, joined by the spring to the measured position `x`
+///   ([`Measurement::q`]);
+/// - `transmission: Some(t)`: one SEA per joint, `M_p ϑ̈ + K_p(ϑ − q_j) = τ` with `ϑ` the motor
+///   angles, `q_j = t.link_position` the joint angles and `J = t.jacobian`; the springs drive the
+///   arm with joint torques `K_p(ϑ − q_j)`, and a task force `f` is realised by the joint
+///   torques `Jᵀ f`. `ϑ`, `ϑ̇`, `K_p`, `M_p` and the command are then in joint coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActuatorState<const N: usize> {
     /// Actuator coordinates `ϑ`.
     pub theta: SVector<f64, N>,
     /// Actuator rates `ϑ̇`.
     pub theta_dot: SVector<f64, N>,
+    /// How the actuators couple to the link; `None` for the paper's task-level SEA.
+    pub transmission: Option<Transmission<N>>,
+}
+
+/// The link as an SEA acting in joint coordinates sees it: the joint angles and the Jacobian.
+///
+/// With `ẋ = J q̇_j`, a task force `f` at the end effector is statically equivalent to the joint
+/// torques `Jᵀ f`: the consistent law asks the springs for `Jᵀ u_x` (`docs/math.md` §3.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transmission<const N: usize> {
+    /// The link position in actuator coordinates: the joint angles `q_j` (rad).
+    pub link_position: SVector<f64, N>,
+    /// The Jacobian `J(q_j)` of the task coordinates (`ẋ = J q̇_j`).
+    pub jacobian: SMatrix<f64, N, N>,
+}
+
+impl<const N: usize> Measurement<N> {
+    /// The SEA's transmission, when its actuators act in joint coordinates.
+    pub fn transmission(&self) -> Option<&Transmission<N>> {
+        self.actuator.as_ref()?.transmission.as_ref()
+    }
+
+    /// Where the SEA's spring meets the link, in actuator coordinates: the joint angles `q_j`
+    /// with a transmission, else the task position `x = self.q` (the task-level SEA).
+    pub fn sea_link_position(&self) -> SVector<f64, N> {
+        self.transmission().map_or(self.q, |t| t.link_position)
+    }
+
+    /// The actuator-side force that realises the task force `f` on the link: `Jᵀ f` with a
+    /// transmission, else `f` itself (exactly; not multiplied by `I`).
+    pub fn sea_actuator_force(&self, f: &SVector<f64, N>) -> SVector<f64, N> {
+        self.transmission()
+            .map_or(*f, |t| t.jacobian.transpose() * f)
+    }
 }
 
 /// One sample of what the robot measures, in the law's coordinates (task space in the paper).
@@ -18,7 +62,8 @@ pub struct Measurement<const N: usize> {
     pub q: SVector<f64, N>,
     /// Link rates `q̇`.
     pub qd: SVector<f64, N>,
-    /// The SEA state; `None` for a rigid robot.
+    /// The SEA state (with its transmission, for SEAs acting in joint coordinates); `None`
+    /// for a rigid robot.
     pub actuator: Option<ActuatorState<N>>,
     /// Interaction force `τ_f` the robot exerts on the environment.
     pub force: SVector<f64, N>,
@@ -47,7 +92,9 @@ pub struct Diagnostics<const N: usize> {
     pub z: SVector<f64, N>,
     /// Impedance residual `D_d ė + K_d e + τ_f = D_d z`.
     pub impedance_residual: SVector<f64, N>,
-    /// Actuator filtered error `η = ϑ̃̇ + β_ϑ ϑ̃` (zero for a rigid robot).
+    /// Actuator filtered error `η = ϑ̃̇ + β_ϑ ϑ̃` (zero for a rigid robot). This and the other
+    /// actuator signals below are in actuator coordinates: joint space for SEAs with a
+    /// [`Transmission`].
     pub eta: SVector<f64, N>,
     /// Filtered virtual control `ϑ_d` (zero for a rigid robot).
     pub theta_d: SVector<f64, N>,
@@ -86,6 +133,6 @@ impl<const N: usize> Default for Diagnostics<N> {
 }
 
 /// `true` when every entry is finite.
-pub(crate) fn finite<const N: usize>(v: &SVector<f64, N>) -> bool {
+pub(crate) fn finite<const R: usize, const C: usize>(v: &SMatrix<f64, R, C>) -> bool {
     v.iter().all(|x| x.is_finite())
 }

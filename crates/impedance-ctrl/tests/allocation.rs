@@ -8,9 +8,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use impedance_ctrl::{
     ActuatorState, Form, ImpedanceController, Measurement, ModelCompensation, NnCompensation,
-    Reference,
+    Reference, Transmission,
 };
-use nalgebra::Vector2;
+use nalgebra::{Matrix2, Vector2};
 
 struct Counting;
 
@@ -53,6 +53,7 @@ static GLOBAL: Counting = Counting;
 /// thread now and then on the first run of a freshly built binary and not reproducible.
 fn allocations_of_steps<L: impedance_ctrl::LinkCompensation<2>>(
     c: &mut ImpedanceController<L, 2>,
+    transmission: Option<Transmission<2>>,
 ) -> usize {
     let sea = c.params().sea.is_some();
     let mut m = Measurement {
@@ -61,6 +62,7 @@ fn allocations_of_steps<L: impedance_ctrl::LinkCompensation<2>>(
         actuator: sea.then_some(ActuatorState {
             theta: Vector2::new(0.9, 0.2),
             theta_dot: Vector2::zeros(),
+            transmission,
         }),
         force: Vector2::new(0.0, 1.5),
     };
@@ -85,19 +87,37 @@ fn allocations_of_steps<L: impedance_ctrl::LinkCompensation<2>>(
 
 #[test]
 fn every_law_steps_without_allocating() {
+    // The joint-SEA path: the paper arm's joint angles near the start and its Jacobian there.
+    let joint = Transmission {
+        link_position: Vector2::new(-0.95, 2.49),
+        jacobian: Matrix2::new(0.17, 0.73, 0.74, 0.99),
+    };
     for form in [Form::Consistent, Form::Literal] {
         for sea in [true, false] {
-            let params = common::config(form, sea).validate::<2>().unwrap();
-            let mut model =
-                ImpedanceController::new(params, ModelCompensation::new(common::task()));
-            assert_eq!(
-                allocations_of_steps(&mut model),
-                0,
-                "model {form:?} sea={sea}"
-            );
-            let nn = NnCompensation::<2, 9>::new(&common::nn_config()).unwrap();
-            let mut nn = ImpedanceController::new(params, nn);
-            assert_eq!(allocations_of_steps(&mut nn), 0, "nn {form:?} sea={sea}");
+            // The literal SEA law refuses a joint transmission (tests/joint_sea.rs).
+            let transmissions: &[Option<Transmission<2>>] = if sea && form == Form::Consistent {
+                &[None, Some(joint)]
+            } else {
+                &[None]
+            };
+            for &t in transmissions {
+                let params = common::config(form, sea).validate::<2>().unwrap();
+                let mut model =
+                    ImpedanceController::new(params, ModelCompensation::new(common::task()));
+                let joint = t.is_some();
+                assert_eq!(
+                    allocations_of_steps(&mut model, t),
+                    0,
+                    "model {form:?} sea={sea} joint={joint}"
+                );
+                let nn = NnCompensation::<2, 9>::new(&common::nn_config()).unwrap();
+                let mut nn = ImpedanceController::new(params, nn);
+                assert_eq!(
+                    allocations_of_steps(&mut nn, t),
+                    0,
+                    "nn {form:?} sea={sea} joint={joint}"
+                );
+            }
         }
     }
 }

@@ -16,6 +16,7 @@ fn measurement() -> Measurement<2> {
         actuator: Some(ActuatorState {
             theta: Vector2::new(0.9, 0.4),
             theta_dot: Vector2::zeros(),
+            transmission: None,
         }),
         force: Vector2::zeros(),
     }

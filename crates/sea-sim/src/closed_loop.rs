@@ -2,24 +2,25 @@
 //! at its own rate, its command held constant over each sample interval (zero-order hold).
 //!
 //! With control period `Δ`, at every `t_k = k Δ` the loop measures the plant (optionally with
-//! seeded Gaussian noise), asks the controller for the task-space command `τ_k`, maps it to the
-//! plant's input (`u = τ_k` for the paper plant, `u = J(q_k)ᵀ τ_k` for the rigid arm, held
-//! with `J` of `t_k`), hands the sample to an [`Observer`], and integrates `ẏ = f(y, u)` over
+//! seeded Gaussian noise), asks the controller for the command `τ_k`, maps it to the plant's
+//! input (`u = τ_k` for the paper plant, a task-level actuator force, and for the joint-SEA
+//! plant, motor torques; `u = J(q_k)ᵀ τ_k` for the rigid arm, whose laws command a task force,
+//! held with `J` of `t_k`), hands the sample to an [`Observer`], and integrates `ẏ = f(y, u)` over
 //! `[t_k, t_{k+1}]` by RK4 in equal substeps or by Dormand–Prince 5(4) with the contact guard.
 //! Nothing is allocated inside the loop; a controller or plant failure ends the run with the
 //! error recorded in the [`LoopOutcome`] (every sample before it has been observed).
 
 use impedance_ctrl::{
     ActuatorState, ControlError, Diagnostics, ImpedanceController, LinkCompensation, Measurement,
-    Reference,
+    Reference, Transmission,
 };
 use nalgebra::SVector;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use sea_dynamics::{
-    Contact, Environment, FreeSpace, Kinematics, LinkDynamics, ModelError, PaperPlant, Plant,
-    RigidPlant, RigidState, SeaState, Wall,
+    Contact, Environment, FreeSpace, JointSeaPlant, Kinematics, LinkDynamics, ModelError,
+    PaperPlant, Plant, RigidPlant, RigidState, SeaState, Wall,
 };
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -97,10 +98,12 @@ impl<const N: usize> ContactGuard<N> for FreeSpace {
 
 /// A plant the closed loop can drive with a task-space controller.
 pub trait LoopPlant<const N: usize>: Plant<N> {
-    /// The exact task-space measurement `x = f(q)`, `ẋ = J q̇`, `τ_f`, and the actuator state.
+    /// The exact task-space measurement `x = f(q)`, `ẋ = J q̇`, `τ_f`, and the actuator state
+    /// (with the joint angles and `J` as its [`Transmission`] where the SEAs act on the joints).
     fn measure(&self, y: &Self::State) -> Measurement<N>;
 
-    /// The plant input that realises the task-space command `τ` at state `y`.
+    /// The plant input that realises the controller's command `τ` at state `y` (a task force
+    /// for the rigid arm's laws, the actuator command itself for the SEA plants).
     fn input(&self, y: &Self::State, command: &SVector<f64, N>) -> SVector<f64, N>;
 
     /// The state at rest at joint angles `q`, the actuator (if any) at `actuator`, or with its
@@ -139,6 +142,7 @@ where
         let actuator = ActuatorState {
             theta: y.theta,
             theta_dot: y.theta_dot,
+            transmission: None,
         };
         measure_arm(&self.arm, &self.env, &y.q, &y.qd, Some(actuator))
     }
@@ -152,6 +156,45 @@ where
             q: *q,
             qd: SVector::zeros(),
             theta: actuator.unwrap_or_else(|| self.arm.forward(q)),
+            theta_dot: SVector::zeros(),
+        }
+    }
+
+    fn guard(&self, y: &SeaState<N>) -> f64 {
+        self.env.guard(&self.arm.forward(&y.q))
+    }
+}
+
+/// The joint-SEA plant: one SEA per joint; the command is the motor torque itself, and the
+/// measurement carries the joint angles and `J(q)` so that the consistent law asks the springs
+/// for `Jᵀ u_x` (`docs/math.md` §3.2).
+impl<A, E, const N: usize> LoopPlant<N> for JointSeaPlant<A, E, N>
+where
+    A: LinkDynamics<N> + Kinematics<N>,
+    E: ContactGuard<N>,
+{
+    fn measure(&self, y: &SeaState<N>) -> Measurement<N> {
+        let actuator = ActuatorState {
+            theta: y.theta,
+            theta_dot: y.theta_dot,
+            transmission: Some(Transmission {
+                link_position: y.q,
+                jacobian: self.arm.jacobian(&y.q),
+            }),
+        };
+        measure_arm(&self.arm, &self.env, &y.q, &y.qd, Some(actuator))
+    }
+
+    fn input(&self, _y: &SeaState<N>, command: &SVector<f64, N>) -> SVector<f64, N> {
+        *command
+    }
+
+    /// At rest; the motors at `actuator`, or at the joint angles (springs relaxed).
+    fn at_rest(&self, q: &SVector<f64, N>, actuator: Option<SVector<f64, N>>) -> SeaState<N> {
+        SeaState {
+            q: *q,
+            qd: SVector::zeros(),
+            theta: actuator.unwrap_or(*q),
             theta_dot: SVector::zeros(),
         }
     }
@@ -207,7 +250,8 @@ pub enum IntegratorConfig {
     },
 }
 
-/// Seeded Gaussian measurement noise: standard deviations per signal (0 = exact).
+/// Seeded Gaussian measurement noise: standard deviations per signal (0 = exact). The
+/// actuator state, and the joint angles and Jacobian of a joint-SEA measurement, stay exact.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NoiseConfig {

@@ -7,8 +7,9 @@
 //! ```
 //!
 //! `t` time (s); `x, y` end-effector position (m); `x_d, y_d` desired position (m); `e = x − x_d`
-//! (m); `f` the interaction force `τ_f` (N); `tau` the controller's task-space command (N);
-//! `z`, `eta` the filtered errors `z = ẋ − A`, `η = ϑ̃̇ + β ϑ̃` (0 for a rigid actuator); `V` the
+//! (m); `f` the interaction force `τ_f` (N); `tau` the controller's command (a task force, N;
+//! the motor torques, N m, on the joint-SEA plant); `z`, `eta` the filtered errors
+//! `z = ẋ − A`, `η = ϑ̃̇ + β ϑ̃` (0 for a rigid actuator; joint space on the joint-SEA plant); `V` the
 //! law's Lyapunov function (empty where the law has none: NN laws); `w_M, w_C, w_G` the
 //! Frobenius norms of the NN weight blocks (empty for model-based laws). Numbers in Rust's
 //! shortest round-trip form.
@@ -30,7 +31,7 @@ pub struct TraceRow<const N: usize> {
     pub x_d: SVector<f64, N>,
     /// Interaction force `τ_f` (N).
     pub force: SVector<f64, N>,
-    /// Task-space command.
+    /// The controller's command (task space, or motor torques on the joint-SEA plant).
     pub command: SVector<f64, N>,
     /// `z`.
     pub z: SVector<f64, N>,

@@ -1,8 +1,12 @@
 //! The closed loop against the open-loop plant, and its determinism.
 
 use impedance_ctrl::{ControlError, Diagnostics, Measurement, Reference};
+use impedance_ctrl::{ImpedanceController, ModelCompensation};
 use nalgebra::{SVector, Vector2};
-use sea_dynamics::{Elbow, InverseKinematics, PaperPlant, PlanarTwoLink, RigidPlant, Sea, Wall};
+use sea_dynamics::{
+    Elbow, FreeSpace, InverseKinematics, JointSeaPlant, PaperPlant, PlanarTwoLink, RigidPlant, Sea,
+    TaskSpace, Wall,
+};
 use sea_sim::closed_loop::{
     IntegratorConfig, LoopConfig, LoopPlant, LoopSample, Observer, SampledController, run,
 };
@@ -133,6 +137,75 @@ fn zero_command_paper_plant_equals_open_loop() {
         sea: Sea::paper(),
         env: Wall::paper(),
     });
+}
+
+#[test]
+fn zero_command_joint_sea_plant_equals_open_loop() {
+    zero_loop_matches_open_loop(&JointSeaPlant {
+        arm: PlanarTwoLink::paper(),
+        sea: Sea::paper(),
+        env: Wall::paper(),
+    });
+}
+
+/// Worst tracking error after `from` s and the largest command.
+struct Tracking {
+    from: f64,
+    worst: f64,
+    max_command: f64,
+}
+
+impl Observer<2> for Tracking {
+    fn observe(&mut self, s: &LoopSample<'_, 2>) {
+        if s.t >= self.from {
+            self.worst = self.worst.max((s.truth.q - s.reference.q).norm());
+        }
+        self.max_command = self.max_command.max(s.command.amax());
+    }
+}
+
+/// A 3 s closed-loop run of the consistent model law on the joint-SEA plant (the paper
+/// scenario's `[joint_sea]` actuators and gains, free space): bounded, and tracking the
+/// paper's trajectory within 5 mm from 2 s on (measured: 2.2 mm), from the start 0.18 m off.
+#[test]
+fn joint_sea_closed_loop_tracks() {
+    let scenario = sea_sim::scenario::Scenario::paper();
+    let v = sea_sim::scenario::Variant::from_name("model-consistent-joint-sea").unwrap();
+    let (ctrl, _) = scenario.variant_configs(v).unwrap();
+    let params = ctrl.validate::<2>().unwrap();
+    let sea = params.sea.unwrap().sea;
+    let arm = PlanarTwoLink::paper();
+    let plant = JointSeaPlant {
+        arm,
+        sea,
+        env: FreeSpace,
+    };
+    let mut controller = ImpedanceController::new(
+        params,
+        ModelCompensation::new(TaskSpace::new(arm, Elbow::Positive)),
+    );
+    let q0 = arm
+        .inverse(&Vector2::new(0.85, 0.1), Elbow::Positive)
+        .unwrap();
+    let mut seen = Tracking {
+        from: 2.0,
+        worst: 0.0,
+        max_command: 0.0,
+    };
+    let outcome = run(
+        &plant,
+        &mut controller,
+        &HarmonicTrajectory::paper(),
+        &q0,
+        &cfg(3000),
+        &mut seen,
+        &|_| {},
+    )
+    .unwrap();
+    assert!(outcome.error.is_none(), "{:?}", outcome.error);
+    assert_eq!(outcome.samples, 3000);
+    assert!(seen.worst < 5e-3, "error {} m after 2 s", seen.worst);
+    assert!(seen.max_command.is_finite());
 }
 
 #[test]

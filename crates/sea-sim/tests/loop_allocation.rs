@@ -1,16 +1,16 @@
-//! The closed loop allocates nothing per step: with the paper's NN law on the SEA plant, a run
-//! of 2,000 samples allocates exactly as often as a run of 200 (a counting global allocator,
-//! restricted to this thread).
+//! The closed loop allocates nothing per step: with the paper's NN law on the SEA plant and on
+//! the joint-SEA plant, a run of 2,000 samples allocates exactly as often as a run of 200 (a
+//! counting global allocator, restricted to this thread).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use impedance_ctrl::{ImpedanceController, NnCompensation};
-use sea_dynamics::{Elbow, InverseKinematics, PaperPlant, PlanarTwoLink, Sea, Wall};
-use sea_sim::closed_loop::{IntegratorConfig, LoopConfig, LoopSample, Observer, run};
+use sea_dynamics::{Elbow, InverseKinematics, JointSeaPlant, PaperPlant, PlanarTwoLink, Sea, Wall};
+use sea_sim::closed_loop::{IntegratorConfig, LoopConfig, LoopPlant, LoopSample, Observer, run};
 use sea_sim::reference::HarmonicTrajectory;
-use sea_sim::scenario::Scenario;
+use sea_sim::scenario::{Scenario, Variant};
 
 struct Counting;
 
@@ -46,18 +46,17 @@ impl Observer<2> for Sum {
     }
 }
 
-/// Allocations of one closed-loop run of `steps` samples, controller built beforehand.
-fn allocations_of_run(steps: usize) -> usize {
+/// Allocations of one closed-loop run of `steps` samples of `variant` on `plant`, controller
+/// built beforehand.
+fn allocations_of_run<P: LoopPlant<2>>(plant: &P, variant: &str, steps: usize) -> usize {
     let scenario = Scenario::paper();
-    let params = scenario.config.controller.validate::<2>().unwrap();
-    let nn = NnCompensation::<2, 9>::new(&scenario.config.nn).unwrap();
+    let (ctrl, nn) = scenario
+        .variant_configs(Variant::from_name(variant).unwrap())
+        .unwrap();
+    let params = ctrl.validate::<2>().unwrap();
+    let nn = NnCompensation::<2, 9>::new(&nn).unwrap();
     let mut controller = ImpedanceController::new(params, nn);
     let arm = PlanarTwoLink::paper();
-    let plant = PaperPlant {
-        arm,
-        sea: Sea::paper(),
-        env: Wall::paper(),
-    };
     let q0 = arm
         .inverse(&nalgebra::Vector2::new(0.85, 0.1), Elbow::Positive)
         .unwrap();
@@ -72,7 +71,7 @@ fn allocations_of_run(steps: usize) -> usize {
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     WATCHED.with(|w| w.set(true));
     let outcome = run(
-        &plant,
+        plant,
         &mut controller,
         &trajectory,
         &q0,
@@ -88,10 +87,35 @@ fn allocations_of_run(steps: usize) -> usize {
 
 #[test]
 fn allocations_do_not_grow_with_the_run() {
-    let short = allocations_of_run(200);
-    let long = allocations_of_run(2_000);
+    let arm = PlanarTwoLink::paper();
+    let paper = PaperPlant {
+        arm,
+        sea: Sea::paper(),
+        env: Wall::paper(),
+    };
+    let short = allocations_of_run(&paper, "nn-consistent-sea", 200);
+    let long = allocations_of_run(&paper, "nn-consistent-sea", 2_000);
     assert_eq!(
         short, long,
-        "200 steps: {short} allocations, 2000 steps: {long}"
+        "paper plant, 200 steps: {short} allocations, 2000 steps: {long}"
+    );
+}
+
+#[test]
+fn joint_sea_allocations_do_not_grow_with_the_run() {
+    let scenario = Scenario::paper();
+    let v = Variant::from_name("nn-consistent-joint-sea").unwrap();
+    let (ctrl, _) = scenario.variant_configs(v).unwrap();
+    let sea = ctrl.validate::<2>().unwrap().sea.unwrap().sea;
+    let joint = JointSeaPlant {
+        arm: PlanarTwoLink::paper(),
+        sea,
+        env: Wall::paper(),
+    };
+    let short = allocations_of_run(&joint, "nn-consistent-joint-sea", 200);
+    let long = allocations_of_run(&joint, "nn-consistent-joint-sea", 2_000);
+    assert_eq!(
+        short, long,
+        "joint-SEA plant, 200 steps: {short} allocations, 2000 steps: {long}"
     );
 }

@@ -17,6 +17,7 @@ fn every_variant_runs_and_reports() {
         let m = &r.summary.metrics;
         assert_eq!(r.summary.name, v.to_string());
         assert_eq!(r.summary.sea, v.sea());
+        assert_eq!(r.summary.sea, !v.to_string().ends_with("-rigid"));
         assert_eq!(m.samples, 3000, "{v}: {:?}", r.summary.error);
         // The first contact (≈ 2.06 s on the desired path; earlier for a lagging law) is inside 3 s.
         let t_c = m.first_contact_s.expect("contact within 3 s");
@@ -144,7 +145,28 @@ fn unknown_names_list_the_valid_ones() {
     assert!(matches!(e, ScenarioError::UnknownParameter { .. }));
     assert!(e.to_string().contains("k1") && e.to_string().contains("width"));
     assert!(Variant::from_name("model-x").is_none());
-    assert_eq!(Variant::all().len(), 8);
+    // The paper's eight keep their names and places; the joint-SEA variants come after.
+    let names: Vec<String> = Variant::all().iter().map(ToString::to_string).collect();
+    assert_eq!(
+        names,
+        [
+            "model-consistent-sea",
+            "model-consistent-rigid",
+            "model-literal-sea",
+            "model-literal-rigid",
+            "nn-consistent-sea",
+            "nn-consistent-rigid",
+            "nn-literal-sea",
+            "nn-literal-rigid",
+            "model-consistent-joint-sea",
+            "nn-consistent-joint-sea",
+        ]
+    );
+    assert!(
+        Variant::all()
+            .iter()
+            .all(|v| Variant::from_name(&v.to_string()) == Some(*v))
+    );
 }
 
 #[test]

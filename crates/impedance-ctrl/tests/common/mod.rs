@@ -46,6 +46,7 @@ pub fn config(form: Form, sea: bool) -> ControllerConfig {
         start_blend: None,
         force_feedback: true,
         expected_wall_stiffness: None,
+        coupling_gain_bound: None,
     }
 }
 
@@ -131,6 +132,7 @@ pub fn run<L: LinkCompensation<2>, E: Environment<2> + Copy>(
             let act = ActuatorState {
                 theta: y.theta,
                 theta_dot: y.theta_dot,
+                transmission: None,
             };
             let m = measure(&y.q, &y.qd, Some(act));
             let u = c.step(&m, &reference(k as f64 * dt), dt).unwrap();

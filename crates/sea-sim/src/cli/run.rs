@@ -22,7 +22,7 @@ pub struct RunArgs {
     /// Output folder (created if missing).
     #[arg(long)]
     out: PathBuf,
-    /// Run only this variant (repeatable); all eight by default.
+    /// Run only this variant (repeatable); all ten by default.
     #[arg(long = "variant", value_name = "NAME")]
     variants: Vec<String>,
     /// Simulated time (s), instead of the scenario's.
@@ -120,7 +120,7 @@ fn print_table(s: &ScenarioSummary, out: &mut dyn Write) -> Result<(), CliError>
     };
     writeln!(
         out,
-        "{:<24} {:>7} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10} {:>9} {:>8}",
+        "{:<26} {:>7} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10} {:>9} {:>8}",
         "variant",
         "bounded",
         "free rms",
@@ -134,14 +134,14 @@ fn print_table(s: &ScenarioSummary, out: &mut dyn Write) -> Result<(), CliError>
     )?;
     writeln!(
         out,
-        "{:<24} {:>7} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10} {:>9} {:>8}",
+        "{:<26} {:>7} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10} {:>9} {:>8}",
         "", "", "mm", "mm", "mm", "%", "N", "", "", "s"
     )?;
     for v in &s.variants {
         let m = &v.metrics;
         writeln!(
             out,
-            "{:<24} {:>7} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10.1} {:>9} {:>8.3}",
+            "{:<26} {:>7} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10.1} {:>9} {:>8.3}",
             v.name,
             if v.bounded { "yes" } else { "NO" },
             opt(m.tracking_rms_free_m, 1e3),

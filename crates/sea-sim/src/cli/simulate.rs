@@ -43,6 +43,26 @@ pub struct SimulateArgs {
         allow_hyphen_values = true
     )]
     qd0: Vec<f64>,
+    /// Initial actuator position of the SEA plants: the task-level actuator point (m) for
+    /// `paper`, the motor angles (rad) for `joint-sea`. Default: the spring relaxed
+    /// (`x(q0)` resp. `q0`). Not for `rigid`.
+    #[arg(
+        long,
+        value_name = "T1,T2",
+        value_delimiter = ',',
+        num_args = 1,
+        allow_hyphen_values = true
+    )]
+    theta0: Vec<f64>,
+    /// Initial actuator rates of the SEA plants; 0 by default. Not for `rigid`.
+    #[arg(
+        long,
+        value_name = "TD1,TD2",
+        value_delimiter = ',',
+        num_args = 1,
+        allow_hyphen_values = true
+    )]
+    thetad0: Vec<f64>,
     /// Free space instead of the paper's wall at y = 0.4 m (500 N/m).
     #[arg(long)]
     no_wall: bool,
@@ -74,6 +94,14 @@ pub fn run(args: SimulateArgs, _out: &mut dyn Write) -> Result<(), CliError> {
 }
 
 fn run_in<E: Environment<2> + Copy>(args: &SimulateArgs, env: E) -> Result<(), CliError> {
+    let has_actuator_state = !(args.theta0.is_empty() && args.thetad0.is_empty());
+    if matches!(args.plant, PlantKind::Rigid) && has_actuator_state {
+        return Err(CliError::Usage(
+            "--theta0 and --thetad0 set the actuator of an SEA plant; --plant rigid has none \
+             (use --plant paper or joint-sea)"
+                .to_owned(),
+        ));
+    }
     let arm = PlanarTwoLink::paper();
     let pair = |flag: &str, v: &[f64]| match v {
         &[a, b] if a.is_finite() && b.is_finite() => Ok(Vector2::new(a, b)),
@@ -81,19 +109,18 @@ fn run_in<E: Environment<2> + Copy>(args: &SimulateArgs, env: E) -> Result<(), C
             "{flag} needs two finite numbers A,B"
         ))),
     };
+    let optional = |flag: &str, v: &[f64]| (!v.is_empty()).then(|| pair(flag, v)).transpose();
     let q = pair("--q0", &args.q0)?;
-    let qd = if args.qd0.is_empty() {
-        Vector2::zeros()
-    } else {
-        pair("--qd0", &args.qd0)?
-    };
+    let qd = optional("--qd0", &args.qd0)?.unwrap_or_else(Vector2::zeros);
+    let theta = optional("--theta0", &args.theta0)?;
+    let theta_dot = optional("--thetad0", &args.thetad0)?.unwrap_or_else(Vector2::zeros);
     let sea = Sea::paper();
-    // The SEA starts with its spring relaxed and its actuator at rest.
-    let sea_state = |theta| SeaState {
+    // By default the SEA starts with its spring relaxed (at `relaxed`) and its actuator at rest.
+    let sea_state = |relaxed| SeaState {
         q,
         qd,
-        theta,
-        theta_dot: Vector2::zeros(),
+        theta: theta.unwrap_or(relaxed),
+        theta_dot,
     };
     match args.plant {
         PlantKind::Paper => integrate(

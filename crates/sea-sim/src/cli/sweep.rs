@@ -28,7 +28,7 @@ pub struct SweepArgs {
     /// Seed of the Monte-Carlo draws.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Run only this variant (repeatable); all eight by default.
+    /// Run only this variant (repeatable); all ten by default.
     #[arg(long = "variant", value_name = "NAME")]
     variants: Vec<String>,
     /// Simulated time (s), instead of the scenario's.

@@ -8,7 +8,7 @@
 
 use std::collections::BTreeMap;
 
-use impedance_ctrl::{ControllerConfig, NnConfig};
+use impedance_ctrl::{ControllerConfig, MatrixSpec, NnConfig};
 use sea_dynamics::{Elbow, TwoLinkParams, Wall};
 use serde::{Deserialize, Serialize};
 
@@ -43,9 +43,23 @@ pub struct ScenarioConfig {
     pub controller: ControllerConfig,
     /// The network of the NN variants.
     pub nn: NnConfig,
+    /// The joint SEAs of the `-joint-sea` variants (plant and law).
+    pub joint_sea: JointSeaConfig,
     /// Per-variant overrides.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub overrides: BTreeMap<String, VariantOverride>,
+}
+
+/// One SEA per joint (`sea_dynamics::JointSeaPlant`): motor inertias and spring stiffnesses in
+/// joint space. The `-joint-sea` variants use it as the plant's SEA and as the law's
+/// `[controller.actuator]` (the law knows its actuators exactly, as on the paper plant).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointSeaConfig {
+    /// Motor inertias `M_p` (kg m²).
+    pub inertia: MatrixSpec,
+    /// Joint spring stiffnesses `K_p` (N m/rad).
+    pub stiffness: MatrixSpec,
 }
 
 /// Timing, integration and measurement of a run.

@@ -17,12 +17,13 @@ use nalgebra::Vector2;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sea_dynamics::{
-    InverseKinematics, PaperPlant, PlanarTwoLink, RigidPlant, Sea, TaskSpace, TwoLinkParams, Wall,
+    InverseKinematics, JointSeaPlant, PaperPlant, PlanarTwoLink, RigidPlant, Sea, TaskSpace,
+    TwoLinkParams, Wall,
 };
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-pub use config::{ScenarioConfig, SimulationConfig, VariantOverride};
+pub use config::{JointSeaConfig, ScenarioConfig, SimulationConfig, VariantOverride};
 pub use params::{PARAMETERS, set_parameter};
 pub use variants::{Actuation, Law, Variant};
 
@@ -274,6 +275,7 @@ impl Scenario {
             ));
         }
         self.plant_sea()?;
+        self.joint_sea()?;
         for name in c.overrides.keys() {
             if Variant::from_name(name).is_none() {
                 return Err(self.invalid(
@@ -311,24 +313,39 @@ impl Scenario {
         self.invalid(key, format!("{e} (variant {v})"))
     }
 
-    /// The plant's SEA: the `[controller.actuator]` table (the paper's law knows it exactly).
+    /// The paper plant's SEA: the `[controller.actuator]` table (the paper's law knows it
+    /// exactly).
     fn plant_sea(&self) -> Result<Sea<2>, ScenarioError> {
         let ActuatorConfig::Sea { inertia, stiffness } = &self.config.controller.actuator else {
             return Err(self.invalid("controller.actuator", "must be the SEA"));
         };
-        let spd = |m: &impedance_ctrl::MatrixSpec, key: &str| {
-            m.spd::<2>(key)
-                .map_err(|e| self.invalid(format!("controller.{key}"), e))
+        self.sea("controller.actuator", inertia, stiffness)
+    }
+
+    /// The joint-SEA plant's SEAs: the `[joint_sea]` table.
+    fn joint_sea(&self) -> Result<Sea<2>, ScenarioError> {
+        let j = &self.config.joint_sea;
+        self.sea("joint_sea", &j.inertia, &j.stiffness)
+    }
+
+    /// An SEA from the table `key`'s `inertia` and `stiffness`.
+    fn sea(
+        &self,
+        key: &str,
+        inertia: &impedance_ctrl::MatrixSpec,
+        stiffness: &impedance_ctrl::MatrixSpec,
+    ) -> Result<Sea<2>, ScenarioError> {
+        let spd = |m: &impedance_ctrl::MatrixSpec, field: &str| {
+            m.spd::<2>(field)
+                .map_err(|e| self.invalid(format!("{key}.{field}"), e))
         };
-        Sea::new(
-            spd(inertia, "actuator.inertia")?,
-            spd(stiffness, "actuator.stiffness")?,
-        )
-        .map_err(|e| self.invalid("controller.actuator", e))
+        Sea::new(spd(inertia, "inertia")?, spd(stiffness, "stiffness")?)
+            .map_err(|e| self.invalid(key, e))
     }
 
     /// The controller and network configs of variant `v`: the base tables with `form`, the
-    /// actuator (rigid for `-rigid`) and the variant's overrides applied.
+    /// actuator (rigid for `-rigid`, the `[joint_sea]` SEAs for `-joint-sea`) and the variant's
+    /// overrides applied.
     pub fn variant_configs(
         &self,
         v: Variant,
@@ -336,8 +353,15 @@ impl Scenario {
         let c = &self.config;
         let mut ctrl = c.controller.clone();
         ctrl.form = v.form;
-        if v.actuation == Actuation::Rigid {
-            ctrl.actuator = ActuatorConfig::Rigid;
+        match v.actuation {
+            Actuation::Sea => {}
+            Actuation::Rigid => ctrl.actuator = ActuatorConfig::Rigid,
+            Actuation::JointSea => {
+                ctrl.actuator = ActuatorConfig::Sea {
+                    inertia: c.joint_sea.inertia.clone(),
+                    stiffness: c.joint_sea.stiffness.clone(),
+                };
+            }
         }
         let mut nn = c.nn.clone();
         if let Some(o) = c.overrides.get(&v.to_string()) {
@@ -418,6 +442,8 @@ impl Scenario {
             (Law::Model, Actuation::Rigid) => setup.run(&setup.rigid_plant(), model()),
             (Law::Nn, Actuation::Sea) => setup.run(&setup.sea_plant()?, network()?),
             (Law::Nn, Actuation::Rigid) => setup.run(&setup.rigid_plant(), network()?),
+            (Law::Model, Actuation::JointSea) => setup.run(&setup.joint_sea_plant()?, model()),
+            (Law::Nn, Actuation::JointSea) => setup.run(&setup.joint_sea_plant()?, network()?),
         })
     }
 }
@@ -450,6 +476,14 @@ impl Setup<'_> {
         Ok(PaperPlant {
             arm: self.plant_arm,
             sea: self.scenario.plant_sea()?,
+            env: self.wall,
+        })
+    }
+
+    fn joint_sea_plant(&self) -> Result<JointSeaPlant<PlanarTwoLink, Wall<2>, 2>, ScenarioError> {
+        Ok(JointSeaPlant {
+            arm: self.plant_arm,
+            sea: self.scenario.joint_sea()?,
             env: self.wall,
         })
     }

@@ -1,5 +1,8 @@
-//! The variants of a scenario: model-based or NN law, literal or consistent form, with or
-//! without SEA; named `<law>-<form>-<sea|rigid>`, e.g. `model-consistent-sea`.
+//! The variants of a scenario: model-based or NN law, literal or consistent form, with the
+//! paper's task-level SEA, without SEA, or with one SEA per joint; named
+//! `<law>-<form>-<sea|rigid|joint-sea>`, e.g. `model-consistent-sea`. The eight paper variants
+//! come first; the joint-SEA plant runs the consistent form only (the literal A9 is defined
+//! for the task-level SEA alone, `docs/math.md` §3.1).
 
 use std::fmt;
 
@@ -24,6 +27,9 @@ pub enum Actuation {
     Sea,
     /// The rigid arm ("without SEA"), commanded through `Jᵀ τ`.
     Rigid,
+    /// One SEA per joint (`sea_dynamics::JointSeaPlant`), the `[joint_sea]` table; the command
+    /// is the motor torque.
+    JointSea,
 }
 
 /// One variant of a scenario.
@@ -38,13 +44,15 @@ pub struct Variant {
 }
 
 impl Variant {
-    /// All eight variants, in the order runs and reports list them.
-    pub fn all() -> [Variant; 8] {
+    /// All ten variants, in the order runs and reports list them: the paper's eight
+    /// (`{model, nn} × {consistent, literal} × {sea, rigid}`), then
+    /// `{model, nn}-consistent-joint-sea`.
+    pub fn all() -> [Variant; 10] {
         let mut out = [Variant {
             law: Law::Model,
             form: Form::Consistent,
             actuation: Actuation::Sea,
-        }; 8];
+        }; 10];
         let mut i = 0;
         for law in [Law::Model, Law::Nn] {
             for form in [Form::Consistent, Form::Literal] {
@@ -57,6 +65,14 @@ impl Variant {
                     i += 1;
                 }
             }
+        }
+        for law in [Law::Model, Law::Nn] {
+            out[i] = Variant {
+                law,
+                form: Form::Consistent,
+                actuation: Actuation::JointSea,
+            };
+            i += 1;
         }
         out
     }
@@ -87,15 +103,19 @@ impl Variant {
         }
     }
 
-    /// Whether the variant drives an SEA.
+    /// Whether the variant drives an SEA (task-level or per joint).
     pub fn sea(&self) -> bool {
-        self.actuation == Actuation::Sea
+        self.actuation != Actuation::Rigid
     }
 }
 
 impl fmt::Display for Variant {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let act = if self.sea() { "sea" } else { "rigid" };
+        let act = match self.actuation {
+            Actuation::Sea => "sea",
+            Actuation::Rigid => "rigid",
+            Actuation::JointSea => "joint-sea",
+        };
         write!(f, "{}-{}-{act}", self.law_name(), self.form_name())
     }
 }
