@@ -75,6 +75,26 @@ const GATES: &[(&str, &str)] = &[
         "6 wall sweep: impedance residual",
         "model-consistent-sea, k_w = 1000.0 N/m",
     ),
+    (
+        "6 bounded effort: peak |τ|",
+        "model-consistent-sea, bounded effort, k_w = 250.0 N/m",
+    ),
+    (
+        "6 bounded effort: impedance residual",
+        "model-consistent-sea, bounded effort, k_w = 250.0 N/m",
+    ),
+    (
+        "6 bounded effort: peak |τ|",
+        "model-consistent-sea, bounded effort, k_w = 500.0 N/m",
+    ),
+    (
+        "6 bounded effort: impedance residual",
+        "model-consistent-sea, bounded effort, k_w = 500.0 N/m",
+    ),
+    (
+        "6 bounded effort: free-space RMS error",
+        "model-consistent-sea, bounded effort, k_w = 500.0 N/m",
+    ),
 ];
 
 /// The thresholds of claims 1 and 2 for the consistent variants: (variant, free-space RMS
@@ -90,6 +110,18 @@ const ACCURACY: &[(&str, f64, f64)] = &[
 /// law on the SEA plant.
 const EFFORT_MODEL_SEA: f64 = 350.0;
 const EFFORT_NN_SEA: f64 = 500.0;
+
+/// The bounded-effort design of the consistent model law on the SEA plant (docs/math.md §3.5):
+/// a time-optimal command filter with `|ϑ̈_d| ≤ 320 m/s²`, critically damped at 50 rad/s near
+/// its target, and a target damping `D_d = 6` N s/m; the rest as in the paper scenario.
+const BOUNDED_EFFORT: &[(&str, f64)] = &[
+    ("controller.impedance.damping", 6.0),
+    ("controller.command_filter.omega", 50.0),
+    ("controller.command_filter.acceleration_limit", 320.0),
+];
+/// Its accuracy targets at the paper's wall: free-space RMS (mm) and residual (%).
+const BOUNDED_FREE_MM: f64 = 5.0;
+const BOUNDED_RESIDUAL_PCT: f64 = 1.5;
 
 /// Runs every experiment, prints and writes the report; `Ok(false)` when a gate (or, with
 /// `strict`, any claim) fails.
@@ -108,7 +140,8 @@ pub fn run(root: &Path, quick: bool, strict: bool) -> Result<bool, Error> {
     gain_sweep_claims(&sim, &path, &mut claims)?;
     robustness_claims(&sim, &path, quick, &mut claims)?;
     wall_sweep_claims(&sim, &path, &mut claims)?;
-    let tradeoff = tradeoff_table(&sim, &path)?;
+    let mut tradeoff = tradeoff_table(&sim, &path)?;
+    tradeoff.push_str(&bounded_effort_claims(&sim, &paper, &mut claims)?);
     classify(&mut claims);
     let ok = claims.iter().all(|c| match c.kind {
         Kind::Gate => c.passed() != Some(false),
@@ -327,6 +360,11 @@ fn adaptation_claims(
 }
 
 /// A sweep row's number (`None` if empty, unparsable or the run was unbounded).
+/// A table cell: the value of `key` times `scale`, or "diverges" for an unbounded run.
+fn cell(r: &BTreeMap<String, String>, key: &str, scale: f64) -> String {
+    row_num(r, key).map_or_else(|| "diverges".into(), |v| fmt_num(v * scale))
+}
+
 fn row_num(row: &BTreeMap<String, String>, key: &str) -> Option<f64> {
     if row.get("bounded").map(String::as_str) != Some("true") {
         return None;
@@ -491,14 +529,90 @@ fn tradeoff_table(sim: &SeaSim, paper: &Path) -> Result<String, Error> {
          | ω_n (rad/s) | τ_c (s) | free RMS (mm) | residual (%) | peak abs τ (N) | p99 abs τ (N) |\n\
          |---:|---:|---:|---:|---:|---:|\n",
     );
-    let cell = |r: &BTreeMap<String, String>, key: &str, scale: f64| {
-        row_num(r, key).map_or_else(|| "diverges".into(), |v| fmt_num(v * scale))
-    };
     for r in &rows {
         md.push_str(&format!(
             "| {} | {} | {} | {} | {} | {} |\n",
             r["omega"],
             r["force_tau"],
+            cell(r, "tracking_rms_free_m", 1e3),
+            cell(r, "impedance_residual_rel", 1e2),
+            cell(r, "max_command", 1.0),
+            cell(r, "command_p99", 1.0),
+        ));
+    }
+    Ok(md)
+}
+
+/// Claim 6 met by the bounded-effort design ([`BOUNDED_EFFORT`]) of the model law on the SEA
+/// plant: peak `|τ|`, residual and free-space error on walls from 250 to 1000 N/m, and its
+/// trade-off (acceleration limit × target damping) at the paper's wall, as a markdown table.
+fn bounded_effort_claims(
+    sim: &SeaSim,
+    paper: &toml::Table,
+    claims: &mut Vec<Claim>,
+) -> Result<String, Error> {
+    let mut bounded = paper.clone();
+    for (key, value) in BOUNDED_EFFORT {
+        sim::set(&mut bounded, key, *value);
+    }
+    let path = sim.write_scenario("bounded-effort", &bounded)?;
+    let sweep = |name: &str, params: &[&str]| {
+        let mut args: Vec<String> = params
+            .iter()
+            .flat_map(|p| ["--param".to_owned(), (*p).to_owned()])
+            .collect();
+        args.extend(["--variant".to_owned(), "model-consistent-sea".to_owned()]);
+        sim.sweep(name, &path, &args)
+    };
+    for r in &sweep("bounded-effort-walls", &["wall_stiffness=250,500,1000"])? {
+        let k = r.get("wall_stiffness").cloned().unwrap_or_default();
+        let paper_wall = k.parse::<f64>().ok() == Some(500.0);
+        let v = format!("model-consistent-sea, bounded effort, k_w = {k} N/m");
+        claims.push(claim(
+            "6 bounded effort: peak |τ|",
+            &v,
+            row_num(r, "max_command"),
+            "N",
+            Some(Bound::AtMost(EFFORT_MODEL_SEA)),
+        ));
+        claims.push(claim(
+            "6 bounded effort: impedance residual",
+            &v,
+            row_num(r, "impedance_residual_rel").map(|x| x * 1e2),
+            "%",
+            Some(Bound::AtMost(if paper_wall {
+                BOUNDED_RESIDUAL_PCT
+            } else {
+                2.0
+            })),
+        ));
+        claims.push(claim(
+            "6 bounded effort: free-space RMS error",
+            &v,
+            row_num(r, "tracking_rms_free_m").map(|x| x * 1e3),
+            "mm",
+            paper_wall.then_some(Bound::AtMost(BOUNDED_FREE_MM)),
+        ));
+    }
+    let rows = sweep(
+        "bounded-effort-tradeoff",
+        &["acc_limit=250,320,500,1000", "damping=4,5,6,7,8"],
+    )?;
+    let mut md = String::from(
+        "\n## Effort against accuracy: the bounded-effort design (model law, SEA plant)\n\n\
+         The paper scenario with the time-optimal command filter (ω_n = 50 rad/s near its \
+         target), swept over its acceleration limit and the target damping D_d \
+         (`sea-sim sweep --param acc_limit=250,320,500,1000 --param damping=4,5,6,7,8 \
+         --variant model-consistent-sea` with `controller.command_filter = { omega = 50, \
+         zeta = 1 }`):\n\n\
+         | limit (m/s²) | D_d (N s/m) | free RMS (mm) | residual (%) | peak abs τ (N) | p99 abs τ (N) |\n\
+         |---:|---:|---:|---:|---:|---:|\n",
+    );
+    for r in &rows {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} |\n",
+            r["acc_limit"],
+            r["damping"],
             cell(r, "tracking_rms_free_m", 1e3),
             cell(r, "impedance_residual_rel", 1e2),
             cell(r, "max_command", 1.0),

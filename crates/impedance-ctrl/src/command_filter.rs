@@ -4,6 +4,12 @@
 //! command-filtered backstepping. It is discretised exactly for an input `u` held over each
 //! sample (zero-order hold), so it is stable for any `ω_n dt`.
 //!
+//! With an acceleration limit `r` the filter is instead Han's time-optimal tracking
+//! differentiator (Han, "From PID to active disturbance rejection control", IEEE TIE 2009,
+//! `fhan`), tracking `u` and its backward-difference rate: a near-fastest motion to `u` with
+//! `|p̈| ≤ r` and no overshoot, critically damped at `ω_n` near the target
+//! (`docs/math.md` §3.5).
+//!
 //! At step `k` the law uses `ϑ_d = p_k`, `ϑ̇_d = ṗ_k` and, for `ϑ̈_d`, the *interval-mean*
 //! acceleration `(ṗ_{k+1} − ṗ_k) / dt` over the coming hold interval, which is causal because
 //! `ṗ_{k+1}` follows from the current input. Feeding forward the instantaneous `p̈_k` instead
@@ -52,6 +58,28 @@ fn expm2(m: &Matrix2<f64>) -> Matrix2<f64> {
     sum
 }
 
+/// Han's time-optimal synthesis `fhan(x₁, x₂, r, h₀)`: an acceleration in `[−r, r]` that
+/// drives the double integrator with position error `x₁` and velocity error `x₂` to rest at
+/// the origin without overshoot: `∓r` off the parabolic switching curve
+/// `x₂ = −sgn(x₁)√(2r|x₁|)`, linear within a boundary layer of width `r h₀` (in velocity)
+/// around it, and near the origin a critically damped filter with `ω_n = 1/h₀`,
+/// `fhan = −x₁/h₀² − 2x₂/h₀` (Han 2009, eq. (28); exactly time-optimal for `h₀ = dt`).
+fn fhan(x1: f64, x2: f64, r: f64, h0: f64) -> f64 {
+    let d = r * h0;
+    let d0 = h0 * d;
+    let y = x1 + h0 * x2;
+    let a = if y.abs() > d0 {
+        x2 + 0.5 * ((d * d + 8.0 * r * y.abs()).sqrt() - d) * y.signum()
+    } else {
+        x2 + y / h0
+    };
+    if a.abs() <= d {
+        -r * a / d
+    } else {
+        -r * a.signum()
+    }
+}
+
 /// The filter's output at one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FilterOutput<const N: usize> {
@@ -73,6 +101,8 @@ pub struct CommandFilter<const N: usize> {
     position: SVector<f64, N>,
     velocity: SVector<f64, N>,
     started: bool,
+    /// The input of the previous step (its rate feeds the time-optimal tracker).
+    last_input: Option<SVector<f64, N>>,
 }
 
 impl<const N: usize> CommandFilter<N> {
@@ -87,17 +117,17 @@ impl<const N: usize> CommandFilter<N> {
             position: SVector::zeros(),
             velocity: SVector::zeros(),
             started: false,
+            last_input: None,
         }
     }
 
-    /// The same filter with its mean acceleration limited to `|ϑ̈_d,i| ≤ a_max` per axis
-    /// (`a_max > 0`, checked by the caller). Where the linear filter would exceed the limit
-    /// over an interval, the interval is integrated at the clipped constant acceleration
-    /// instead (`p_{k+1} = p_k + ṗ_k dt + ½ a dt²`, `ṗ_{k+1} = ṗ_k + a dt`), so the fed-forward
-    /// acceleration is exactly the one of the trajectory `ϑ_d` follows. This bounds the
-    /// actuator effort `M_p ϑ̈_d` the filter asks for (`docs/math.md` §3.4).
-    pub fn with_acceleration_limit(mut self, a_max: f64) -> Self {
-        self.acceleration_limit = Some(a_max);
+    /// The same filter with its acceleration limited to `|ϑ̈_d,i| ≤ r` per axis (`r > 0`,
+    /// checked by the caller): the time-optimal tracker [`fhan`] of the input `u` and its rate
+    /// `(u_k − u_{k−1})/dt`, whose small-signal part is critically damped at `ω_n` (`ζ` is not
+    /// used). It bounds the actuator effort `M_p ϑ̈_d` the filter asks for without the
+    /// overshoot that clipping a linear filter's acceleration causes (`docs/math.md` §3.5).
+    pub fn with_acceleration_limit(mut self, r: f64) -> Self {
+        self.acceleration_limit = Some(r);
         self
     }
 
@@ -131,27 +161,32 @@ impl<const N: usize> CommandFilter<N> {
         } else {
             self.started_at(u)
         };
-        let discrete = match next.discrete {
-            Some(d) if d.dt == dt => d,
-            _ => Discrete::new(self.omega, self.zeta, dt),
-        };
-        next.discrete = Some(discrete);
         let (p, v) = (next.position, next.velocity);
-        let phi = discrete.phi;
-        let new_p = p * phi[(0, 0)] + v * phi[(0, 1)] + u * discrete.gamma[0];
-        let new_v = p * phi[(1, 0)] + v * phi[(1, 1)] + u * discrete.gamma[1];
-        let mut acceleration = (new_v - v) / dt;
-        match self.acceleration_limit {
-            Some(limit) if acceleration.amax() > limit => {
-                acceleration = acceleration.map(|a| a.clamp(-limit, limit));
-                next.position = p + v * dt + acceleration * (0.5 * dt * dt);
-                next.velocity = v + acceleration * dt;
+        let acceleration = match self.acceleration_limit {
+            Some(r) => {
+                let u_rate = next
+                    .last_input
+                    .map_or_else(SVector::zeros, |prev| (u - prev) / dt);
+                let h0 = 1.0 / self.omega;
+                let a = SVector::from_fn(|i, _| fhan(p[i] - u[i], v[i] - u_rate[i], r, h0));
+                // Han's discrete double integrator: position from the old velocity.
+                next.position = p + v * dt;
+                next.velocity = v + a * dt;
+                a
             }
-            _ => {
-                next.position = new_p;
-                next.velocity = new_v;
+            None => {
+                let discrete = match next.discrete {
+                    Some(d) if d.dt == dt => d,
+                    _ => Discrete::new(self.omega, self.zeta, dt),
+                };
+                next.discrete = Some(discrete);
+                let phi = discrete.phi;
+                next.position = p * phi[(0, 0)] + v * phi[(0, 1)] + u * discrete.gamma[0];
+                next.velocity = p * phi[(1, 0)] + v * phi[(1, 1)] + u * discrete.gamma[1];
+                (next.velocity - v) / dt
             }
-        }
+        };
+        next.last_input = Some(*u);
         (
             FilterOutput {
                 position: p,
@@ -210,5 +245,82 @@ mod tests {
         }
         let (_, v) = f.current().unwrap();
         assert!((v_sum - v).amax() < 1e-12);
+    }
+
+    /// Runs the acceleration-limited filter from rest at 0 towards the input `u(t)` for
+    /// `steps` samples; returns the outputs.
+    fn run_limited(
+        r: f64,
+        omega: f64,
+        steps: usize,
+        u: impl Fn(f64) -> f64,
+    ) -> Vec<FilterOutput<1>> {
+        let dt = 1e-3;
+        let mut f = CommandFilter::<1>::new(omega, 1.0)
+            .with_acceleration_limit(r)
+            .started_at(&SVector::from([0.0]));
+        (0..steps)
+            .map(|k| {
+                let (out, next) = f.advance(&SVector::from([u(k as f64 * dt)]), dt);
+                f = next;
+                out
+            })
+            .collect()
+    }
+
+    /// A step much larger than the linear zone (`r/ω_n²` = 0.12 m here): full acceleration
+    /// first, never beyond `±r`, no overshoot, and within 1 % of the target no later than the minimum time `2√(Δ/r)`
+    /// of a double integrator with `|p̈| ≤ r` plus three time constants `1/ω_n` of the
+    /// linear zone.
+    #[test]
+    fn limited_filter_is_time_optimal_on_a_large_step() {
+        let (r, delta, omega) = (300.0, 2.0, 50.0);
+        let out = run_limited(r, omega, 600, |_| delta);
+        assert!(
+            out.iter()
+                .all(|o| o.acceleration[0].abs() <= r * (1.0 + 1e-12))
+        );
+        assert!(
+            out.iter().all(|o| o.position[0] <= delta + 1e-9),
+            "overshoot"
+        );
+        let arrival = out
+            .iter()
+            .position(|o| (o.position[0] - delta).abs() < 1e-2 * delta)
+            .expect("arrives") as f64
+            * 1e-3;
+        let t_min = 2.0 * (delta / r).sqrt();
+        assert!(
+            arrival >= 0.9 * t_min && arrival < t_min + 3.0 / omega,
+            "{arrival} vs {t_min}"
+        );
+        // It sets off at full acceleration (then brakes inside the boundary layer).
+        let first = (0.25 * t_min / 1e-3) as usize;
+        assert!(out[..first].iter().all(|o| o.acceleration[0] == r));
+    }
+
+    /// A small step stays in the linear zone: the critically damped response at `ω_n`,
+    /// `1 − e^{−ωt}(1 + ωt)`, up to the discretisation (ω dt = 0.05).
+    #[test]
+    fn limited_filter_is_critically_damped_near_its_target() {
+        let (omega, delta) = (50.0, 1e-3);
+        let out = run_limited(300.0, omega, 300, |_| delta);
+        for (k, o) in out.iter().enumerate() {
+            let t = k as f64 * 1e-3;
+            let exact = delta * (1.0 - (-omega * t).exp() * (1.0 + omega * t));
+            assert!((o.position[0] - exact).abs() < 0.04 * delta, "k = {k}");
+        }
+    }
+
+    /// A ramp is followed with no steady lag: the tracker feeds forward the input's rate.
+    #[test]
+    fn limited_filter_tracks_a_ramp_without_lag() {
+        let rate = 0.8;
+        let out = run_limited(300.0, 50.0, 600, |t| 0.1 + rate * t);
+        let last = out.last().unwrap();
+        let t = 599e-3;
+        assert!((last.velocity[0] - rate).abs() < 1e-9);
+        // Han's position update lags the input by one sample of the rate at most.
+        assert!((last.position[0] - (0.1 + rate * t)).abs() <= rate * 1e-3 + 1e-9);
     }
 }

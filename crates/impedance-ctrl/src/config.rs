@@ -69,15 +69,18 @@ pub enum ActuatorConfig {
     Rigid,
 }
 
-/// The second-order command filter on `ϑ_d`.
+/// The second-order command filter on `ϑ_d`: linear (`ω_n`, `ζ`), or, with an acceleration
+/// limit, the time-optimal tracker that is critically damped at `ω_n` near its target
+/// ([`crate::CommandFilter::with_acceleration_limit`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FilterConfig {
     /// Natural frequency `ω_n` (rad/s).
     pub omega: f64,
-    /// Damping ratio `ζ`.
+    /// Damping ratio `ζ` of the linear filter; must be 1 with an acceleration limit.
     pub zeta: f64,
-    /// Limit on each entry of `ϑ̈_d` (none by default): bounds the effort `M_p ϑ̈_d`.
+    /// Limit on each entry of `ϑ̈_d` (none by default): bounds the effort `M_p ϑ̈_d` and makes
+    /// the filter the time-optimal tracker.
     #[serde(default)]
     pub acceleration_limit: Option<f64>,
 }
@@ -243,7 +246,23 @@ impl ControllerConfig {
                 .map(|a| positive("command_filter.acceleration_limit", a))
                 .transpose()?,
         };
-        if let (Some(kw), Some(_)) = (self.expected_wall_stiffness, &sea) {
+        if filter.acceleration_limit.is_some() && filter.zeta != 1.0 {
+            return Err(ControlError::config(
+                "command_filter.zeta",
+                format!(
+                    "must be 1 with an acceleration limit (the time-optimal filter is critically damped), got {}",
+                    filter.zeta
+                ),
+            ));
+        }
+        // The linear filter must outrun the contact pole (docs/math.md §3.4). The time-optimal
+        // filter follows its input's rate, so this bound does not apply to it; its stability
+        // in contact is what the wall-stiffness sweep of `cargo xtask validate` measures.
+        if let (Some(kw), Some(_), None) = (
+            self.expected_wall_stiffness,
+            &sea,
+            filter.acceleration_limit,
+        ) {
             let pole = target.contact_pole(positive("expected_wall_stiffness", kw)?);
             if filter.omega < pole {
                 return Err(ControlError::config(

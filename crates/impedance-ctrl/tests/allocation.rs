@@ -111,3 +111,14 @@ fn the_counter_sees_an_allocation() {
         }) > 0
     );
 }
+
+/// The acceleration-limited (time-optimal) command filter allocates nothing either.
+#[test]
+fn the_time_optimal_filter_steps_without_allocating() {
+    let mut cfg = common::config(Form::Consistent, true);
+    cfg.command_filter.omega = 50.0;
+    cfg.command_filter.acceleration_limit = Some(320.0);
+    let params = cfg.validate::<2>().unwrap();
+    let mut model = ImpedanceController::new(params, ModelCompensation::new(common::task()));
+    assert_eq!(allocations_of_steps(&mut model), 0);
+}

@@ -14,7 +14,7 @@ fn field_of(err: ControlError) -> String {
 #[test]
 fn each_bad_setting_names_its_field() {
     type Spoil = fn(&mut ControllerConfig);
-    let cases: [(&str, Spoil); 9] = [
+    let cases: [(&str, Spoil); 11] = [
         ("gains.k1", |c| {
             c.gains.k1 = MatrixSpec::Full(vec![vec![1.0, 2.0], vec![2.0, 1.0]])
         }),
@@ -37,12 +37,36 @@ fn each_bad_setting_names_its_field() {
             c.command_filter.omega = 100.0;
             c.expected_wall_stiffness = Some(1000.0);
         }),
+        ("command_filter.acceleration_limit", |c| {
+            c.command_filter.acceleration_limit = Some(0.0)
+        }),
+        // The acceleration-limited (time-optimal) filter is critically damped by construction.
+        ("command_filter.zeta", |c| {
+            c.command_filter.acceleration_limit = Some(320.0);
+            c.command_filter.zeta = 0.7;
+        }),
     ];
     for (field, spoil) in cases {
         let mut cfg = common::config(Form::Consistent, true);
         spoil(&mut cfg);
         assert_eq!(field_of(cfg.validate::<2>().unwrap_err()), field);
     }
+}
+
+/// The contact-pole bound is the linear filter's: the acceleration-limited filter follows its
+/// input's rate and is accepted below the pole (its contact stability is measured by the
+/// wall sweep of `cargo xtask validate` instead).
+#[test]
+fn the_contact_pole_bound_applies_to_the_linear_filter_only() {
+    let mut cfg = common::config(Form::Consistent, true);
+    cfg.command_filter.omega = 50.0;
+    cfg.expected_wall_stiffness = Some(500.0); // pole (20 + 500)/4 = 130 rad/s
+    assert_eq!(
+        field_of(cfg.validate::<2>().unwrap_err()),
+        "command_filter.omega"
+    );
+    cfg.command_filter.acceleration_limit = Some(320.0);
+    cfg.validate::<2>().unwrap();
 }
 
 #[test]
