@@ -140,5 +140,5 @@ fn the_time_optimal_filter_steps_without_allocating() {
     cfg.command_filter.acceleration_limit = Some(320.0);
     let params = cfg.validate::<2>().unwrap();
     let mut model = ImpedanceController::new(params, ModelCompensation::new(common::task()));
-    assert_eq!(allocations_of_steps(&mut model), 0);
+    assert_eq!(allocations_of_steps(&mut model, None), 0);
 }
