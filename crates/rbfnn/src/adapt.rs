@@ -97,6 +97,19 @@ impl AdaptLaw {
         }
     }
 
+    /// What one step over `dt` needs: for a scalar gain its two coefficients (for
+    /// `ExactDecay` two `exp` calls, made here once per step, not once per block or row).
+    pub(crate) fn step(&self, dt: f64) -> Step<'_> {
+        match &self.gain {
+            Gain::Scalar(gamma) => Step::Uniform(self.coefficients(*gamma, dt)),
+            Gain::Diagonal(gamma) => Step::PerNode {
+                law: self,
+                gamma,
+                dt,
+            },
+        }
+    }
+
     /// The step coefficients for gain `gamma` over `dt`.
     pub(crate) fn coefficients(&self, gamma: f64, dt: f64) -> StepCoefficients {
         let rate = gamma * self.sigma * dt;
@@ -115,6 +128,19 @@ impl AdaptLaw {
             },
         }
     }
+}
+
+/// One step of a law over `dt`, ready to apply to any number of blocks.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Step<'a> {
+    /// Scalar gain: the same coefficients for every node.
+    Uniform(StepCoefficients),
+    /// Diagonal gain: coefficients per node, computed chunk by chunk as they are applied.
+    PerNode {
+        law: &'a AdaptLaw,
+        gamma: &'a [f64],
+        dt: f64,
+    },
 }
 
 /// Checks a time step.

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::RbfError;
+use crate::aligned::AlignedVec;
 use crate::kernel::ops::MAX_LANES;
 
 /// The centres `c_0 … c_{L−1}` of an RBF network over `ℝ^D`.
@@ -24,7 +25,8 @@ use crate::kernel::ops::MAX_LANES;
 pub struct Centres<const D: usize> {
     len: usize,
     stride: usize,
-    coords: Vec<f64>,
+    /// 64-byte aligned, so each vector load of 8 nodes' coordinates is one cache line.
+    coords: AlignedVec,
     grid: Option<Vec<Vec<f64>>>,
 }
 
@@ -57,8 +59,8 @@ impl<const D: usize> Centres<D> {
         let total = stride.checked_mul(D).ok_or(RbfError::NodeCount {
             what: "overflows usize",
         })?;
-        let mut coords = vec![0.0; total];
-        for (a, axis) in coords.chunks_exact_mut(stride).enumerate() {
+        let mut coords = AlignedVec::zeros(total);
+        for (a, axis) in coords.as_mut_slice().chunks_exact_mut(stride).enumerate() {
             for (k, c) in axis[..len].iter_mut().enumerate() {
                 *c = coord(a, k);
             }
@@ -86,13 +88,14 @@ impl<const D: usize> Centres<D> {
     /// Axis `a` of every node, `[c_0[a], …, c_{L−1}[a]]` (unpadded); `None` if `a ≥ D`.
     #[must_use]
     pub fn axis(&self, a: usize) -> Option<&[f64]> {
-        (a < D).then(|| &self.coords[a * self.stride..a * self.stride + self.len])
+        (a < D).then(|| &self.coords.as_slice()[a * self.stride..a * self.stride + self.len])
     }
 
     /// Centre `c_k`; `None` if `k ≥ L`.
     #[must_use]
     pub fn point(&self, k: usize) -> Option<[f64; D]> {
-        (k < self.len).then(|| core::array::from_fn(|a| self.coords[a * self.stride + k]))
+        (k < self.len)
+            .then(|| core::array::from_fn(|a| self.coords.as_slice()[a * self.stride + k]))
     }
 
     /// The per-axis levels if these centres are a tensor grid (see [`Centres::grid`]).
@@ -103,7 +106,7 @@ impl<const D: usize> Centres<D> {
 
     /// The padded SoA array (`D·stride` values) and its stride.
     pub(crate) fn padded(&self) -> (&[f64], usize) {
-        (&self.coords, self.stride)
+        (self.coords.as_slice(), self.stride)
     }
 }
 

@@ -1,5 +1,6 @@
 //! The hot path of the NN law: one basis evaluation shared by several weight blocks.
 
+use crate::adapt::Step;
 use crate::{AdaptLaw, RbfError, RbfNet, WeightBlock, check_len};
 
 /// One block's part of a fused step: its weights, law, per-output signals `s_i`, and where
@@ -19,7 +20,9 @@ pub struct BlockStep<'a> {
 impl<const D: usize> RbfNet<D> {
     /// The NN law's step, allocation-free: `φ = φ(z)` once into `phi` (length L), then for
     /// every block, `out_i = w_iᵀ φ` and one step of `ẇ_i = −Γ(φ s_i + σ w_i)` over `dt`,
-    /// each in a single pass over the weights.
+    /// each in a single pass over the weights (rows in groups of four sharing each load of
+    /// `φ`). Consecutive blocks that share a law (the same `&AdaptLaw`) share its step
+    /// coefficients, so `ExactDecay` costs its two `exp` calls once, not once per block.
     ///
     /// For the paper (M̂: 4 outputs, Ĉ: 4, Ĝ: 2; L = 256) pass three [`BlockStep`]s.
     ///
@@ -41,9 +44,16 @@ impl<const D: usize> RbfNet<D> {
             step.block.check_step(phi, step.signals, step.law, dt)?;
         }
         self.basis_into(z, phi)?;
+        // Blocks that share a law (the same reference) share its step coefficients.
+        let mut last: Option<(&AdaptLaw, Step<'_>)> = None;
         for step in steps.iter_mut() {
+            let rule = match last {
+                Some((law, rule)) if core::ptr::eq(law, step.law) => rule,
+                _ => step.law.step(dt),
+            };
+            last = Some((step.law, rule));
             step.block
-                .step_unchecked(phi, step.signals, step.law, dt, Some(step.out));
+                .step_unchecked(phi, step.signals, &rule, Some(step.out));
         }
         Ok(())
     }

@@ -39,6 +39,7 @@
 //! ```
 
 mod adapt;
+mod aligned;
 mod centres;
 mod error;
 pub mod exp;

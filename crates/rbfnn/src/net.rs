@@ -4,12 +4,14 @@ use faer::{Mat, MatRef};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::aligned::AlignedVec;
 use crate::kernel::{Kernel, dispatch, ops};
 use crate::{Centres, RbfError, Widths};
 
 /// The separable path keeps `Σ_a levels_a` values on the stack, at most this many (e.g. 8
 /// axes of 8 levels: 16.7 M nodes); larger grids use the direct path.
 pub const MAX_GRID_LEVELS: usize = 64;
+const _: () = assert!(MAX_GRID_LEVELS.is_multiple_of(ops::MAX_LANES));
 
 /// Rows per task of [`RbfNet::basis_batch`].
 const BATCH_ROWS: usize = 64;
@@ -25,27 +27,59 @@ const BATCH_ROWS: usize = 64;
 /// * **Separable grid** (automatic when the centres are a tensor grid with
 ///   [`Widths::Uniform`] and `Σ_a levels_a ≤` [`MAX_GRID_LEVELS`]): `φ_k = Π_a e_{a,j_a}`
 ///   with `e_{a,j} = exp(−(Z_a − level_a[j])²/b²)`: `Σ_a levels_a` exps (17 for the paper's
-///   grid instead of 256) and about `2L` products.
+///   grid instead of 256) and about `L` products (one pass over the output; see
+///   `kernel::ops::grid_product`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(try_from = "NetRepr<D>", into = "NetRepr<D>")]
 pub struct RbfNet<const D: usize> {
     centres: Centres<D>,
     widths: Widths,
-    /// `−1/b_k²`, padded with zeros like the centres.
-    neg_q: Vec<f64>,
-    grid: Option<GridPath>,
+    /// `−1/b_k²`, padded with zeros and aligned like the centres.
+    neg_q: AlignedVec,
+    grid: Option<GridPath<D>>,
     kernel: Kernel,
 }
 
 /// Data of the separable path.
 #[derive(Debug, Clone)]
-struct GridPath {
+struct GridPath<const D: usize> {
     /// Levels of all axes, concatenated.
     levels: Vec<f64>,
     /// Number of levels per axis.
-    counts: Vec<usize>,
+    counts: [usize; D],
+    /// Where each axis starts in `levels`.
+    offsets: [usize; D],
+    /// The leading axes whose nodes form the inner table of `ops::grid_product`: the
+    /// fewest with at least `MAX_LANES` nodes (all axes if the grid is smaller), the same
+    /// for every instruction set, so that all compute the same products.
+    inner: usize,
     /// `−1/b²`.
     neg_q: f64,
+}
+
+impl<const D: usize> GridPath<D> {
+    fn new(levels: &[Vec<f64>], b: f64) -> Self {
+        let mut counts = [0; D];
+        let mut offsets = [0; D];
+        let mut at = 0;
+        for ((count, offset), axis) in counts.iter_mut().zip(&mut offsets).zip(levels) {
+            (*count, *offset) = (axis.len(), at);
+            at += axis.len();
+        }
+        let mut inner = 0;
+        let mut nodes = 1;
+        while inner < D && nodes < ops::MAX_LANES {
+            nodes *= counts[inner];
+            inner += 1;
+        }
+        Self {
+            levels: levels.concat(),
+            counts,
+            offsets,
+            inner,
+            neg_q: -1.0 / (b * b),
+        }
+    }
 }
 
 impl<const D: usize> RbfNet<D> {
@@ -58,8 +92,8 @@ impl<const D: usize> RbfNet<D> {
     pub fn new(centres: Centres<D>, widths: Widths) -> Result<Self, RbfError> {
         widths.validate(centres.len())?;
         let (_, stride) = centres.padded();
-        let mut neg_q = vec![0.0; stride];
-        for (k, q) in neg_q[..centres.len()].iter_mut().enumerate() {
+        let mut neg_q = AlignedVec::zeros(stride);
+        for (k, q) in neg_q.as_mut_slice()[..centres.len()].iter_mut().enumerate() {
             let b = widths.get(k).unwrap_or(f64::NAN);
             *q = -1.0 / (b * b);
             if !q.is_finite() {
@@ -70,11 +104,7 @@ impl<const D: usize> RbfNet<D> {
             (Widths::Uniform(b), Some(levels))
                 if levels.iter().map(Vec::len).sum::<usize>() <= MAX_GRID_LEVELS =>
             {
-                Some(GridPath {
-                    levels: levels.concat(),
-                    counts: levels.iter().map(Vec::len).collect(),
-                    neg_q: -1.0 / (b * b),
-                })
+                Some(GridPath::new(levels, *b))
             }
             _ => None,
         };
@@ -214,37 +244,28 @@ impl<const D: usize> RbfNet<D> {
 
     fn direct_basis(&self, z: &[f64; D], out: &mut [f64]) {
         let (coords, stride) = self.centres.padded();
-        let neg_q = &self.neg_q;
+        let neg_q = self.neg_q.as_slice();
         dispatch!(self.kernel, |s| ops::basis(
             s, coords, stride, neg_q, z, out
         ));
     }
 
-    fn grid_basis(&self, grid: &GridPath, z: &[f64; D], out: &mut [f64]) {
+    fn grid_basis(&self, grid: &GridPath<D>, z: &[f64; D], out: &mut [f64]) {
+        // The arguments, zero-padded to whole vectors (MAX_GRID_LEVELS is a multiple of
+        // MAX_LANES), so the exps take no partial-vector path.
         let mut x = [0.0; MAX_GRID_LEVELS];
-        let mut offset = 0;
-        for (&za, &m) in z.iter().zip(&grid.counts) {
-            for (x, &level) in x[offset..offset + m]
-                .iter_mut()
-                .zip(&grid.levels[offset..offset + m])
-            {
+        for ((&za, &m), &at) in z.iter().zip(&grid.counts).zip(&grid.offsets) {
+            for (x, &level) in x[at..at + m].iter_mut().zip(&grid.levels[at..at + m]) {
                 let d = za - level;
                 *x = d * d * grid.neg_q;
             }
-            offset += m;
         }
-        let x = &x[..offset];
+        let x = &x[..grid.levels.len().div_ceil(ops::MAX_LANES) * ops::MAX_LANES];
         dispatch!(self.kernel, |s| {
             let mut e = [0.0; MAX_GRID_LEVELS];
             let e = &mut e[..x.len()];
             ops::exp_slice(s, x, e);
-            out[0] = 1.0;
-            let (mut len, mut offset) = (1, 0);
-            for &m in &grid.counts {
-                ops::expand(s, out, len, &e[offset..offset + m]);
-                len *= m;
-                offset += m;
-            }
+            ops::grid_product(s, e, &grid.counts, &grid.offsets, grid.inner, out);
         });
     }
 }

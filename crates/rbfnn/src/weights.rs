@@ -2,7 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::adapt::{AdaptLaw, Gain, check_dt};
+use crate::adapt::{AdaptLaw, Step, check_dt};
+use crate::aligned::AlignedVec;
 use crate::kernel::{Kernel, dispatch, ops};
 use crate::{RbfError, check_finite, check_len};
 
@@ -21,7 +22,7 @@ const COEFF_CHUNK: usize = 64;
 pub struct WeightBlock {
     outputs: usize,
     nodes: usize,
-    w: Vec<f64>,
+    w: AlignedVec,
     kernel: Kernel,
 }
 
@@ -42,7 +43,7 @@ impl WeightBlock {
         Self {
             outputs,
             nodes,
-            w: vec![0.0; outputs.saturating_mul(nodes)],
+            w: AlignedVec::zeros(outputs.saturating_mul(nodes)),
             kernel: Kernel::detect(),
         }
     }
@@ -61,7 +62,7 @@ impl WeightBlock {
         Ok(Self {
             outputs,
             nodes,
-            w: weights,
+            w: AlignedVec::from_slice(&weights),
             kernel: Kernel::detect(),
         })
     }
@@ -97,19 +98,19 @@ impl WeightBlock {
     /// If `output >= outputs()` (an index, like slice indexing).
     #[must_use]
     pub fn weights(&self, output: usize) -> &[f64] {
-        &self.w[output * self.nodes..(output + 1) * self.nodes]
+        &self.w.as_slice()[output * self.nodes..(output + 1) * self.nodes]
     }
 
     /// All weights, row-major.
     #[must_use]
     pub fn as_slice(&self) -> &[f64] {
-        &self.w
+        self.w.as_slice()
     }
 
     /// `‖W‖_F = (Σ_i Σ_k w_i[k]²)^½`.
     #[must_use]
     pub fn norm(&self) -> f64 {
-        self.w.iter().map(|w| w * w).sum::<f64>().sqrt()
+        self.w.as_slice().iter().map(|w| w * w).sum::<f64>().sqrt()
     }
 
     /// `out[i] = w_iᵀ φ`.
@@ -120,10 +121,10 @@ impl WeightBlock {
     pub fn predict_into(&self, phi: &[f64], out: &mut [f64]) -> Result<(), RbfError> {
         check_len("phi", self.nodes, phi.len())?;
         check_len("out", self.outputs, out.len())?;
-        check_finite("phi", phi)?;
+        self.check_phi(phi)?;
         let nodes = self.nodes.max(1);
         dispatch!(self.kernel, |s| {
-            for (o, w) in out.iter_mut().zip(self.w.chunks_exact(nodes)) {
+            for (o, w) in out.iter_mut().zip(self.w.as_slice().chunks_exact(nodes)) {
                 *o = ops::dot(s, w, phi);
             }
         });
@@ -145,8 +146,8 @@ impl WeightBlock {
         dt: f64,
     ) -> Result<(), RbfError> {
         self.check_step(phi, signals, law, dt)?;
-        check_finite("phi", phi)?;
-        self.step_unchecked(phi, signals, law, dt, None);
+        self.check_phi(phi)?;
+        self.step_unchecked(phi, signals, &law.step(dt), None);
         Ok(())
     }
 
@@ -165,8 +166,8 @@ impl WeightBlock {
     ) -> Result<(), RbfError> {
         self.check_step(phi, signals, law, dt)?;
         check_len("out", self.outputs, out.len())?;
-        check_finite("phi", phi)?;
-        self.step_unchecked(phi, signals, law, dt, Some(out));
+        self.check_phi(phi)?;
+        self.step_unchecked(phi, signals, &law.step(dt), Some(out));
         Ok(())
     }
 
@@ -185,36 +186,54 @@ impl WeightBlock {
         check_finite("signals", signals)
     }
 
+    /// `Err(NonFinite)` for a non-finite `φ`: a vector scan on this block's kernel (the
+    /// scalar scan names the index, on error only).
+    fn check_phi(&self, phi: &[f64]) -> Result<(), RbfError> {
+        if self.kernel.all_finite(phi) {
+            Ok(())
+        } else {
+            check_finite("phi", phi)
+        }
+    }
+
     /// The update, with the arguments already checked; predictions into `out` if given.
     pub(crate) fn step_unchecked(
         &mut self,
         phi: &[f64],
         signals: &[f64],
-        law: &AdaptLaw,
-        dt: f64,
+        step: &Step<'_>,
         mut out: Option<&mut [f64]>,
     ) {
         let (kernel, nodes) = (self.kernel, self.nodes);
         // `max(1)`: a block of zero nodes has no weights to visit (`chunks` needs a size).
         let row_len = nodes.max(1);
-        match &law.gain {
-            Gain::Scalar(gamma) => {
-                let c = law.coefficients(*gamma, dt);
-                let rows = self.w.chunks_exact_mut(row_len).zip(signals);
+        let w = self.w.as_mut_slice();
+        match *step {
+            Step::Uniform(c) => {
                 dispatch!(kernel, |s| {
-                    for (i, (w, &signal)) in rows.enumerate() {
-                        let y = ops::dot_update(s, w, phi, c.decay, -c.step * signal);
-                        if let Some(out) = out.as_deref_mut() {
-                            out[i] = y;
-                        }
-                    }
+                    let decay = s.splat(c.decay);
+                    ops::weight_pass(
+                        s,
+                        w.chunks_exact_mut(row_len),
+                        phi,
+                        [],
+                        #[inline(always)]
+                        |i| -c.step * signals[i],
+                        #[inline(always)]
+                        |w, p, [], drive| s.mul_add(p, drive, s.mul(w, decay)),
+                        #[inline(always)]
+                        |i, y| {
+                            if let Some(out) = out.as_deref_mut() {
+                                out[i] = y;
+                            }
+                        },
+                    );
                 });
             }
-            Gain::Diagonal(gamma) => {
+            Step::PerNode { law, gamma, dt } => {
                 if let Some(out) = out.as_deref_mut() {
                     out.fill(0.0);
                 }
-                let w = &mut self.w;
                 // The coefficients of a chunk of nodes are computed once for all outputs.
                 dispatch!(kernel, |s| {
                     let (mut decay, mut g) = ([0.0; COEFF_CHUNK], [0.0; COEFF_CHUNK]);
@@ -226,20 +245,25 @@ impl WeightBlock {
                             decay[j] = c.decay;
                             g[j] = -c.step * phi[k];
                         }
-                        let rows = w.chunks_exact_mut(row_len).zip(signals);
-                        for (i, (w, &signal)) in rows.enumerate() {
-                            let y = ops::dot_update_per_node(
-                                s,
-                                &mut w[start..end],
-                                &phi[start..end],
-                                &decay[..n],
-                                &g[..n],
-                                signal,
-                            );
-                            if let Some(out) = out.as_deref_mut() {
-                                out[i] += y;
-                            }
-                        }
+                        ops::weight_pass(
+                            s,
+                            w.chunks_exact_mut(row_len).map(
+                                #[inline(always)]
+                                |w| &mut w[start..end],
+                            ),
+                            &phi[start..end],
+                            [&decay[..n], &g[..n]],
+                            #[inline(always)]
+                            |i| signals[i],
+                            #[inline(always)]
+                            |w, _, [d, g], signal| s.mul_add(g, signal, s.mul(w, d)),
+                            #[inline(always)]
+                            |i, y| {
+                                if let Some(out) = out.as_deref_mut() {
+                                    out[i] += y;
+                                }
+                            },
+                        );
                     }
                 });
             }
@@ -260,7 +284,7 @@ impl From<WeightBlock> for BlockRepr {
         Self {
             outputs: b.outputs,
             nodes: b.nodes,
-            weights: b.w,
+            weights: b.w.into_vec(),
         }
     }
 }

@@ -4,7 +4,8 @@ mod common;
 
 use common::{Rng, paper_grid};
 use rbfnn::{
-    AdaptLaw, Centres, Discretisation, Gain, Kernel, RbfError, RbfNet, WeightBlock, Widths,
+    AdaptLaw, BlockStep, Centres, Discretisation, Gain, Isa, Kernel, RbfError, RbfNet, WeightBlock,
+    Widths,
 };
 
 fn law(gain: f64, sigma: f64, scheme: Discretisation) -> AdaptLaw {
@@ -252,4 +253,185 @@ fn invalid_laws_steps_and_sizes_are_errors_and_change_nothing() {
             .is_err()
     );
     assert_eq!(block, before);
+}
+
+/// The weight pass runs rows in groups of up to four and nodes in blocks of 16, whole
+/// vectors and a zero-padded partial one: every group size and tail, on every kernel,
+/// against the textbook step (and the scalar kernel), for both gains.
+#[test]
+fn weight_pass_matches_the_textbook_step_for_every_shape_and_kernel() {
+    let mut rng = Rng(11);
+    let scalar = Kernel::new(Isa::Scalar).unwrap();
+    for nodes in [1usize, 3, 7, 8, 9, 15, 16, 17, 24, 33, 64, 150, 256] {
+        let phi: Vec<f64> = (0..nodes).map(|_| rng.uniform(0.0, 1.0)).collect();
+        for outputs in 1..=9 {
+            let w: Vec<f64> = (0..outputs * nodes)
+                .map(|_| rng.uniform(-1.0, 1.0))
+                .collect();
+            let signals: Vec<f64> = (0..outputs).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            let (gamma, sigma, dt) = (50.0, 0.3, 1e-3);
+            let gains = [
+                Gain::Scalar(gamma),
+                Gain::Diagonal(
+                    (0..nodes)
+                        .map(|k| gamma * (1.0 + k as f64 * 0.01))
+                        .collect(),
+                ),
+            ];
+            for gain in gains {
+                let law = AdaptLaw::new(gain.clone(), sigma, Discretisation::Euler).unwrap();
+                let gamma_k = |k: usize| match &gain {
+                    Gain::Scalar(g) => *g,
+                    Gain::Diagonal(g) => g[k],
+                };
+                let mut reference = WeightBlock::from_weights(outputs, nodes, w.clone())
+                    .unwrap()
+                    .with_kernel(scalar);
+                let mut y_ref = vec![0.0; outputs];
+                reference
+                    .predict_adapt(&phi, &signals, &law, dt, &mut y_ref)
+                    .unwrap();
+                for kernel in Kernel::available() {
+                    let mut block = WeightBlock::from_weights(outputs, nodes, w.clone())
+                        .unwrap()
+                        .with_kernel(kernel);
+                    let mut y = vec![0.0; outputs];
+                    block
+                        .predict_adapt(&phi, &signals, &law, dt, &mut y)
+                        .unwrap();
+                    let what = format!("{:?}, {outputs} x {nodes}, {gain:?}", kernel.isa());
+                    for i in 0..outputs {
+                        let row = &w[i * nodes..(i + 1) * nodes];
+                        let naive: f64 = row.iter().zip(&phi).map(|(w, p)| w * p).sum();
+                        let scale: f64 = row.iter().zip(&phi).map(|(w, p)| (w * p).abs()).sum();
+                        assert!((y[i] - naive).abs() <= 1e-14 * scale, "{what}: y[{i}]");
+                        assert!((y[i] - y_ref[i]).abs() <= 1e-14 * scale, "{what}: y[{i}]");
+                        for k in 0..nodes {
+                            let g = gamma_k(k);
+                            let want =
+                                (1.0 - g * sigma * dt) * row[k] - g * dt * phi[k] * signals[i];
+                            let got = block.weights(i)[k];
+                            assert!(
+                                (got - want).abs() <= 1e-15 * (1.0 + want.abs()),
+                                "{what}: w[{i}][{k}]"
+                            );
+                        }
+                    }
+                    // The separate prediction sums in the same order as the fused one (a
+                    // diagonal gain sums the fused one per chunk of 64 nodes).
+                    let mut before = WeightBlock::from_weights(outputs, nodes, w.clone())
+                        .unwrap()
+                        .with_kernel(kernel);
+                    let mut y_sep = vec![0.0; outputs];
+                    before.predict_into(&phi, &mut y_sep).unwrap();
+                    if matches!(gain, Gain::Scalar(_)) || nodes <= 64 {
+                        assert_eq!(y, y_sep, "{what}");
+                    }
+                    before.adapt(&phi, &signals, &law, dt).unwrap();
+                    assert_eq!(before, block, "{what}");
+                }
+            }
+        }
+    }
+}
+
+/// The fused step computes each law's coefficients once and shares them among the blocks
+/// that use the same law; blocks with another law get their own.
+#[test]
+fn fused_network_step_equals_block_steps_with_shared_and_distinct_laws() {
+    let mut rng = Rng(12);
+    let net = RbfNet::new(
+        Centres::latin_hypercube(37, [(-1.0, 1.0); 9], 5).unwrap(),
+        Widths::Uniform(1.5),
+    )
+    .unwrap();
+    let a = law(100.0, 0.02, Discretisation::ExactDecay);
+    let b = law(30.0, 0.5, Discretisation::ExactDecay);
+    let c = AdaptLaw::new(
+        Gain::Diagonal(vec![7.0; 37]),
+        0.1,
+        Discretisation::ExactDecay,
+    )
+    .unwrap();
+    let laws = [&a, &a, &b, &a, &c];
+    for kernel in Kernel::available() {
+        let net = net.clone().with_kernel(kernel);
+        let blocks: Vec<WeightBlock> = (0..laws.len())
+            .map(|i| {
+                let w = (0..(i + 1) * 37).map(|_| rng.uniform(-1.0, 1.0)).collect();
+                WeightBlock::from_weights(i + 1, 37, w)
+                    .unwrap()
+                    .with_kernel(kernel)
+            })
+            .collect();
+        let signals: Vec<Vec<f64>> = (0..laws.len())
+            .map(|i| (0..=i).map(|_| rng.uniform(-1.0, 1.0)).collect())
+            .collect();
+        let z: [f64; 9] = rng.point(-1.0, 1.0);
+        let mut phi = vec![0.0; 37];
+        let mut fused = blocks.clone();
+        let mut outs: Vec<Vec<f64>> = (0..laws.len()).map(|i| vec![0.0; i + 1]).collect();
+        let mut steps: Vec<BlockStep<'_>> = fused
+            .iter_mut()
+            .zip(&mut outs)
+            .zip(laws.iter().zip(&signals))
+            .map(|((block, out), (law, signals))| BlockStep {
+                block,
+                law,
+                signals,
+                out,
+            })
+            .collect();
+        net.predict_adapt(&z, 1e-3, &mut phi, &mut steps).unwrap();
+        let mut separate = blocks;
+        for (i, block) in separate.iter_mut().enumerate() {
+            let mut y = vec![0.0; i + 1];
+            block
+                .predict_adapt(&phi, &signals[i], laws[i], 1e-3, &mut y)
+                .unwrap();
+            assert_eq!(y, outs[i], "{:?} block {i}", kernel.isa());
+        }
+        assert_eq!(fused, separate, "{:?}", kernel.isa());
+    }
+}
+
+#[test]
+fn a_non_finite_phi_is_rejected_on_every_kernel_wherever_it_is() {
+    for kernel in Kernel::available() {
+        for nodes in [1usize, 8, 19, 256] {
+            for at in [0, nodes / 2, nodes - 1] {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut phi = vec![0.5; nodes];
+                    phi[at] = bad;
+                    let mut block = WeightBlock::zeros(2, nodes).with_kernel(kernel);
+                    let law = law(1.0, 0.0, Discretisation::Euler);
+                    let want = RbfError::NonFinite {
+                        what: "phi",
+                        index: at,
+                    };
+                    let mut y = [0.0; 2];
+                    assert_eq!(block.predict_into(&phi, &mut y), Err(want.clone()));
+                    assert_eq!(block.adapt(&phi, &[1.0, 1.0], &law, 0.1), Err(want.clone()));
+                    assert_eq!(
+                        block.predict_adapt(&phi, &[1.0, 1.0], &law, 0.1, &mut y),
+                        Err(want)
+                    );
+                    assert_eq!(block, WeightBlock::zeros(2, nodes));
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn weights_stay_the_same_through_clone_and_serde() {
+    let w: Vec<f64> = (0..3 * 21).map(|i| f64::from(i) * 0.25 - 3.0).collect();
+    let block = WeightBlock::from_weights(3, 21, w.clone()).unwrap();
+    assert_eq!(block.as_slice(), &w[..]);
+    let copy = block.clone();
+    assert_eq!(copy.as_slice(), &w[..]);
+    assert_eq!(copy.weights(2), &w[42..]);
+    let json = serde_json::to_string(&copy).unwrap();
+    let back: WeightBlock = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, block);
 }

@@ -100,6 +100,48 @@ fn grid_path_matches_direct_path_and_formula_on_every_kernel() {
     }
 }
 
+/// The separable path splits the grid into an inner table (the first axes, at least 8 nodes
+/// when the grid has them) and row factors: uneven levels, single-level axes, tables that
+/// are not a whole number of vectors, grids smaller than a vector.
+#[test]
+fn grid_path_matches_the_formula_on_uneven_grids_on_every_kernel() {
+    let mut rng = Rng(8);
+    let shapes: [[usize; 4]; 9] = [
+        [3, 3, 3, 1],
+        [2, 5, 1, 3],
+        [1, 1, 1, 1],
+        [7, 1, 1, 1],
+        [3, 3, 2, 2],
+        [1, 9, 2, 1],
+        [8, 4, 1, 2],
+        [2, 2, 2, 2],
+        [16, 1, 3, 1],
+    ];
+    for shape in shapes {
+        let axes = core::array::from_fn(|a| rbfnn::GridAxis::new(-1.0, 1.0, shape[a]));
+        let centres = Centres::<4>::grid(axes).unwrap();
+        for kernel in Kernel::available() {
+            let net = RbfNet::new(centres.clone(), Widths::Uniform(0.9))
+                .unwrap()
+                .with_kernel(kernel);
+            assert!(net.uses_grid_path());
+            let mut phi = vec![f64::NAN; net.nodes()];
+            for scale in [0.5, 2.0, 40.0] {
+                let z: [f64; 4] = rng.point(-scale, scale);
+                net.basis_into(&z, &mut phi).unwrap();
+                for (k, &got) in phi.iter().enumerate() {
+                    let (want, x) = gaussian(&z, &centres.point(k).unwrap(), 0.9);
+                    assert!(
+                        within_bound(got, want, x, 4, 2.0 * 4.0 - 1.0),
+                        "{:?} {shape:?} node {k}: {got:e} vs {want:e}",
+                        kernel.isa()
+                    );
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn per_node_widths_or_large_grids_take_the_direct_path() {
     let per_node = RbfNet::new(paper_grid(), Widths::PerNode(vec![1.0; 256])).unwrap();

@@ -166,6 +166,11 @@ impl Kernel {
         self.token
     }
 
+    /// Whether every value of `x` is finite: a vector scan (see [`ops::all_finite`]).
+    pub(crate) fn all_finite(self, x: &[f64]) -> bool {
+        dispatch!(self, |s| ops::all_finite(s, x))
+    }
+
     /// `out[i] = exp(x[i])` with this kernel's vectorised `exp` (error bound: see
     /// [`crate::exp`]).
     ///

@@ -44,50 +44,6 @@ fn for_each_vector<S: Simd>(s: S, out: &mut [f64], mut f: impl FnMut(usize) -> S
     }
 }
 
-/// The fold behind the weight passes: `Σ` of the lanes of `acc ← f(acc, io_i, ins_i)`
-/// over the vectors `io_i = io[i..i+LANES]` (updated in place by `f`) and the matching
-/// vectors of every input (each at least `io.len()` long). Four interleaved accumulators hide
-/// the `mul_add` latency; the partial last vector goes through zero-padded copies.
-#[inline(always)]
-fn fold_vectors<S: Simd, const N: usize>(
-    s: S,
-    io: &mut [f64],
-    ins: [&[f64]; N],
-    mut f: impl FnMut(S::V, &mut [f64], [&[f64]; N]) -> S::V,
-) -> f64 {
-    let step = S::LANES;
-    let n = io.len();
-    let full = n - n % step;
-    let mut acc = [s.splat(0.0); 4];
-    let mut i = 0;
-    while i + 4 * step <= full {
-        for (j, acc) in acc.iter_mut().enumerate() {
-            let k = i + j * step;
-            *acc = f(*acc, &mut io[k..k + step], ins.map(|x| &x[k..k + step]));
-        }
-        i += 4 * step;
-    }
-    while i < full {
-        acc[0] = f(acc[0], &mut io[i..i + step], ins.map(|x| &x[i..i + step]));
-        i += step;
-    }
-    if full < n {
-        let mut io_tmp = [0.0; MAX_LANES];
-        let mut in_tmp = [[0.0; MAX_LANES]; N];
-        io_tmp[..n - full].copy_from_slice(&io[full..]);
-        for (tmp, x) in in_tmp.iter_mut().zip(ins) {
-            tmp[..n - full].copy_from_slice(&x[full..n]);
-        }
-        acc[0] = f(
-            acc[0],
-            &mut io_tmp,
-            core::array::from_fn(|j| &in_tmp[j][..]),
-        );
-        io[full..].copy_from_slice(&io_tmp[..n - full]);
-    }
-    s.reduce_sum(s.add(s.add(acc[0], acc[1]), s.add(acc[2], acc[3])))
-}
-
 /// Gaussian basis, direct: `out[k] = exp(−‖z − c_k‖² · q_k)` with `q_k = 1/b_k²`, passed
 /// negated as `neg_q[k]`.
 ///
@@ -110,6 +66,9 @@ pub(crate) fn basis<S: Simd, const D: usize>(
         *za = s.splat(z[a]);
         *axis = &coords[a * stride..(a + 1) * stride];
     }
+    // Phase 1: the arguments (short dependency chains), phase 2: their exps in place, so
+    // that the out-of-order window holds more independent exps (measured faster than one
+    // pass, and than staging the arguments in an aligned stack chunk).
     for_each_vector(
         s,
         out,
@@ -121,9 +80,53 @@ pub(crate) fn basis<S: Simd, const D: usize>(
                 let d = s.sub(s.load(&axis[k..]), za);
                 acc[a % 2] = s.mul_add(d, d, acc[a % 2]);
             }
-            exp_v(s, s.mul(s.add(acc[0], acc[1]), s.load(&neg_q[k..])))
+            s.mul(s.add(acc[0], acc[1]), s.load(&neg_q[k..]))
         },
     );
+    exp_in_place(s, out);
+}
+
+/// `x[i] = exp(x[i])`.
+#[inline(always)]
+fn exp_in_place<S: Simd>(s: S, x: &mut [f64]) {
+    let mut whole = x.chunks_exact_mut(S::LANES);
+    for x in &mut whole {
+        let v = exp_v(s, s.load(x));
+        s.store(x, v);
+    }
+    let x = whole.into_remainder();
+    if !x.is_empty() {
+        let v = exp_v(s, s.load(&pad(x)));
+        let mut tmp = [0.0; MAX_LANES];
+        s.store(&mut tmp, v);
+        let n = x.len();
+        x.copy_from_slice(&tmp[..n]);
+    }
+}
+
+/// Whether every `x[i]` is finite: `x·0` is `0` for finite `x` and NaN for ±∞ or NaN, so the
+/// sum of these products is `0` exactly when all are finite (one `mul_add` per vector; the
+/// padded tail adds zeros).
+#[inline(always)]
+pub(crate) fn all_finite<S: Simd>(s: S, x: &[f64]) -> bool {
+    let zero = s.splat(0.0);
+    let mut acc = [zero; 2];
+    let (blocks, rest) = x.as_chunks::<BLOCK>();
+    let tail = walk_vectors::<S>(
+        x.len(),
+        #[inline(always)]
+        |at, u| {
+            let v = s.load(match at {
+                At::Block(b, o) => &blocks[b][o..],
+                At::Rest(i) => &rest[i..],
+            });
+            acc[u] = s.mul_add(v, zero, acc[u]);
+        },
+    );
+    if tail < rest.len() {
+        acc[0] = s.mul_add(s.load(&pad(&rest[tail..])), zero, acc[0]);
+    }
+    s.reduce_sum(s.add(acc[0], acc[1])) == 0.0
 }
 
 /// `out[i] = exp(x[i])`; `x.len() == out.len()` (checked by the caller).
@@ -137,104 +140,364 @@ pub(crate) fn exp_slice<S: Simd>(s: S, x: &[f64], out: &mut [f64]) {
     );
 }
 
-/// `Σ_k w_k φ_k` over `w.len()` terms (`phi.len() ≥ w.len()`), with four accumulators.
+/// Values per block of [`walk_vectors`]: two vectors of the widest implementation.
+const BLOCK: usize = 2 * MAX_LANES;
+
+/// Where a vector of [`walk_vectors`] starts.
+#[derive(Clone, Copy)]
+enum At {
+    /// Offset `.1` in block `.0` of [`BLOCK`] values: callers index `as_chunks` arrays,
+    /// whose lengths the compiler knows, so the main loop carries no bounds checks.
+    Block(usize, usize),
+    /// Offset in the values past the whole blocks (the `as_chunks` remainder).
+    Rest(usize),
+}
+
+/// Calls `f(at, u)` for every whole vector of `n` values in order, with `u` the accumulator
+/// it feeds: vector `v` goes to accumulator `v mod 2` (two independent `mul_add` chains
+/// hide its latency). Returns the offset of the partial last vector in the remainder past
+/// the blocks (its length if there is no partial vector); callers feed it to accumulator 0.
+///
+/// This walk fixes the summation order of every dot product of the crate (see [`dot`]), so
+/// the fused and the separate predictions agree bit for bit.
+#[inline(always)]
+fn walk_vectors<S: Simd>(n: usize, mut f: impl FnMut(At, usize)) -> usize {
+    let step = S::LANES;
+    for b in 0..n / BLOCK {
+        for v in 0..BLOCK / step {
+            f(At::Block(b, v * step), v % 2);
+        }
+    }
+    let rest = n % BLOCK;
+    let full = rest - rest % step;
+    let mut i = 0;
+    while i + 2 * step <= full {
+        f(At::Rest(i), 0);
+        f(At::Rest(i + step), 1);
+        i += 2 * step;
+    }
+    if i < full {
+        f(At::Rest(i), 0);
+    }
+    full
+}
+
+/// `Σ_k w_k φ_k` over `w.len()` terms (`phi.len() ≥ w.len()`), summed in the order of
+/// [`walk_vectors`], the zero-padded partial last vector into the first accumulator, then
+/// the lanes of the two accumulators' sum.
 #[inline(always)]
 pub(crate) fn dot<S: Simd>(s: S, w: &[f64], phi: &[f64]) -> f64 {
-    let step = S::LANES;
-    let mut acc = [s.splat(0.0); 4];
-    let mut i = 0;
-    while i + 4 * step <= w.len() {
-        for (j, acc) in acc.iter_mut().enumerate() {
-            let k = i + j * step;
-            *acc = s.mul_add(s.load(&w[k..k + step]), s.load(&phi[k..k + step]), *acc);
-        }
-        i += 4 * step;
-    }
-    while i < w.len() {
-        acc[0] = s.mul_add(load_padded(s, w, i), load_padded(s, phi, i), acc[0]);
-        i += step;
-    }
-    s.reduce_sum(s.add(s.add(acc[0], acc[1]), s.add(acc[2], acc[3])))
-}
-
-/// Fused predict + adapt of one weight vector with node-independent coefficients:
-/// returns `Σ_k w_k φ_k` with the weights on entry, and sets `w_k ← decay·w_k + drive·φ_k`.
-/// One pass over `w`; `phi.len() ≥ w.len()`.
-#[inline(always)]
-pub(crate) fn dot_update<S: Simd>(s: S, w: &mut [f64], phi: &[f64], decay: f64, drive: f64) -> f64 {
-    let (decay, drive) = (s.splat(decay), s.splat(drive));
-    fold_vectors(
-        s,
-        w,
-        [phi],
+    let ((w_blocks, w_rest), (p_blocks, p_rest)) =
+        (w.as_chunks::<BLOCK>(), phi[..w.len()].as_chunks::<BLOCK>());
+    let mut acc = [s.splat(0.0); 2];
+    let tail = walk_vectors::<S>(
+        w.len(),
         #[inline(always)]
-        |acc, w, [p]| {
-            let (wv, p) = (s.load(w), s.load(p));
-            s.store(w, s.mul_add(p, drive, s.mul(wv, decay)));
-            s.mul_add(wv, p, acc)
+        |at, u| {
+            let (w, p) = match at {
+                At::Block(b, o) => (&w_blocks[b][o..], &p_blocks[b][o..]),
+                At::Rest(i) => (&w_rest[i..], &p_rest[i..]),
+            };
+            acc[u] = s.mul_add(s.load(w), s.load(p), acc[u]);
         },
-    )
+    );
+    if tail < w_rest.len() {
+        let (w, p) = (pad(&w_rest[tail..]), pad(&p_rest[tail..]));
+        acc[0] = s.mul_add(s.load(&w), s.load(&p), acc[0]);
+    }
+    s.reduce_sum(s.add(acc[0], acc[1]))
 }
 
-/// Fused predict + adapt with per-node coefficients: returns `Σ_k w_k φ_k` (weights on
-/// entry) and sets `w_k ← decay_k·w_k + signal·g_k`, where the caller passes
-/// `g_k = −h_k φ_k`. `phi`, `decay`, `g` have at least `w.len()` entries.
+/// `x` (at most [`MAX_LANES`] values) zero-padded to a whole vector.
 #[inline(always)]
-pub(crate) fn dot_update_per_node<S: Simd>(
+fn pad(x: &[f64]) -> [f64; MAX_LANES] {
+    let mut tmp = [0.0; MAX_LANES];
+    tmp[..x.len()].copy_from_slice(x);
+    tmp
+}
+
+/// Rows per pass of [`weight_pass`]: each vector of `φ` (and of the per-node inputs) is
+/// loaded once for this many weight rows.
+const ROWS: usize = 4;
+
+/// The fused predict + adapt of a weight block: for every row `w_r` (each of `phi.len()`
+/// values), `emit(r, Σ_k w_rk φ_k)` with the weights on entry (summed as [`dot`] sums), and,
+/// vector by vector, `w_r ← update(w_r, φ, ins, c_r)` with `c_r = splat(row_coef(r))` and
+/// `ins` the matching vectors of the per-node inputs (each at least `phi.len()` long).
+///
+/// One pass over the weights, reading each `w` vector once; rows go in groups of [`ROWS`]
+/// that share every load of `φ` and `ins`.
+#[inline(always)]
+pub(crate) fn weight_pass<'w, S: Simd, const N: usize>(
     s: S,
-    w: &mut [f64],
+    rows: impl ExactSizeIterator<Item = &'w mut [f64]>,
     phi: &[f64],
-    decay: &[f64],
-    g: &[f64],
-    signal: f64,
-) -> f64 {
-    let signal = s.splat(signal);
-    fold_vectors(
+    ins: [&[f64]; N],
+    row_coef: impl Fn(usize) -> f64,
+    update: impl Fn(S::V, S::V, [S::V; N], S::V) -> S::V,
+    mut emit: impl FnMut(usize, f64),
+) {
+    let n = phi.len();
+    let mut cut = ins;
+    for x in &mut cut {
+        *x = &x[..n];
+    }
+    let group = Group {
         s,
-        w,
-        [phi, decay, g],
-        #[inline(always)]
-        |acc, w, [p, d, g]| {
-            let wv = s.load(w);
-            s.store(w, s.mul_add(s.load(g), signal, s.mul(wv, s.load(d))));
-            s.mul_add(wv, s.load(p), acc)
-        },
-    )
+        phi,
+        ins: cut,
+        update: &update,
+    };
+    let mut rows = rows;
+    let mut first = 0;
+    while rows.len() > 0 {
+        let coef = |j| row_coef(first + j);
+        let y: &[f64] = match rows.len() {
+            1 => &group.run::<1>(&mut rows, coef),
+            2 => &group.run::<2>(&mut rows, coef),
+            3 => &group.run::<3>(&mut rows, coef),
+            _ => &group.run::<ROWS>(&mut rows, coef),
+        };
+        for (j, &y) in y.iter().enumerate() {
+            emit(first + j, y);
+        }
+        first += y.len();
+    }
 }
 
-/// Tensor-product expansion for the separable grid path. On entry `out[..len]` holds the
-/// products over the axes so far; on exit `out[j·len + i] = out_in[i]·f[j]` for
-/// `j < f.len()`, `i < len` (the new axis varies slowest). `out.len() ≥ len·f.len()`.
+/// What the row groups of one [`weight_pass`] share.
+struct Group<'a, S: Simd, const N: usize, U> {
+    s: S,
+    phi: &'a [f64],
+    /// The per-node inputs, cut to `phi.len()`.
+    ins: [&'a [f64]; N],
+    update: &'a U,
+}
+
+/// One row of a group: its whole blocks and the rest.
+type Row<'w> = (&'w mut [[f64; BLOCK]], &'w mut [f64]);
+
+impl<S: Simd, const N: usize, U> Group<'_, S, N, U>
+where
+    U: Fn(S::V, S::V, [S::V; N], S::V) -> S::V,
+{
+    /// [`weight_pass`] for the next `R` rows of `rows` (which has at least `R` left), with
+    /// row coefficients `coef(j)`, `j < R`; returns their predictions.
+    ///
+    /// Written with plain loops: `array::map` and `array::from_fn` are not always inlined,
+    /// and a vector operation in a closure they call would leave the `#[target_feature]`
+    /// function.
+    #[inline(always)]
+    fn run<'w, const R: usize>(
+        &self,
+        rows: &mut impl Iterator<Item = &'w mut [f64]>,
+        coef: impl Fn(usize) -> f64,
+    ) -> [f64; R] {
+        let (s, n) = (self.s, self.phi.len());
+        let mut w: [Row<'w>; R] = core::array::from_fn(|_| (&mut [][..], &mut [][..]));
+        for (w, row) in w.iter_mut().zip(rows) {
+            *w = row[..n].as_chunks_mut::<BLOCK>();
+        }
+        let mut c = [s.splat(0.0); R];
+        for (j, c) in c.iter_mut().enumerate() {
+            *c = s.splat(coef(j));
+        }
+        let mut acc = [[s.splat(0.0); 2]; R];
+        let (p_blocks, p_rest) = self.phi.as_chunks::<BLOCK>();
+        let tail = walk_vectors::<S>(
+            n,
+            #[inline(always)]
+            |at, u| {
+                let mut x = [s.splat(0.0); N];
+                for (x, input) in x.iter_mut().zip(self.ins) {
+                    *x = s.load(match at {
+                        At::Block(b, o) => &input.as_chunks::<BLOCK>().0[b][o..],
+                        At::Rest(i) => &input.as_chunks::<BLOCK>().1[i..],
+                    });
+                }
+                let p = s.load(match at {
+                    At::Block(b, o) => &p_blocks[b][o..],
+                    At::Rest(i) => &p_rest[i..],
+                });
+                for ((w, acc), &c) in w.iter_mut().zip(&mut acc).zip(&c) {
+                    let w = match at {
+                        At::Block(b, o) => &mut w.0[b][o..],
+                        At::Rest(i) => &mut w.1[i..],
+                    };
+                    self.vector(w, p, x, c, &mut acc[u]);
+                }
+            },
+        );
+        if tail < p_rest.len() {
+            // The partial last vector through zero-padded copies: the same operations.
+            let mut x = [s.splat(0.0); N];
+            for (x, input) in x.iter_mut().zip(self.ins) {
+                *x = s.load(&pad(&input.as_chunks::<BLOCK>().1[tail..]));
+            }
+            let p = s.load(&pad(&p_rest[tail..]));
+            for ((w, acc), &c) in w.iter_mut().zip(&mut acc).zip(&c) {
+                let w = &mut w.1[tail..];
+                let mut tmp = pad(w);
+                self.vector(&mut tmp, p, x, c, &mut acc[0]);
+                let m = w.len();
+                w.copy_from_slice(&tmp[..m]);
+            }
+        }
+        let mut y = [0.0; R];
+        for (y, [a, b]) in y.iter_mut().zip(acc) {
+            *y = s.reduce_sum(s.add(a, b));
+        }
+        y
+    }
+
+    /// One vector of one row (`w` starts at it; `p`, `x`: the matching vectors of `φ` and
+    /// the inputs): the update, and `acc += w·φ`.
+    #[inline(always)]
+    fn vector(&self, w: &mut [f64], p: S::V, x: [S::V; N], c: S::V, acc: &mut S::V) {
+        let s = self.s;
+        let wv = s.load(w);
+        s.store(w, (self.update)(wv, p, x, c));
+        *acc = s.mul_add(wv, p, *acc);
+    }
+}
+
+/// Tensor-product expansion: on entry `out[..len]` holds the products over the axes so far;
+/// on exit `out[j·len + i] = out_in[i]·f[j]` for `j < f.len()`, `i < len` (the new axis
+/// varies slowest). `out.len() ≥ len·f.len()`.
 ///
 /// Stages shorter than a vector run as scalar loops (same IEEE products, no padding).
 #[inline(always)]
-pub(crate) fn expand<S: Simd>(s: S, out: &mut [f64], len: usize, f: &[f64]) {
+fn expand<S: Simd>(s: S, out: &mut [f64], len: usize, f: &[f64]) {
     let Some((&f0, rest)) = f.split_first() else {
         return;
     };
     let (head, tail) = out.split_at_mut(len);
     for (&fj, block) in rest.iter().zip(tail.chunks_exact_mut(len)) {
-        if len < S::LANES {
-            for (b, &h) in block.iter_mut().zip(head.iter()) {
-                *b = h * fj;
-            }
-        } else {
-            let fj = s.splat(fj);
-            for_each_vector(
-                s,
-                block,
-                #[inline(always)]
-                |i| s.mul(load_padded(s, head, i), fj),
-            );
-        }
+        scale(s, block, head, fj);
     }
-    if len < S::LANES {
-        head.iter_mut().for_each(|h| *h *= f0);
-    } else {
-        let f0 = s.splat(f0);
-        for i in (0..len).step_by(S::LANES) {
-            let v = s.mul(load_padded(s, head, i), f0);
-            store_padded(s, head, i, v);
+    scale_in_place(s, head, f0);
+}
+
+/// `dst[i] = src[i]·f` (`src.len() ≥ dst.len()`): whole vectors, then the partial last one
+/// zero-padded; shorter than a vector: a scalar loop (the same IEEE products).
+#[inline(always)]
+fn scale<S: Simd>(s: S, dst: &mut [f64], src: &[f64], f: f64) {
+    if dst.len() < S::LANES {
+        for (d, &x) in dst.iter_mut().zip(src) {
+            *d = x * f;
         }
+        return;
+    }
+    let f = s.splat(f);
+    let src = &src[..dst.len()];
+    let mut dst = dst.chunks_exact_mut(S::LANES);
+    let mut src = src.chunks_exact(S::LANES);
+    for (d, x) in (&mut dst).zip(&mut src) {
+        s.store(d, s.mul(s.load(x), f));
+    }
+    let (d, x) = (dst.into_remainder(), src.remainder());
+    if !d.is_empty() {
+        let v = s.mul(s.load(&pad(x)), f);
+        let mut tmp = [0.0; MAX_LANES];
+        s.store(&mut tmp, v);
+        let n = d.len();
+        d.copy_from_slice(&tmp[..n]);
     }
 }
+
+/// `x[i] *= f`, as [`scale`] does it.
+#[inline(always)]
+fn scale_in_place<S: Simd>(s: S, x: &mut [f64], f: f64) {
+    if x.len() < S::LANES {
+        x.iter_mut().for_each(|x| *x *= f);
+        return;
+    }
+    let f = s.splat(f);
+    let mut whole = x.chunks_exact_mut(S::LANES);
+    for x in &mut whole {
+        let v = s.mul(s.load(x), f);
+        s.store(x, v);
+    }
+    let x = whole.into_remainder();
+    if !x.is_empty() {
+        let v = s.mul(s.load(&pad(x)), f);
+        let mut tmp = [0.0; MAX_LANES];
+        s.store(&mut tmp, v);
+        let n = x.len();
+        x.copy_from_slice(&tmp[..n]);
+    }
+}
+
+/// The products over the axes of `counts`/`offsets` (as in [`grid_product`]), expanded into
+/// `buf` (first axis fastest); returns their number.
+#[inline(always)]
+fn axes_product<S: Simd>(
+    s: S,
+    buf: &mut [f64],
+    e: &[f64],
+    counts: &[usize],
+    offsets: &[usize],
+) -> usize {
+    buf[0] = 1.0;
+    let mut len = 1;
+    for (&m, &at) in counts.iter().zip(offsets) {
+        expand(s, buf, len, &e[at..at + m]);
+        len *= m;
+    }
+    len
+}
+
+/// The separable grid basis from the per-axis factors: `out[k] = Π_a e_{a, j_a(k)}` for the
+/// node `k = j_0 + m_0·(j_1 + m_1·(…))`, where axis `a` has `counts[a]` levels whose factors
+/// are `e[offsets[a]..][..counts[a]]`; `out.len() = Π_a counts[a]`.
+///
+/// The first `inner` axes (`P = Π_{a<inner} m_a` nodes) are expanded into the table
+/// `T = out[..P]`, the other axes into the row factors `U` (`L/P` of them, first outer axis
+/// fastest) in the last `L/P` entries of `out`; then row `o` of `P` nodes is `U[o]·T`, one
+/// vector product per vector of nodes. Rows are written in increasing order, and row `o`
+/// overwrites at most `U[..=o]` (row `o` ends at `(o+1)P ≤ L − L/P + o + 1`, as
+/// `o + 1 ≤ L/P`), each read before; `T` (row 0) is scaled last. With two or more rows
+/// `P ≥ 8`, so `U` does not overlap `T`. About `L + 2(P + L/P)` products, each
+/// node the product of its D factors with D − 1 roundings (a factor 1 is exact).
+#[inline(always)]
+pub(crate) fn grid_product<S: Simd, const D: usize>(
+    s: S,
+    e: &[f64],
+    counts: &[usize; D],
+    offsets: &[usize; D],
+    inner: usize,
+    out: &mut [f64],
+) {
+    let l = out.len();
+    let p = axes_product(s, out, e, &counts[..inner], &offsets[..inner]);
+    let rows: usize = counts[inner..].iter().product();
+    if rows < 2 {
+        return; // No outer axes (or only single-level ones: all factors in T already).
+    }
+    axes_product(
+        s,
+        &mut out[l - rows..],
+        e,
+        &counts[inner..],
+        &offsets[inner..],
+    );
+    let u0 = out[l - rows];
+    let (table, rest) = out.split_at_mut(p);
+    // The factors of rows 1.. are copied out a chunk at a time, before any row of the chunk
+    // is written (which the order above allows), so the row loop streams `rest` alone.
+    let mut u = [0.0; ROW_CHUNK];
+    for first in (1..rows).step_by(ROW_CHUNK) {
+        let n = (rows - first).min(ROW_CHUNK);
+        let at = l - rows + first - p;
+        u[..n].copy_from_slice(&rest[at..at + n]);
+        let dst = &mut rest[(first - 1) * p..(first - 1 + n) * p];
+        // Rows by index products, not `chunks_exact_mut(p)` (a division by the run-time `p`).
+        for (o, &u) in u[..n].iter().enumerate() {
+            scale(s, &mut dst[o * p..(o + 1) * p], table, u);
+        }
+    }
+    scale_in_place(s, table, u0);
+}
+
+/// Rows of [`grid_product`] whose factors are copied out at a time.
+const ROW_CHUNK: usize = 64;

@@ -1,0 +1,96 @@
+//! `f64` buffers that start on a 64-byte boundary.
+
+/// Bytes of one AVX-512 vector, and of a cache line.
+const ALIGN_BYTES: usize = 64;
+
+/// Slack elements that let the values start on an [`ALIGN_BYTES`] boundary.
+const ALIGN_SLACK: usize = ALIGN_BYTES / core::mem::size_of::<f64>() - 1;
+
+/// A fixed-length `f64` buffer whose first value sits on a 64-byte boundary: the arrays the
+/// kernels stream (centre axes, `−1/b²`, weight rows) then split into whole cache lines, and
+/// no 512-bit load or store straddles two (on Sapphire Rapids a straddling access costs a
+/// second load or store cycle: with the 16-byte alignment of `malloc` the paper's weight pass
+/// was ≈ 30 % slower).
+///
+/// Safe code only: `ALIGN_SLACK` spare values and the offset of the first aligned one,
+/// recomputed for every new allocation (a clone is one).
+#[derive(Debug)]
+pub(crate) struct AlignedVec {
+    buf: Vec<f64>,
+    start: usize,
+    len: usize,
+}
+
+impl AlignedVec {
+    /// `values`, copied into an aligned buffer.
+    pub(crate) fn from_slice(values: &[f64]) -> Self {
+        let mut v = Self::zeros(values.len());
+        v.as_mut_slice().copy_from_slice(values);
+        v
+    }
+
+    /// `len` zeros.
+    ///
+    /// # Panics
+    /// If the allocation fails or its size overflows, like `vec!`.
+    pub(crate) fn zeros(len: usize) -> Self {
+        let buf = vec![0.0; len.checked_add(ALIGN_SLACK).expect("capacity overflow")];
+        // `align_offset` may in principle decline (usize::MAX): the values are then merely
+        // unaligned, which costs speed only.
+        let start = buf.as_ptr().align_offset(ALIGN_BYTES);
+        let start = if start <= ALIGN_SLACK { start } else { 0 };
+        Self { buf, start, len }
+    }
+
+    pub(crate) fn as_slice(&self) -> &[f64] {
+        &self.buf[self.start..self.start + self.len]
+    }
+
+    pub(crate) fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.buf[self.start..self.start + self.len]
+    }
+
+    /// The values as a plain vector (reusing the buffer).
+    pub(crate) fn into_vec(self) -> Vec<f64> {
+        let mut buf = self.buf;
+        buf.truncate(self.start + self.len);
+        buf.drain(..self.start);
+        buf
+    }
+}
+
+impl Clone for AlignedVec {
+    fn clone(&self) -> Self {
+        Self::from_slice(self.as_slice())
+    }
+}
+
+impl PartialEq for AlignedVec {
+    fn eq(&self, other: &Self) -> bool {
+        self.as_slice() == other.as_slice()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_start_aligned_and_survive_clone_and_into_vec() {
+        for len in [0usize, 1, 7, 8, 9, 100, 2560] {
+            let values: Vec<f64> = (0..len).map(|i| i as f64 - 3.5).collect();
+            let v = AlignedVec::from_slice(&values);
+            let copy = v.clone();
+            for buf in [&v, &copy] {
+                assert_eq!(buf.as_slice(), &values[..]);
+                assert_eq!(
+                    buf.as_slice().as_ptr() as usize % ALIGN_BYTES,
+                    0,
+                    "len {len}"
+                );
+            }
+            assert_eq!(copy, v);
+            assert_eq!(v.into_vec(), values);
+        }
+    }
+}
