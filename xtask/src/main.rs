@@ -8,6 +8,7 @@
 
 mod bench;
 mod claims;
+mod figures;
 mod report;
 mod sim;
 mod validate;

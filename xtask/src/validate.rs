@@ -10,8 +10,8 @@ use std::path::Path;
 
 use crate::Error;
 use crate::claims::{Bound, Claim, Kind, fmt_num};
-use crate::report;
 use crate::sim::{self, SeaSim, Summary};
+use crate::{figures, report};
 
 /// Claims (by `claim` text and variant) that hold today and so guard CI. Measured values at
 /// the time each became a gate are in `docs/validation.md`'s history (git log).
@@ -153,9 +153,19 @@ pub fn run(root: &Path, quick: bool, strict: bool) -> Result<bool, Error> {
     adaptation_claims(&sim, &paper, &main, &mut claims)?;
     gain_sweep_claims(&sim, &path, &mut claims)?;
     robustness_claims(&sim, &path, quick, &mut claims)?;
-    wall_sweep_claims(&sim, &path, &mut claims)?;
-    let mut tradeoff = tradeoff_table(&sim, &path)?;
-    tradeoff.push_str(&bounded_effort_claims(&sim, &paper, &mut claims)?);
+    let walls = wall_sweep_claims(&sim, &path, &mut claims)?;
+    let (mut tradeoff, linear) = tradeoff_table(&sim, &path)?;
+    let bounded = bounded_effort_claims(&sim, &paper, &mut claims)?;
+    tradeoff.push_str(&bounded.table);
+    tradeoff.push_str(&figures::effort(
+        &root.join("docs/figures"),
+        &figures::EffortRuns {
+            linear: &linear,
+            bounded: &bounded.tradeoff,
+            walls: &walls,
+            bounded_walls: &bounded.walls,
+        },
+    )?);
     classify(&mut claims);
     let ok = claims.iter().all(|c| match c.kind {
         Kind::Gate => c.passed() != Some(false),
@@ -373,13 +383,16 @@ fn adaptation_claims(
     Ok(())
 }
 
-/// A sweep row's number (`None` if empty, unparsable or the run was unbounded).
+/// One row of a `sea-sim sweep` CSV, by column.
+pub type Row = BTreeMap<String, String>;
+
 /// A table cell: the value of `key` times `scale`, or "diverges" for an unbounded run.
-fn cell(r: &BTreeMap<String, String>, key: &str, scale: f64) -> String {
+fn cell(r: &Row, key: &str, scale: f64) -> String {
     row_num(r, key).map_or_else(|| "diverges".into(), |v| fmt_num(v * scale))
 }
 
-fn row_num(row: &BTreeMap<String, String>, key: &str) -> Option<f64> {
+/// A sweep row's number (`None` if empty, unparsable or the run was unbounded).
+pub fn row_num(row: &Row, key: &str) -> Option<f64> {
     if row.get("bounded").map(String::as_str) != Some("true") {
         return None;
     }
@@ -491,7 +504,11 @@ fn robustness_claims(
 
 /// Claim 6: the same gains on walls from 250 to 1000 N/m (model law, SEA plant): bounded,
 /// residual within 2 %, and the effort each needs.
-fn wall_sweep_claims(sim: &SeaSim, paper: &Path, claims: &mut Vec<Claim>) -> Result<(), Error> {
+fn wall_sweep_claims(
+    sim: &SeaSim,
+    paper: &Path,
+    claims: &mut Vec<Claim>,
+) -> Result<Vec<Row>, Error> {
     let args: Vec<String> = [
         "--param",
         "wall_stiffness=250,500,1000",
@@ -519,12 +536,12 @@ fn wall_sweep_claims(sim: &SeaSim, paper: &Path, claims: &mut Vec<Claim>) -> Res
             Some(Bound::AtMost(EFFORT_MODEL_SEA)),
         ));
     }
-    Ok(())
+    Ok(rows)
 }
 
 /// Claim 6, the trade-off: free-space error, residual and effort of the model law on the SEA
 /// plant over command-filter bandwidths and force-rate time constants, as a markdown table.
-fn tradeoff_table(sim: &SeaSim, paper: &Path) -> Result<String, Error> {
+fn tradeoff_table(sim: &SeaSim, paper: &Path) -> Result<(String, Vec<Row>), Error> {
     let args: Vec<String> = [
         "--param",
         "omega=200,300,500,1000",
@@ -554,7 +571,14 @@ fn tradeoff_table(sim: &SeaSim, paper: &Path) -> Result<String, Error> {
             cell(r, "command_p99", 1.0),
         ));
     }
-    Ok(md)
+    Ok((md, rows))
+}
+
+/// The bounded-effort runs: the wall sweep, the trade-off sweep and its markdown table.
+struct BoundedRuns {
+    walls: Vec<Row>,
+    tradeoff: Vec<Row>,
+    table: String,
 }
 
 /// Claim 6 met by the bounded-effort design ([`BOUNDED_EFFORT`]) of the model law on the SEA
@@ -564,7 +588,7 @@ fn bounded_effort_claims(
     sim: &SeaSim,
     paper: &toml::Table,
     claims: &mut Vec<Claim>,
-) -> Result<String, Error> {
+) -> Result<BoundedRuns, Error> {
     let mut bounded = paper.clone();
     for (key, value) in BOUNDED_EFFORT {
         sim::set(&mut bounded, key, *value);
@@ -578,7 +602,8 @@ fn bounded_effort_claims(
         args.extend(["--variant".to_owned(), "model-consistent-sea".to_owned()]);
         sim.sweep(name, &path, &args)
     };
-    for r in &sweep("bounded-effort-walls", &["wall_stiffness=250,500,1000"])? {
+    let walls = sweep("bounded-effort-walls", &["wall_stiffness=250,500,1000"])?;
+    for r in &walls {
         let k = r.get("wall_stiffness").cloned().unwrap_or_default();
         let paper_wall = k.parse::<f64>().ok() == Some(500.0);
         let v = format!("model-consistent-sea, bounded effort, k_w = {k} N/m");
@@ -633,7 +658,11 @@ fn bounded_effort_claims(
             cell(r, "command_p99", 1.0),
         ));
     }
-    Ok(md)
+    Ok(BoundedRuns {
+        walls,
+        tradeoff: rows,
+        table: md,
+    })
 }
 
 /// Marks the claims listed in [`GATES`] as gates.
