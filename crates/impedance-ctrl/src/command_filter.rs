@@ -141,13 +141,14 @@ impl<const N: usize> CommandFilter<N> {
         self.started.then_some((self.position, self.velocity))
     }
 
-    /// The filter started at rest at `p_0` (`ṗ_0 = 0`): with the actuator starting at `p_0`,
-    /// `ϑ̃(0) = 0` as A9 requires.
+    /// The filter started at rest at `p_0` (`ṗ_0 = 0`, no input rate yet): with the actuator
+    /// starting at `p_0`, `ϑ̃(0) = 0` as A9 requires.
     pub fn started_at(&self, p0: &SVector<f64, N>) -> Self {
         Self {
             position: *p0,
             velocity: SVector::zeros(),
             started: true,
+            last_input: None,
             ..*self
         }
     }
