@@ -273,13 +273,10 @@ proptest! {
         let z_dot = ts.jacobian * dy.qd + ts.jdot_qd - a_dot;
         let eta = theta_tilde_dot + theta_tilde * params.beta;
         let eta_dot = dy.theta_dot - theta_d_ddot + theta_tilde_dot * params.beta;
-        let step = 1e-6;
-        let m_at = |s: f64| task.at_joint(&(q + qd * s), &qd).unwrap().terms.inertia;
-        let m_dot: Matrix2<f64> = (m_at(step) - m_at(-step)) / (2.0 * step);
-        let (kp, mp) = (sea_model.sea.stiffness(), sea_model.sea.inertia());
-        let v_dot = z.dot(&(mx * z_dot)) + 0.5 * z.dot(&(m_dot * z))
-            + eta.dot(&(mp * eta_dot))
-            + theta_tilde.dot(&(params.p * theta_tilde_dot));
+        let v_dot = common::lyapunov_rate(&task, &q, &qd, &params, &sea_model, &common::ErrorRates {
+            z, z_dot, eta, eta_dot, theta_tilde, theta_tilde_dot,
+        });
+        let kp = sea_model.sea.stiffness();
         let j_inv_t = ts.jacobian.try_inverse().unwrap().transpose();
         let cross = z.dot(&(j_inv_t * kp * theta_tilde));
         let derived = -z.dot(&(params.k1 * z)) + cross

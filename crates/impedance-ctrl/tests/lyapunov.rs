@@ -9,7 +9,7 @@
 mod common;
 
 use impedance_ctrl::{ActuatorErrors, Form, consistent_sea_command, consistent_virtual_control};
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::Vector2;
 use proptest::prelude::*;
 use sea_dynamics::{FreeSpace, Kinematics, PaperPlant, PlanarTwoLink, Plant, Sea, SeaState};
 
@@ -59,14 +59,10 @@ proptest! {
         let z_dot = xdd - a_dot;
         let eta = theta_tilde_dot + theta_tilde * params.beta;
         let eta_dot = dy.theta_dot - theta_d_ddot + theta_tilde_dot * params.beta;
-        // Ṁ_x along the motion by central differences.
-        let step = 1e-6;
-        let m_at = |s: f64| task.at_joint(&(q + qd * s), &qd).unwrap().terms.inertia;
-        let m_dot: Matrix2<f64> = (m_at(step) - m_at(-step)) / (2.0 * step);
-        let (kp, mp) = (sea_model.sea.stiffness(), sea_model.sea.inertia());
-        let v_dot = z.dot(&(m * z_dot)) + 0.5 * z.dot(&(m_dot * z))
-            + eta.dot(&(mp * eta_dot))
-            + theta_tilde.dot(&(params.p * theta_tilde_dot));
+        let v_dot = common::lyapunov_rate(&task, &q, &qd, &params, &sea_model, &common::ErrorRates {
+            z, z_dot, eta, eta_dot, theta_tilde, theta_tilde_dot,
+        });
+        let kp = sea_model.sea.stiffness();
         let derived = -z.dot(&(params.k1 * z)) + z.dot(&(kp * theta_tilde))
             - eta.dot(&(params.k2 * eta))
             - params.beta * theta_tilde.dot(&(params.p * theta_tilde));

@@ -132,6 +132,22 @@ fn measure_arm<A: Kinematics<N>, E: Environment<N>, const N: usize>(
     }
 }
 
+/// The measurement of an SEA plant at `y`: the arm's, plus the actuator state with its
+/// `transmission` (`None` for the task-level SEA).
+fn measure_sea<A: Kinematics<N>, E: Environment<N>, const N: usize>(
+    arm: &A,
+    env: &E,
+    y: &SeaState<N>,
+    transmission: Option<Transmission<N>>,
+) -> Measurement<N> {
+    let actuator = ActuatorState {
+        theta: y.theta,
+        theta_dot: y.theta_dot,
+        transmission,
+    };
+    measure_arm(arm, env, &y.q, &y.qd, Some(actuator))
+}
+
 /// The paper plant: the command is the task-level actuator force itself.
 impl<A, E, const N: usize> LoopPlant<N> for PaperPlant<A, E, N>
 where
@@ -139,12 +155,7 @@ where
     E: ContactGuard<N>,
 {
     fn measure(&self, y: &SeaState<N>) -> Measurement<N> {
-        let actuator = ActuatorState {
-            theta: y.theta,
-            theta_dot: y.theta_dot,
-            transmission: None,
-        };
-        measure_arm(&self.arm, &self.env, &y.q, &y.qd, Some(actuator))
+        measure_sea(&self.arm, &self.env, y, None)
     }
 
     fn input(&self, _y: &SeaState<N>, command: &SVector<f64, N>) -> SVector<f64, N> {
@@ -174,15 +185,11 @@ where
     E: ContactGuard<N>,
 {
     fn measure(&self, y: &SeaState<N>) -> Measurement<N> {
-        let actuator = ActuatorState {
-            theta: y.theta,
-            theta_dot: y.theta_dot,
-            transmission: Some(Transmission {
-                link_position: y.q,
-                jacobian: self.arm.jacobian(&y.q),
-            }),
+        let transmission = Transmission {
+            link_position: y.q,
+            jacobian: self.arm.jacobian(&y.q),
         };
-        measure_arm(&self.arm, &self.env, &y.q, &y.qd, Some(actuator))
+        measure_sea(&self.arm, &self.env, y, Some(transmission))
     }
 
     fn input(&self, _y: &SeaState<N>, command: &SVector<f64, N>) -> SVector<f64, N> {

@@ -6,7 +6,8 @@ use impedance_ctrl::{
     ImpedanceConfig, ImpedanceController, LinkCompensation, Measurement, NnConfig, NnInputScale,
     Reference, ZTerm,
 };
-use nalgebra::Vector2;
+use impedance_ctrl::{ControllerParams, SeaModel};
+use nalgebra::{Matrix2, Vector2};
 use sea_dynamics::{
     Elbow, Environment, InverseKinematics, Kinematics, OdeState, PaperPlant, PlanarTwoLink, Plant,
     RigidPlant, RigidState, Sea, SeaState, TaskSpace,
@@ -192,4 +193,34 @@ pub fn fixed(x: Vector2<f64>) -> impl Fn(f64) -> Reference<2> {
         qd: Vector2::zeros(),
         qdd: Vector2::zeros(),
     }
+}
+
+/// The errors of the consistent SEA law at one state and their rates along the plant's motion.
+pub struct ErrorRates {
+    pub z: Vector2<f64>,
+    pub z_dot: Vector2<f64>,
+    pub eta: Vector2<f64>,
+    pub eta_dot: Vector2<f64>,
+    pub theta_tilde: Vector2<f64>,
+    pub theta_tilde_dot: Vector2<f64>,
+}
+
+/// `V̇` of `V = ½zᵀM_x z + ½ηᵀM_p η + ½ϑ̃ᵀPϑ̃` at joint state `(q, q̇)`, with `Ṁ_x` by central
+/// differences along `q̇` (`docs/math.md` §3.2).
+pub fn lyapunov_rate(
+    task: &TaskSpace<PlanarTwoLink, 2>,
+    q: &Vector2<f64>,
+    qd: &Vector2<f64>,
+    params: &ControllerParams<2>,
+    sea: &SeaModel<2>,
+    r: &ErrorRates,
+) -> f64 {
+    let step = 1e-6;
+    let m_at = |s: f64| task.at_joint(&(q + qd * s), qd).unwrap().terms.inertia;
+    let m = m_at(0.0);
+    let m_dot: Matrix2<f64> = (m_at(step) - m_at(-step)) / (2.0 * step);
+    r.z.dot(&(m * r.z_dot))
+        + 0.5 * r.z.dot(&(m_dot * r.z))
+        + r.eta.dot(&(sea.sea.inertia() * r.eta_dot))
+        + r.theta_tilde.dot(&(params.p * r.theta_tilde_dot))
 }
