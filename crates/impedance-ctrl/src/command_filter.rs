@@ -7,8 +7,9 @@
 //! With an acceleration limit `r` the filter is instead Han's time-optimal tracking
 //! differentiator (Han, "From PID to active disturbance rejection control", IEEE TIE 2009,
 //! `fhan`), tracking `u` and its backward-difference rate: a near-fastest motion to `u` with
-//! `|p̈| ≤ r` and no overshoot, critically damped at `ω_n` near the target
-//! (`docs/math.md` §3.5).
+//! `|p̈| ≤ r` and no overshoot, critically damped at `ω_n` near the target; optionally it
+//! also feeds forward a fraction `κ` of the input's backward-difference acceleration, which
+//! removes its small-signal lag (`docs/math.md` §3.5).
 //!
 //! At step `k` the law uses `ϑ_d = p_k`, `ϑ̇_d = ṗ_k` and, for `ϑ̈_d`, the *interval-mean*
 //! acceleration `(ṗ_{k+1} − ṗ_k) / dt` over the coming hold interval, which is causal because
@@ -97,12 +98,16 @@ pub struct CommandFilter<const N: usize> {
     omega: f64,
     zeta: f64,
     acceleration_limit: Option<f64>,
+    /// `κ`: the fraction of the input's acceleration the time-optimal tracker feeds forward.
+    acceleration_feedforward: f64,
     discrete: Option<Discrete>,
     position: SVector<f64, N>,
     velocity: SVector<f64, N>,
     started: bool,
     /// The input of the previous step (its rate feeds the time-optimal tracker).
     last_input: Option<SVector<f64, N>>,
+    /// The input rate of the previous step (for the input acceleration).
+    last_rate: Option<SVector<f64, N>>,
 }
 
 impl<const N: usize> CommandFilter<N> {
@@ -113,11 +118,13 @@ impl<const N: usize> CommandFilter<N> {
             omega,
             zeta,
             acceleration_limit: None,
+            acceleration_feedforward: 0.0,
             discrete: None,
             position: SVector::zeros(),
             velocity: SVector::zeros(),
             started: false,
             last_input: None,
+            last_rate: None,
         }
     }
 
@@ -131,6 +138,18 @@ impl<const N: usize> CommandFilter<N> {
         self
     }
 
+    /// The same filter feeding forward `κ ü` (`0 ≤ κ ≤ 1`, checked by the caller), with
+    /// `ü = (u̇_k − u̇_{k−1})/dt` the input's backward-difference acceleration; only the
+    /// time-optimal tracker uses it: `p̈ = clamp(κ ü + fhan(p − u, ṗ − u̇, r, 1/ω_n), ±r)`.
+    /// With `κ = 1` the error `p − u` obeys, inside the linear zone, the critically damped
+    /// `ë = −ω_n² e − 2ω_n ė` exactly (up to the differences), so the filter follows any
+    /// smooth input without the phase lag that the feedback-only tracker has at frequencies
+    /// near `ω_n` (`docs/math.md` §3.5).
+    pub fn with_acceleration_feedforward(mut self, kappa: f64) -> Self {
+        self.acceleration_feedforward = kappa;
+        self
+    }
+
     /// Natural frequency `ω_n` (rad/s).
     pub fn omega(&self) -> f64 {
         self.omega
@@ -141,14 +160,15 @@ impl<const N: usize> CommandFilter<N> {
         self.started.then_some((self.position, self.velocity))
     }
 
-    /// The filter started at rest at `p_0` (`ṗ_0 = 0`, no input rate yet): with the actuator
-    /// starting at `p_0`, `ϑ̃(0) = 0` as A9 requires.
+    /// The filter started at rest at `p_0` (`ṗ_0 = 0`, no input rate or acceleration yet):
+    /// with the actuator starting at `p_0`, `ϑ̃(0) = 0` as A9 requires.
     pub fn started_at(&self, p0: &SVector<f64, N>) -> Self {
         Self {
             position: *p0,
             velocity: SVector::zeros(),
             started: true,
             last_input: None,
+            last_rate: None,
             ..*self
         }
     }
@@ -165,11 +185,17 @@ impl<const N: usize> CommandFilter<N> {
         let (p, v) = (next.position, next.velocity);
         let acceleration = match self.acceleration_limit {
             Some(r) => {
-                let u_rate = next
-                    .last_input
-                    .map_or_else(SVector::zeros, |prev| (u - prev) / dt);
-                let h0 = 1.0 / self.omega;
-                let a = SVector::from_fn(|i, _| fhan(p[i] - u[i], v[i] - u_rate[i], r, h0));
+                let u_rate = next.last_input.map(|prev| (u - prev) / dt);
+                let u_acc = match (u_rate, next.last_rate) {
+                    (Some(rate), Some(prev)) => (rate - prev) / dt,
+                    _ => SVector::zeros(),
+                };
+                next.last_rate = u_rate;
+                let u_rate = u_rate.unwrap_or_else(SVector::zeros);
+                let (h0, kappa) = (1.0 / self.omega, self.acceleration_feedforward);
+                let a = SVector::from_fn(|i, _| {
+                    (kappa * u_acc[i] + fhan(p[i] - u[i], v[i] - u_rate[i], r, h0)).clamp(-r, r)
+                });
                 // Han's discrete double integrator: position from the old velocity.
                 next.position = p + v * dt;
                 next.velocity = v + a * dt;
@@ -310,6 +336,51 @@ mod tests {
             let t = k as f64 * 1e-3;
             let exact = delta * (1.0 - (-omega * t).exp() * (1.0 + omega * t));
             assert!((o.position[0] - exact).abs() < 0.04 * delta, "k = {k}");
+        }
+    }
+
+    /// A parabola `u = c t²` inside the linear zone: without acceleration feedforward the
+    /// tracker lags by about the type-2 error `ü/ω_n² = 2c/ω_n²`; with `κ = 1` the lag falls
+    /// to what the backward differences leave (`≈ 2c·dt/ω_n` here, 4 % of it).
+    #[test]
+    fn acceleration_feedforward_removes_the_lag_on_a_parabola() {
+        let (c, omega) = (2.0, 20.0);
+        let run = |kappa: f64| {
+            let dt = 1e-3;
+            let mut f = CommandFilter::<1>::new(omega, 1.0)
+                .with_acceleration_limit(300.0)
+                .with_acceleration_feedforward(kappa)
+                .started_at(&SVector::from([0.0]));
+            let mut last = None;
+            for k in 0..600 {
+                let t = k as f64 * dt;
+                let (out, next) = f.advance(&SVector::from([c * t * t]), dt);
+                f = next;
+                last = Some((c * t * t - out.position[0], out));
+            }
+            last.unwrap()
+        };
+        let type2 = 2.0 * c / (omega * omega);
+        let (lag_fb, _) = run(0.0);
+        assert!((lag_fb - type2).abs() < 0.1 * type2, "{lag_fb} vs {type2}");
+        let (lag_ff, out) = run(1.0);
+        assert!(lag_ff.abs() < 0.1 * type2, "{lag_ff} vs {type2}");
+        assert!((out.acceleration[0] - 2.0 * c).abs() < 1e-3 * c);
+    }
+
+    /// The feedforward never lifts the bound: a sinusoid whose acceleration exceeds `r`.
+    #[test]
+    fn acceleration_feedforward_respects_the_limit() {
+        let r = 100.0;
+        let dt = 1e-3;
+        let mut f = CommandFilter::<1>::new(50.0, 1.0)
+            .with_acceleration_limit(r)
+            .with_acceleration_feedforward(1.0);
+        for k in 0..2000 {
+            let t = k as f64 * dt;
+            let (out, next) = f.advance(&SVector::from([0.2 * (40.0 * t).sin()]), dt);
+            f = next;
+            assert!(out.acceleration[0].abs() <= r, "k = {k}");
         }
     }
 

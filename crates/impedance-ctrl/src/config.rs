@@ -5,6 +5,7 @@ use sea_dynamics::Sea;
 use serde::{Deserialize, Serialize};
 
 use crate::ControlError;
+use crate::contact_onset::ContactOnset;
 use crate::impedance::ImpedanceTarget;
 use crate::matrix_spec::{MatrixSpec, non_negative, positive};
 
@@ -84,6 +85,26 @@ pub struct FilterConfig {
     /// the filter the time-optimal tracker.
     #[serde(default)]
     pub acceleration_limit: Option<f64>,
+    /// `κ ∈ [0, 1]`: the fraction of the input's acceleration the time-optimal tracker feeds
+    /// forward ([`crate::CommandFilter::with_acceleration_feedforward`]); 0 by default, and
+    /// only with an acceleration limit.
+    #[serde(default)]
+    pub acceleration_feedforward: f64,
+}
+
+/// The contact-onset gain schedule of the consistent laws ([`ContactOnset`]): `K_1` drops to
+/// `k1` when the measured force first exceeds `force_threshold` and returns to the nominal
+/// gain over `recovery` seconds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactOnsetConfig {
+    /// `K_1,o`, the link gain at onset (SPD).
+    pub k1: MatrixSpec,
+    /// `T_r` (s, > 0).
+    pub recovery: f64,
+    /// `f_th` (N, ≥ 0): the force norm above which the robot is in contact; 0 by default.
+    #[serde(default)]
+    pub force_threshold: f64,
 }
 
 /// Shape of the robust term `−K_q ψ(s)`.
@@ -159,6 +180,10 @@ pub struct ControllerConfig {
     /// which says nothing about a joint-space SEA.
     #[serde(default)]
     pub coupling_gain_bound: Option<f64>,
+    /// The contact-onset schedule of `K_1` (consistent laws only; the literal laws keep A9
+    /// and A15 as printed); none by default.
+    #[serde(default)]
+    pub contact_onset: Option<ContactOnsetConfig>,
 }
 
 fn default_true() -> bool {
@@ -205,6 +230,8 @@ pub struct ControllerParams<const N: usize> {
     pub force_feedback: bool,
     /// Soft-start duration (s).
     pub start_blend: Option<f64>,
+    /// The contact-onset schedule of `K_1` (applied by the consistent laws).
+    pub contact_onset: Option<ContactOnset<N>>,
 }
 
 impl ControllerConfig {
@@ -232,35 +259,25 @@ impl ControllerConfig {
                 Some(SeaModel { sea, stiffness_inv })
             }
         };
+        let contact_onset = self
+            .contact_onset
+            .as_ref()
+            .map(|c| -> Result<_, ControlError> {
+                Ok(ContactOnset {
+                    k1: c.k1.spd::<N>("contact_onset.k1")?,
+                    recovery: positive("contact_onset.recovery", c.recovery)?,
+                    force_threshold: non_negative(
+                        "contact_onset.force_threshold",
+                        c.force_threshold,
+                    )?,
+                })
+            })
+            .transpose()?;
         if let (Some(s), Form::Consistent) = (&sea, self.form) {
-            // The cross term zᵀ J⁻ᵀ K_p ϑ̃ of V̇ is dominated through P (docs/math.md §3.2):
-            // β_ϑ P − ½ K_p K_1⁻¹ K_p (J = I), or β_ϑ P − ½ b² λ_min(K_1)⁻¹ I, must be
-            // positive-definite.
-            let (cross, rule) = match self.coupling_gain_bound {
-                None => {
-                    let kp = s.sea.stiffness();
-                    let k1_inv = k1.try_inverse().expect("SPD is invertible");
-                    (
-                        kp * k1_inv * kp * 0.5,
-                        "β_ϑ P − ½ K_p K_1⁻¹ K_p must be positive-definite",
-                    )
-                }
-                Some(b) => {
-                    let b = positive("coupling_gain_bound", b)?;
-                    // Construction time: a dynamic copy for the eigen-solver (any N).
-                    let k1_min = nalgebra::DMatrix::from_column_slice(N, N, k1.as_slice())
-                        .symmetric_eigenvalues()
-                        .min();
-                    (
-                        SMatrix::identity() * (0.5 * b * b / k1_min),
-                        "β_ϑ P − ½ b² λ_min(K_1)⁻¹ I (b = coupling_gain_bound) must be positive-definite",
-                    )
-                }
-            };
-            let m = p * beta - cross;
-            let sym = (m + m.transpose()) * 0.5;
-            if sym.cholesky().is_none() {
-                return Err(ControlError::config("gains.p", rule));
+            // Both ends of the schedule: the bound then holds along it (`contact_onset`).
+            self.check_coupling(s, &k1, beta, &p, "gains.p")?;
+            if let Some(c) = &contact_onset {
+                self.check_coupling(s, &c.k1, beta, &p, "contact_onset.k1")?;
             }
         }
         let filter = FilterConfig {
@@ -271,7 +288,21 @@ impl ControllerConfig {
                 .acceleration_limit
                 .map(|a| positive("command_filter.acceleration_limit", a))
                 .transpose()?,
+            acceleration_feedforward: self.command_filter.acceleration_feedforward,
         };
+        let kappa = filter.acceleration_feedforward;
+        if !(0.0..=1.0).contains(&kappa) {
+            return Err(ControlError::config(
+                "command_filter.acceleration_feedforward",
+                format!("must be in [0, 1], got {kappa}"),
+            ));
+        }
+        if kappa != 0.0 && filter.acceleration_limit.is_none() {
+            return Err(ControlError::config(
+                "command_filter.acceleration_feedforward",
+                "needs acceleration_limit (only the time-optimal filter feeds forward)",
+            ));
+        }
         if filter.acceleration_limit.is_some() && filter.zeta != 1.0 {
             return Err(ControlError::config(
                 "command_filter.zeta",
@@ -338,7 +369,49 @@ impl ControllerConfig {
                 .start_blend
                 .map(|d| positive("start_blend", d))
                 .transpose()?,
+            contact_onset,
         })
+    }
+
+    /// The consistent SEA law's coupling condition for the link gain `k1` (`docs/math.md`
+    /// §3.2): `β_ϑ P − ½ K_p K_1⁻¹ K_p ≻ 0` (task-level SEA, `J = I`), or with
+    /// [`Self::coupling_gain_bound`] `b`, `β_ϑ P − ½ b² λ_min(K_1)⁻¹ I ≻ 0`. A failure is
+    /// reported on `field`.
+    fn check_coupling<const N: usize>(
+        &self,
+        s: &SeaModel<N>,
+        k1: &SMatrix<f64, N, N>,
+        beta: f64,
+        p: &SMatrix<f64, N, N>,
+        field: &str,
+    ) -> Result<(), ControlError> {
+        let (cross, rule) = match self.coupling_gain_bound {
+            None => {
+                let kp = s.sea.stiffness();
+                let k1_inv = k1.try_inverse().expect("SPD is invertible");
+                (
+                    kp * k1_inv * kp * 0.5,
+                    "β_ϑ P − ½ K_p K_1⁻¹ K_p must be positive-definite",
+                )
+            }
+            Some(b) => {
+                let b = positive("coupling_gain_bound", b)?;
+                // Construction time: a dynamic copy for the eigen-solver (any N).
+                let k1_min = nalgebra::DMatrix::from_column_slice(N, N, k1.as_slice())
+                    .symmetric_eigenvalues()
+                    .min();
+                (
+                    SMatrix::identity() * (0.5 * b * b / k1_min),
+                    "β_ϑ P − ½ b² λ_min(K_1)⁻¹ I (b = coupling_gain_bound) must be positive-definite",
+                )
+            }
+        };
+        let m = p * beta - cross;
+        let sym = (m + m.transpose()) * 0.5;
+        if sym.cholesky().is_none() {
+            return Err(ControlError::config(field, rule));
+        }
+        Ok(())
     }
 }
 

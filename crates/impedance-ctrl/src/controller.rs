@@ -18,7 +18,7 @@
 //! `q_a = q_j`, the joint Jacobian's `Jᵀ` for one SEA per joint (a
 //! [`crate::Transmission`]). The literal law is defined for the task-level SEA only.
 
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
 use crate::ControlError;
 use crate::command_filter::CommandFilter;
@@ -41,6 +41,9 @@ struct LoopState<const N: usize> {
     integral_z: SVector<f64, N>,
     /// The soft start, if configured.
     blend: Option<StartBlend<N>>,
+    /// Time in contact since the onset ([`crate::ContactOnset::clock`]); `None` out of contact
+    /// or without a schedule.
+    contact_clock: Option<f64>,
 }
 
 /// An impedance controller with link compensation `L` on `N` coordinates.
@@ -68,7 +71,9 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
                 filter: {
                     let f = CommandFilter::new(params.filter.omega, params.filter.zeta);
                     match params.filter.acceleration_limit {
-                        Some(a) => f.with_acceleration_limit(a),
+                        Some(a) => f
+                            .with_acceleration_limit(a)
+                            .with_acceleration_feedforward(params.filter.acceleration_feedforward),
                         None => f,
                     }
                 },
@@ -76,6 +81,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
                 integral_e: SVector::zeros(),
                 integral_z: SVector::zeros(),
                 blend: params.start_blend.map(StartBlend::new),
+                contact_clock: None,
             },
             params,
             compensation,
@@ -122,11 +128,13 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         let (r, _) = self.shaped_reference(m, r, dt);
         let link = self.link_signals(m, &r, dt);
         let estimate = self.compensation.evaluate(&link.input, None)?;
-        // At t = 0 both forms agree: A9 gives K_p⁻¹(…) + q_d + e(0) = q + K_p⁻¹(…).
+        // At t = 0 both forms agree: A9 gives K_p⁻¹(…) + q_d + e(0) = q + K_p⁻¹(…), with
+        // the link gain of the first step.
+        let (k1, _) = self.link_gain(m, dt);
         Ok(Some(consistent_virtual_control(
             &sea,
             &m.sea_link_position(),
-            &m.sea_actuator_force(&(estimate.h + m.force - self.params.k1 * link.z)),
+            &m.sea_actuator_force(&(estimate.h + m.force - k1 * link.z)),
         )))
     }
 
@@ -215,6 +223,19 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         }
     }
 
+    /// The link gain of this step and the contact clock after it: `K_1`, or for the
+    /// consistent laws with a contact-onset schedule, `K_1(t)` ([`crate::ContactOnset`]).
+    fn link_gain(&self, m: &Measurement<N>, dt: f64) -> (SMatrix<f64, N, N>, Option<f64>) {
+        let p = &self.params;
+        match (&p.contact_onset, p.form) {
+            (Some(onset), Form::Consistent) => {
+                let clock = onset.clock(&m.force, self.state.contact_clock, dt);
+                (onset.gain(&p.k1, clock), clock)
+            }
+            _ => (p.k1, None),
+        }
+    }
+
     fn robust(&self, s: &SVector<f64, N>) -> SVector<f64, N> {
         self.params
             .robust
@@ -253,13 +274,13 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             .compensation
             .evaluate(&link.input, Some(&Adaptation { signal, dt }))?;
         let link_position = m.sea_link_position();
+        let (k1, contact_clock) = self.link_gain(m, dt);
+        state.contact_clock = contact_clock;
         let raw = match p.form {
             Form::Consistent => consistent_virtual_control(
                 sea,
                 &link_position,
-                &m.sea_actuator_force(
-                    &(estimate.h + m.force - p.k1 * link.z + self.robust(&link.z)),
-                ),
+                &m.sea_actuator_force(&(estimate.h + m.force - k1 * link.z + self.robust(&link.z))),
             ),
             Form::Literal => {
                 sea.stiffness_inv * (estimate.h + m.force - p.k1 * link.z) + r.q + e0
@@ -323,13 +344,15 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         let estimate = self
             .compensation
             .evaluate(&link.input, Some(&Adaptation { signal: link.z, dt }))?;
+        let (k1, contact_clock) = self.link_gain(m, dt);
         let z_gain = match p.form {
-            Form::Consistent => p.k1,
+            Form::Consistent => k1,
             Form::Literal => p.literal_z_gain,
         };
         let command = estimate.h + m.force - z_gain * link.z + self.robust(&link.z);
         let mut state = self.state;
         state.force_rate = link.force_rate;
+        state.contact_clock = contact_clock;
         let diagnostics = Diagnostics {
             lyapunov: estimate
                 .inertia

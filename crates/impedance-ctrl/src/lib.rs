@@ -12,6 +12,7 @@
 mod command_filter;
 pub mod compensation;
 mod config;
+mod contact_onset;
 mod controller;
 mod error;
 mod impedance;
@@ -24,9 +25,10 @@ pub use compensation::{
     LinkCompensation, ModelCompensation, NnCompensation, NnConfig, NnInputScale,
 };
 pub use config::{
-    ActuatorConfig, ControllerConfig, ControllerParams, FilterConfig, Form, GainsConfig,
-    ImpedanceConfig, RobustConfig, RobustShape, SeaModel, ZTerm,
+    ActuatorConfig, ContactOnsetConfig, ControllerConfig, ControllerParams, FilterConfig, Form,
+    GainsConfig, ImpedanceConfig, RobustConfig, RobustShape, SeaModel, ZTerm,
 };
+pub use contact_onset::ContactOnset;
 pub use controller::{
     ActuatorErrors, ImpedanceController, consistent_sea_command, consistent_virtual_control,
 };

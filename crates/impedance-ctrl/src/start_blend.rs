@@ -4,9 +4,12 @@
 //! while `ẋ_d(0) ≠ 0`) has `z(0) ≠ 0`, and the SEA laws answer with a burst of effort whose
 //! size grows with the command filter's bandwidth. With a blend of duration `T_b`, the law
 //! tracks `q_r = q_d + s(t/T_b) (e₀ + ė₀ t)` with `e₀ = q(0) − q_d(0)`, `ė₀ = q̇(0) − q̇_d(0)`
-//! and the quintic `s(τ) = 1 − 10τ³ + 15τ⁴ − 6τ⁵` (`s(0) = 1`, `s(1) = 0`, first and second
-//! derivatives zero at both ends): `q_r(0) = q(0)`, `q̇_r(0) = q̇(0)`, so `z(0) = 0`, and
-//! `q_r = q_d` from `T_b` on (`docs/math.md` §3.5).
+//! and the septic `s(τ) = 1 − 35τ⁴ + 84τ⁵ − 70τ⁶ + 20τ⁷` (`s(0) = 1`, `s(1) = 0`, first to
+//! third derivatives zero at both ends): `q_r(0) = q(0)`, `q̇_r(0) = q̇(0)`, so `z(0) = 0`, and
+//! `q_r = q_d` from `T_b` on (`docs/math.md` §3.5). The third derivative matters because the
+//! virtual control contains `q̈_r` (through `Ȧ`): with a continuous jerk its rate is
+//! continuous, and a command filter that feeds forward its input's acceleration sees no
+//! impulse when the blend ends.
 
 use nalgebra::SVector;
 
@@ -20,15 +23,17 @@ pub struct StartBlend<const N: usize> {
     elapsed: f64,
 }
 
-/// `s(τ)`, `ṡ`, `s̈` of the quintic blend at `t` for duration `d` (derivatives in time).
-fn quintic(t: f64, d: f64) -> (f64, f64, f64) {
+/// `s(τ)`, `ṡ`, `s̈` of the septic blend at `t` for duration `d` (derivatives in time):
+/// `ds/dτ = −140 τ³(1 − τ)³`, `d²s/dτ² = −420 τ²(1 − τ)²(1 − 2τ)`.
+fn septic(t: f64, d: f64) -> (f64, f64, f64) {
     if t >= d {
         return (0.0, 0.0, 0.0);
     }
     let u = t / d;
-    let s = 1.0 - u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
-    let ds = -30.0 * u * u * (1.0 - u) * (1.0 - u) / d;
-    let dds = -60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (d * d);
+    let (u2, w) = (u * u, 1.0 - u);
+    let s = 1.0 - u2 * u2 * (35.0 - 84.0 * u + 70.0 * u2 - 20.0 * u2 * u);
+    let ds = -140.0 * u2 * u * w * w * w / d;
+    let dds = -420.0 * u2 * w * w * (1.0 - 2.0 * u) / (d * d);
     (s, ds, dds)
 }
 
@@ -47,7 +52,7 @@ impl<const N: usize> StartBlend<N> {
     pub fn shape(&self, m: &Measurement<N>, r: &Reference<N>, dt: f64) -> (Reference<N>, Self) {
         let (e0, ed0) = self.start.unwrap_or((m.q - r.q, m.qd - r.qd));
         let t = self.elapsed;
-        let (s, ds, dds) = quintic(t, self.duration);
+        let (s, ds, dds) = septic(t, self.duration);
         let p = e0 + ed0 * t;
         let shaped = Reference {
             q: r.q + p * s,
@@ -67,20 +72,25 @@ impl<const N: usize> StartBlend<N> {
 mod tests {
     use super::*;
 
-    /// The blend's derivatives against central differences, and its end conditions.
+    /// The blend's derivatives against central differences, its end conditions, and a
+    /// third derivative that vanishes at both ends (the jerk of `q_r` is continuous).
     #[test]
-    fn quintic_derivatives_and_ends() {
+    fn septic_derivatives_and_ends() {
         let d = 1.5;
-        assert_eq!(quintic(0.0, d), (1.0, 0.0, 0.0));
-        assert_eq!(quintic(d, d), (0.0, 0.0, 0.0));
+        assert_eq!(septic(0.0, d), (1.0, 0.0, 0.0));
+        assert_eq!(septic(d, d), (0.0, 0.0, 0.0));
         let h = 1e-5;
         for t in [0.1, 0.5, 0.75, 1.2, 1.4] {
-            let (_, ds, dds) = quintic(t, d);
-            let fd = (quintic(t + h, d).0 - quintic(t - h, d).0) / (2.0 * h);
-            let fdd = (quintic(t + h, d).1 - quintic(t - h, d).1) / (2.0 * h);
+            let (_, ds, dds) = septic(t, d);
+            let fd = (septic(t + h, d).0 - septic(t - h, d).0) / (2.0 * h);
+            let fdd = (septic(t + h, d).1 - septic(t - h, d).1) / (2.0 * h);
             assert!((ds - fd).abs() < 1e-8, "ṡ at {t}");
             assert!((dds - fdd).abs() < 1e-6, "s̈ at {t}");
         }
+        // A quintic's jerk would be ∓60/d³ ≈ 17.8 s⁻³ at the ends.
+        let jerk = |t: f64| (septic(t + h, d).2 - septic(t - h, d).2) / (2.0 * h);
+        assert!(jerk(0.0).abs() < 1e-2 && jerk(d).abs() < 1e-2);
+        assert!(jerk(0.3).abs() > 1.0, "the check can fail");
     }
 
     /// The shaped reference starts on the robot and is `q_d` after the blend.

@@ -2,7 +2,18 @@
 
 mod common;
 
-use impedance_ctrl::{ControlError, ControllerConfig, Form, MatrixSpec, NnCompensation, NnConfig};
+use impedance_ctrl::{
+    ContactOnsetConfig, ControlError, ControllerConfig, Form, MatrixSpec, NnCompensation, NnConfig,
+};
+
+/// A contact-onset schedule `K_1,o = k1`, recovering over 30 ms.
+fn onset(k1: f64) -> Option<ContactOnsetConfig> {
+    Some(ContactOnsetConfig {
+        k1: k1.into(),
+        recovery: 0.03,
+        force_threshold: 0.0,
+    })
+}
 
 fn field_of(err: ControlError) -> String {
     match err {
@@ -14,7 +25,7 @@ fn field_of(err: ControlError) -> String {
 #[test]
 fn each_bad_setting_names_its_field() {
     type Spoil = fn(&mut ControllerConfig);
-    let cases: [(&str, Spoil); 11] = [
+    let cases: [(&str, Spoil); 17] = [
         ("gains.k1", |c| {
             c.gains.k1 = MatrixSpec::Full(vec![vec![1.0, 2.0], vec![2.0, 1.0]])
         }),
@@ -44,6 +55,25 @@ fn each_bad_setting_names_its_field() {
         ("command_filter.zeta", |c| {
             c.command_filter.acceleration_limit = Some(320.0);
             c.command_filter.zeta = 0.7;
+        }),
+        // Only the time-optimal filter feeds forward the input's acceleration, and κ ≤ 1.
+        ("command_filter.acceleration_feedforward", |c| {
+            c.command_filter.acceleration_feedforward = 1.0
+        }),
+        ("command_filter.acceleration_feedforward", |c| {
+            c.command_filter.acceleration_limit = Some(320.0);
+            c.command_filter.acceleration_feedforward = 1.5;
+        }),
+        ("contact_onset.k1", |c| c.contact_onset = onset(-1.0)),
+        // β P = 100 < ½ K_p K_1,o⁻¹ K_p = 180 at the onset end of the schedule.
+        ("contact_onset.k1", |c| c.contact_onset = onset(10.0)),
+        ("contact_onset.recovery", |c| {
+            c.contact_onset = onset(30.0);
+            c.contact_onset.as_mut().unwrap().recovery = 0.0;
+        }),
+        ("contact_onset.force_threshold", |c| {
+            c.contact_onset = onset(30.0);
+            c.contact_onset.as_mut().unwrap().force_threshold = -1.0;
         }),
     ];
     for (field, spoil) in cases {

@@ -40,6 +40,7 @@ pub fn config(form: Form, sea: bool) -> ControllerConfig {
             omega: 1000.0,
             zeta: 1.0,
             acceleration_limit: None,
+            acceleration_feedforward: 0.0,
         },
         force_rate_time_constant: 0.01,
         robust: None,
@@ -48,6 +49,7 @@ pub fn config(form: Form, sea: bool) -> ControllerConfig {
         force_feedback: true,
         expected_wall_stiffness: None,
         coupling_gain_bound: None,
+        contact_onset: None,
     }
 }
 
