@@ -15,6 +15,18 @@ pub const PARAMETERS: &[(&str, &str)] = &[
     ("omega", "controller.command_filter.omega"),
     ("zeta", "controller.command_filter.zeta"),
     ("acc_limit", "controller.command_filter.acceleration_limit"),
+    (
+        "acc_ff",
+        "controller.command_filter.acceleration_feedforward",
+    ),
+    (
+        "k1_onset",
+        "controller.contact_onset.k1 (needs [controller.contact_onset])",
+    ),
+    (
+        "onset_recovery",
+        "controller.contact_onset.recovery (needs [controller.contact_onset])",
+    ),
     ("force_tau", "controller.force_rate_time_constant"),
     ("width", "nn.width"),
     ("gamma", "nn.gamma"),
@@ -42,6 +54,11 @@ pub fn set_parameter(
 ) -> Result<(), ScenarioError> {
     let c = &mut cfg.controller;
     let gain = MatrixSpec::Scalar(value);
+    let missing_onset = || ScenarioError::Invalid {
+        origin: "--param".to_owned(),
+        key: name.to_owned(),
+        problem: "the scenario has no [controller.contact_onset] table".to_owned(),
+    };
     match name {
         "k1" => c.gains.k1 = gain,
         "k2" => c.gains.k2 = gain,
@@ -52,6 +69,9 @@ pub fn set_parameter(
         "omega" => c.command_filter.omega = value,
         "zeta" => c.command_filter.zeta = value,
         "acc_limit" => c.command_filter.acceleration_limit = Some(value),
+        "acc_ff" => c.command_filter.acceleration_feedforward = value,
+        "k1_onset" => c.contact_onset.as_mut().ok_or_else(missing_onset)?.k1 = gain,
+        "onset_recovery" => c.contact_onset.as_mut().ok_or_else(missing_onset)?.recovery = value,
         "force_tau" => c.force_rate_time_constant = value,
         "width" => cfg.nn.width = value,
         "gamma" => cfg.nn.gamma = value,
