@@ -114,7 +114,7 @@ pub fn effort(dir: &Path, runs: &EffortRuns) -> Result<String, Error> {
     let designs = [
         ("accuracy-first (linear, ω_n = 500, D_d = 4)", runs.walls),
         (
-            "bounded effort (time-optimal, 320 m/s², D_d = 6)",
+            "bounded effort (time-optimal 320 m/s², onset K_1 schedule, D_d = 6)",
             runs.bounded_walls,
         ),
     ];

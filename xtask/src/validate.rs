@@ -105,6 +105,70 @@ const GATES: &[(&str, &str)] = &[
         "6 bounded effort: free-space RMS error",
         "model-consistent-sea, bounded effort, k_w = 500.0 N/m",
     ),
+    (
+        "6 bounded effort: peak |τ|",
+        "model-consistent-sea, bounded effort, k_w = 375.0 N/m",
+    ),
+    (
+        "6 bounded effort: impedance residual",
+        "model-consistent-sea, bounded effort, k_w = 375.0 N/m",
+    ),
+    (
+        "6 bounded effort: peak |τ|",
+        "model-consistent-sea, bounded effort, k_w = 750.0 N/m",
+    ),
+    (
+        "6 bounded effort: impedance residual",
+        "model-consistent-sea, bounded effort, k_w = 750.0 N/m",
+    ),
+    (
+        "6 bounded effort: peak |τ|",
+        "model-consistent-sea, bounded effort, k_w = 1000.0 N/m",
+    ),
+    (
+        "6 bounded effort: impedance residual",
+        "model-consistent-sea, bounded effort, k_w = 1000.0 N/m",
+    ),
+    (
+        "6 bounded effort: peak |τ|",
+        "nn-consistent-sea, bounded effort, k_w = 250.0 N/m",
+    ),
+    (
+        "6 bounded effort: impedance residual",
+        "nn-consistent-sea, bounded effort, k_w = 250.0 N/m",
+    ),
+    (
+        "6 bounded effort: free-space RMS error",
+        "nn-consistent-sea, bounded effort, k_w = 250.0 N/m",
+    ),
+    (
+        "6 bounded effort: peak |τ|",
+        "nn-consistent-sea, bounded effort, k_w = 500.0 N/m",
+    ),
+    (
+        "6 bounded effort: impedance residual",
+        "nn-consistent-sea, bounded effort, k_w = 500.0 N/m",
+    ),
+    (
+        "6 bounded effort: free-space RMS error",
+        "nn-consistent-sea, bounded effort, k_w = 500.0 N/m",
+    ),
+    (
+        "6 bounded effort: peak |τ|",
+        "nn-consistent-sea, bounded effort, k_w = 1000.0 N/m",
+    ),
+    (
+        "6 bounded effort: impedance residual",
+        "nn-consistent-sea, bounded effort, k_w = 1000.0 N/m",
+    ),
+    (
+        "6 bounded effort: free-space RMS error",
+        "nn-consistent-sea, bounded effort, k_w = 1000.0 N/m",
+    ),
+    (
+        "4 free-space RMS, adaptation off / on",
+        "nn-consistent-sea, bounded effort",
+    ),
 ];
 
 /// The thresholds of claims 1 and 2 for the consistent variants: (variant, free-space RMS
@@ -126,12 +190,41 @@ const EFFORT_MODEL_SEA: f64 = 350.0;
 const EFFORT_NN_SEA: f64 = 500.0;
 
 /// The bounded-effort design of the consistent model law on the SEA plant (docs/math.md §3.5):
-/// a time-optimal command filter with `|ϑ̈_d| ≤ 320 m/s²`, critically damped at 50 rad/s near
-/// its target, and a target damping `D_d = 6` N s/m; the rest as in the paper scenario.
+/// a time-optimal command filter with `|ϑ̈_d| ≤ 320 m/s²`, critically damped at 40 rad/s near
+/// its target and feeding forward 0.6 of its input's acceleration; `K_1` scheduled from 10 at
+/// contact onset back to 60 over 30 ms; `K_2 = 240`, `P = 40`, `D_d = 6` N s/m and a slow
+/// force-rate estimate (`τ_c = 1` s); the rest as in the paper scenario. The NN law runs the
+/// same design with `K_1 = 180` (its own override; the paper's `Γ = 100` and the scenario's
+/// width 2.4). The joint-SEA variants, not run with it, need `P = 100` for their coupling
+/// condition at `K_1 = 10`.
 const BOUNDED_EFFORT: &[(&str, f64)] = &[
     ("controller.impedance.damping", 6.0),
-    ("controller.command_filter.omega", 50.0),
+    ("controller.gains.k1", 60.0),
+    ("controller.gains.k2", 240.0),
+    ("controller.gains.p", 40.0),
+    ("controller.command_filter.omega", 40.0),
     ("controller.command_filter.acceleration_limit", 320.0),
+    ("controller.command_filter.acceleration_feedforward", 0.6),
+    ("controller.force_rate_time_constant", 1.0),
+    ("controller.contact_onset.k1", 10.0),
+    ("controller.contact_onset.recovery", 0.03),
+    (
+        "overrides.model-consistent-joint-sea.controller.gains.p",
+        100.0,
+    ),
+    (
+        "overrides.nn-consistent-joint-sea.controller.gains.p",
+        100.0,
+    ),
+    ("overrides.nn-consistent-sea.controller.gains.k1", 180.0),
+];
+/// One ingredient of [`BOUNDED_EFFORT`] taken out at a time (a `sea-sim sweep` parameter
+/// each), for the ablation table.
+const BOUNDED_ABLATIONS: &[(&str, &str)] = &[
+    ("no input-acceleration feedforward", "acc_ff=0"),
+    ("no contact-onset schedule", "k1_onset=60"),
+    ("fast force-rate estimate (τ_c = 0.2 s)", "force_tau=0.2"),
+    ("the paper's K_1 = 30, K_2 = 40", "k1=30 k2=40"),
 ];
 /// Its accuracy targets at the paper's wall: free-space RMS (mm) and residual (%).
 const BOUNDED_FREE_MM: f64 = 5.0;
@@ -356,31 +449,45 @@ fn adaptation_claims(
     let path = sim.write_scenario("no-adaptation", &frozen)?;
     let off = sim.run("no-adaptation", &path, &variants)?;
     for v in variants {
-        let on = main.num(v, "tracking_rms_free_m");
-        let off = off.num(v, "tracking_rms_free_m");
-        claims.push(claim(
-            "4 free-space RMS, adaptation off / on",
+        learning_claims(
             v,
-            off.zip(on).map(|(a, b)| a / b),
-            "ratio",
-            Some(Bound::AtLeast(2.0)),
-        ));
-        // The share of the learning's gain that a replay with the final weights frozen keeps:
-        // (off − frozen) / (off − on); a network that only tracked keeps about none of it.
-        let frozen = main.num(v, "frozen_replay_tracking_rms_free_m");
-        let kept = match (off, on, frozen) {
-            (Some(off), Some(on), Some(frozen)) => Some((off - frozen) / (off - on)),
-            _ => None,
-        };
-        claims.push(claim(
-            "4 frozen-weight replay: share of the gain kept",
-            v,
-            kept,
-            "",
-            Some(Bound::AtLeast(0.5)),
-        ));
+            main.num(v, "tracking_rms_free_m"),
+            off.num(v, "tracking_rms_free_m"),
+            main.num(v, "frozen_replay_tracking_rms_free_m"),
+            claims,
+        );
     }
     Ok(())
+}
+
+/// Claim 4 for one NN run: free-space RMS error with adaptation off over on, and the share
+/// of the learning's gain that a replay with the final weights frozen keeps,
+/// `(off − frozen)/(off − on)` (a network that only tracked keeps about none of it).
+fn learning_claims(
+    variant: &str,
+    on: Option<f64>,
+    off: Option<f64>,
+    frozen: Option<f64>,
+    claims: &mut Vec<Claim>,
+) {
+    claims.push(claim(
+        "4 free-space RMS, adaptation off / on",
+        variant,
+        off.zip(on).map(|(a, b)| a / b),
+        "ratio",
+        Some(Bound::AtLeast(2.0)),
+    ));
+    let kept = match (off, on, frozen) {
+        (Some(off), Some(on), Some(frozen)) => Some((off - frozen) / (off - on)),
+        _ => None,
+    };
+    claims.push(claim(
+        "4 frozen-weight replay: share of the gain kept",
+        variant,
+        kept,
+        "",
+        Some(Bound::AtLeast(0.5)),
+    ));
 }
 
 /// One row of a `sea-sim sweep` CSV, by column.
@@ -594,15 +701,19 @@ fn bounded_effort_claims(
         sim::set(&mut bounded, key, *value);
     }
     let path = sim.write_scenario("bounded-effort", &bounded)?;
-    let sweep = |name: &str, params: &[&str]| {
+    let sweep_of = |variant: &str, scenario: &Path, name: &str, params: &[&str]| {
         let mut args: Vec<String> = params
             .iter()
             .flat_map(|p| ["--param".to_owned(), (*p).to_owned()])
             .collect();
-        args.extend(["--variant".to_owned(), "model-consistent-sea".to_owned()]);
-        sim.sweep(name, &path, &args)
+        args.extend(["--variant".to_owned(), variant.to_owned()]);
+        sim.sweep(name, scenario, &args)
     };
-    let walls = sweep("bounded-effort-walls", &["wall_stiffness=250,500,1000"])?;
+    let sweep = |name: &str, params: &[&str]| sweep_of("model-consistent-sea", &path, name, params);
+    let walls = sweep(
+        "bounded-effort-walls",
+        &["wall_stiffness=250,375,500,750,1000"],
+    )?;
     for r in &walls {
         let k = r.get("wall_stiffness").cloned().unwrap_or_default();
         let paper_wall = k.parse::<f64>().ok() == Some(500.0);
@@ -633,17 +744,18 @@ fn bounded_effort_claims(
             paper_wall.then_some(Bound::AtMost(BOUNDED_FREE_MM)),
         ));
     }
+    bounded_nn_claims(&bounded, &path, &sweep_of, sim, claims)?;
     let rows = sweep(
         "bounded-effort-tradeoff",
         &["acc_limit=250,320,500,1000", "damping=4,5,6,7,8"],
     )?;
     let mut md = String::from(
         "\n## Effort against accuracy: the bounded-effort design (model law, SEA plant)\n\n\
-         The paper scenario with the time-optimal command filter (ω_n = 50 rad/s near its \
-         target), swept over its acceleration limit and the target damping D_d \
-         (`sea-sim sweep --param acc_limit=250,320,500,1000 --param damping=4,5,6,7,8 \
-         --variant model-consistent-sea` with `controller.command_filter = { omega = 50, \
-         zeta = 1 }`):\n\n\
+         The bounded-effort design (`docs/math.md` §3.5; its settings are those of the \
+         `bounded-effort.toml` scenario written next to the other runs) swept over its \
+         acceleration limit and the target damping D_d (`sea-sim sweep --param \
+         acc_limit=250,320,500,1000 --param damping=4,5,6,7,8 --variant \
+         model-consistent-sea`):\n\n\
          | limit (m/s²) | D_d (N s/m) | free RMS (mm) | residual (%) | peak abs τ (N) | p99 abs τ (N) |\n\
          |---:|---:|---:|---:|---:|---:|\n",
     );
@@ -658,11 +770,115 @@ fn bounded_effort_claims(
             cell(r, "command_p99", 1.0),
         ));
     }
+    md.push_str(
+        "\nEach ingredient of the design taken out in turn (the same sweep over the wall \
+         stiffness; residual in %, peak abs τ in N; \"diverges\" when the run leaves the \
+         1 m error bound):\n\n\
+         | without | 250 N/m | 500 N/m | 1000 N/m |\n|---|---:|---:|---:|\n",
+    );
+    for (i, (what, params)) in BOUNDED_ABLATIONS.iter().enumerate() {
+        let mut params: Vec<&str> = params.split(' ').collect();
+        params.push("wall_stiffness=250,500,1000");
+        let rows = sweep(&format!("bounded-effort-ablation-{i}"), &params)?;
+        let cells: Vec<String> = rows
+            .iter()
+            .map(|r| {
+                match (
+                    row_num(r, "impedance_residual_rel"),
+                    row_num(r, "max_command"),
+                ) {
+                    (Some(res), Some(peak)) => {
+                        format!("{} % / {} N", fmt_num(res * 1e2), fmt_num(peak))
+                    }
+                    _ => "diverges".to_owned(),
+                }
+            })
+            .collect();
+        md.push_str(&format!("| {what} | {} |\n", cells.join(" | ")));
+    }
     Ok(BoundedRuns {
         walls,
         tradeoff: rows,
         table: md,
     })
+}
+
+/// A sweep of one variant: `(variant, scenario, name, parameters)` → its rows.
+type SweepFn<'a> = dyn Fn(&str, &Path, &str, &[&str]) -> Result<Vec<Row>, Error> + 'a;
+
+/// The open goal of claim 6: the NN law from zero weights on the SEA plant within 500 N, run
+/// with the bounded-effort design ([`BOUNDED_EFFORT`], its `K_1 = 180` override) on walls
+/// from 250 to 1000 N/m against its accuracy targets (20 mm, 5 %), and whether the network
+/// learns (claim 4 on the same design).
+fn bounded_nn_claims(
+    bounded: &toml::Table,
+    path: &Path,
+    sweep_of: &SweepFn<'_>,
+    sim: &SeaSim,
+    claims: &mut Vec<Claim>,
+) -> Result<(), Error> {
+    let v = "nn-consistent-sea";
+    let (free_mm, residual_pct) = ACCURACY
+        .iter()
+        .find(|a| a.0 == v)
+        .map(|a| (a.1, a.2))
+        .expect("listed");
+    let walls = sweep_of(
+        v,
+        path,
+        "bounded-effort-nn-walls",
+        &["wall_stiffness=250,500,1000"],
+    )?;
+    for r in &walls {
+        let k = r.get("wall_stiffness").cloned().unwrap_or_default();
+        let label = format!("{v}, bounded effort, k_w = {k} N/m");
+        for (name, key, scale, unit, bound) in [
+            (
+                "6 bounded effort: peak |τ|",
+                "max_command",
+                1.0,
+                "N",
+                EFFORT_NN_SEA,
+            ),
+            (
+                "6 bounded effort: impedance residual",
+                "impedance_residual_rel",
+                1e2,
+                "%",
+                residual_pct,
+            ),
+            (
+                "6 bounded effort: free-space RMS error",
+                "tracking_rms_free_m",
+                1e3,
+                "mm",
+                free_mm,
+            ),
+        ] {
+            claims.push(claim(
+                name,
+                &label,
+                row_num(r, key).map(|x| x * scale),
+                unit,
+                Some(Bound::AtMost(bound)),
+            ));
+        }
+    }
+    let paper_wall = walls
+        .iter()
+        .find(|r| r.get("wall_stiffness").and_then(|k| k.parse::<f64>().ok()) == Some(500.0));
+    let mut off = bounded.clone();
+    sim::set(&mut off, "nn.adapt", false);
+    let off_path = sim.write_scenario("bounded-effort-no-adaptation", &off)?;
+    let off = sweep_of(v, &off_path, "bounded-effort-nn-no-adaptation", &[])?;
+    learning_claims(
+        &format!("{v}, bounded effort"),
+        paper_wall.and_then(|r| row_num(r, "tracking_rms_free_m")),
+        off.first().and_then(|r| row_num(r, "tracking_rms_free_m")),
+        paper_wall.and_then(|r| row_num(r, "frozen_replay_tracking_rms_free_m")),
+        claims,
+    );
+    Ok(())
 }
 
 /// Marks the claims listed in [`GATES`] as gates.
