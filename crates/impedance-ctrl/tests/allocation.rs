@@ -132,12 +132,20 @@ fn the_counter_sees_an_allocation() {
     );
 }
 
-/// The acceleration-limited (time-optimal) command filter allocates nothing either.
+/// The bounded-effort settings allocate nothing either: the acceleration-limited
+/// (time-optimal) command filter with acceleration feedforward and the contact-onset schedule
+/// (the measurement above is in contact).
 #[test]
 fn the_time_optimal_filter_steps_without_allocating() {
     let mut cfg = common::config(Form::Consistent, true);
     cfg.command_filter.omega = 50.0;
     cfg.command_filter.acceleration_limit = Some(320.0);
+    cfg.command_filter.acceleration_feedforward = 0.6;
+    cfg.contact_onset = Some(impedance_ctrl::ContactOnsetConfig {
+        k1: 20.0.into(),
+        recovery: 0.03,
+        force_threshold: 0.0,
+    });
     let params = cfg.validate::<2>().unwrap();
     let mut model = ImpedanceController::new(params, ModelCompensation::new(common::task()));
     assert_eq!(allocations_of_steps(&mut model, None), 0);
