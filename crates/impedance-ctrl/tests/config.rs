@@ -150,3 +150,31 @@ fn bad_network_settings_name_their_field() {
         "nn"
     );
 }
+
+/// The coupling condition checked at both ends of a contact-onset schedule holds along it:
+/// `β_ϑ P − ½ K_p K_1(t)⁻¹ K_p ≻ 0` for every `K_1(t)` the schedule passes through, here with
+/// non-commuting full matrices whose ends are close to the limit (`docs/math.md` §3.5).
+#[test]
+fn the_coupling_condition_holds_along_the_onset_schedule() {
+    let mut cfg = common::config(Form::Consistent, true);
+    cfg.gains.k1 = MatrixSpec::Full(vec![vec![40.0, 12.0], vec![12.0, 20.0]]);
+    cfg.gains.p = MatrixSpec::Full(vec![vec![14.0, -3.0], vec![-3.0, 12.0]]);
+    cfg.contact_onset = Some(ContactOnsetConfig {
+        k1: MatrixSpec::Full(vec![vec![25.0, -9.0], vec![-9.0, 30.0]]),
+        recovery: 0.03,
+        force_threshold: 0.0,
+    });
+    let params = cfg.validate::<2>().unwrap();
+    let (onset, sea) = (params.contact_onset.unwrap(), params.sea.unwrap());
+    let kp = sea.sea.stiffness();
+    let margin = |k1: &nalgebra::Matrix2<f64>| {
+        let m = params.p * params.beta - kp * k1.try_inverse().unwrap() * kp * 0.5;
+        m.symmetric_eigenvalues().min()
+    };
+    let ends = [margin(&params.k1), margin(&onset.k1)];
+    assert!(ends.iter().all(|&e| e > 0.0 && e < 40.0), "{ends:?}");
+    for k in 0..=30 {
+        let k1 = onset.gain(&params.k1, Some(k as f64 * 1e-3));
+        assert!(margin(&k1) > 0.0, "t = {k} ms");
+    }
+}
