@@ -751,8 +751,8 @@ fn bounded_effort_claims(
     )?;
     let mut md = String::from(
         "\n## Effort against accuracy: the bounded-effort design (model law, SEA plant)\n\n\
-         The bounded-effort design (`docs/math.md` §3.5; its settings are those of the \
-         `bounded-effort.toml` scenario written next to the other runs) swept over its \
+         The bounded-effort design (`docs/math.md` §3.5; a run leaves its scenario in \
+         `target/xtask/validate/bounded-effort.toml`) swept over its \
          acceleration limit and the target damping D_d (`sea-sim sweep --param \
          acc_limit=250,320,500,1000 --param damping=4,5,6,7,8 --variant \
          model-consistent-sea`):\n\n\
