@@ -169,6 +169,26 @@ const GATES: &[(&str, &str)] = &[
         "4 free-space RMS, adaptation off / on",
         "nn-consistent-sea, bounded effort",
     ),
+    (
+        "1 free-space RMS error",
+        "nn-consistent-rigid, σ = 0.001, Γ = 300, b = 4",
+    ),
+    (
+        "2 impedance residual (RMS, rel.)",
+        "nn-consistent-rigid, σ = 0.001, Γ = 300, b = 4",
+    ),
+    (
+        "4 final weight norm (bounded)",
+        "nn-consistent-rigid, σ = 0.001, Γ = 300, b = 4",
+    ),
+    (
+        "4 free-space RMS, adaptation off / on",
+        "nn-consistent-rigid, σ = 0.001, Γ = 300, b = 4",
+    ),
+    (
+        "4 frozen-weight replay: share of the gain kept",
+        "nn-consistent-rigid, σ = 0.001, Γ = 300, b = 4",
+    ),
 ];
 
 /// The thresholds of claims 1 and 2 for the consistent variants: (variant, free-space RMS
@@ -183,6 +203,15 @@ const ACCURACY: &[(&str, f64, f64)] = &[
     ("model-consistent-joint-sea", 5.0, 2.0),
     ("nn-consistent-joint-sea", 20.0, 5.0),
 ];
+
+/// The free-space RMS (mm) and residual (%) thresholds of a variant listed in [`ACCURACY`].
+fn accuracy_of(variant: &str) -> (f64, f64) {
+    ACCURACY
+        .iter()
+        .find(|a| a.0 == variant)
+        .map(|a| (a.1, a.2))
+        .expect("a variant listed in ACCURACY")
+}
 
 /// The physically plausible effort target on the SEA plant (N), and the open goal for the NN
 /// law on the SEA plant.
@@ -243,7 +272,7 @@ pub fn run(root: &Path, quick: bool, strict: bool) -> Result<bool, Error> {
     effort_claims(&main, &mut claims);
     first_impact_claims(&sim, &paper, &main, &mut claims)?;
     static_contact_claims(&sim, &paper, &mut claims)?;
-    adaptation_claims(&sim, &paper, &main, &mut claims)?;
+    adaptation_claims(&sim, &paper, &path, &main, &mut claims)?;
     gain_sweep_claims(&sim, &path, &mut claims)?;
     robustness_claims(&sim, &path, quick, &mut claims)?;
     let walls = wall_sweep_claims(&sim, &path, &mut claims)?;
@@ -426,11 +455,18 @@ fn static_contact_claims(
     Ok(())
 }
 
+/// The slow-forgetting setting of the rigid robot's NN law ([`adaptation_claims`]):
+/// `σ`, `Γ`, width `b`.
+const LEARNING_RIGID: (f64, f64, f64) = (0.001, 300.0, 4.0);
+
 /// Claim 4: the NN law from zero weights keeps its weights bounded, and learning is what
-/// does the work (adaptation off is clearly worse).
+/// does the work (adaptation off is clearly worse); whether a frozen-weight replay keeps the
+/// gain, at the paper's `σ = 0.02` and, on the rigid robot, with the slow forgetting of
+/// [`LEARNING_RIGID`] (weights from zero, adaptation off does not depend on `σ`, `Γ`, `b`).
 fn adaptation_claims(
     sim: &SeaSim,
     paper: &toml::Table,
+    paper_path: &Path,
     main: &Summary,
     claims: &mut Vec<Claim>,
 ) -> Result<(), Error> {
@@ -457,6 +493,63 @@ fn adaptation_claims(
             claims,
         );
     }
+    let (sigma, gamma, width) = LEARNING_RIGID;
+    let v = "nn-consistent-rigid";
+    let rows = sim.sweep(
+        "learning-rigid",
+        paper_path,
+        &[
+            "--param".into(),
+            format!("sigma={sigma}"),
+            "--param".into(),
+            format!("gamma={gamma}"),
+            "--param".into(),
+            format!("width={width}"),
+            "--variant".into(),
+            v.into(),
+        ],
+    )?;
+    let row = rows.first();
+    let label = format!("{v}, σ = {sigma}, Γ = {gamma}, b = {width}");
+    let (free_mm, residual_pct) = accuracy_of(v);
+    for (name, key, scale, unit, bound) in [
+        (
+            "1 free-space RMS error",
+            "tracking_rms_free_m",
+            1e3,
+            "mm",
+            free_mm,
+        ),
+        (
+            "2 impedance residual (RMS, rel.)",
+            "impedance_residual_rel",
+            1e2,
+            "%",
+            residual_pct,
+        ),
+        (
+            "4 final weight norm (bounded)",
+            "final_weight_norm",
+            1.0,
+            "",
+            1e3,
+        ),
+    ] {
+        claims.push(claim(
+            name,
+            &label,
+            row.and_then(|r| row_num(r, key)).map(|x| x * scale),
+            unit,
+            Some(Bound::AtMost(bound)),
+        ));
+    }
+    learning_claims(
+        &label,
+        row.and_then(|r| row_num(r, "tracking_rms_free_m")),
+        off.num(v, "tracking_rms_free_m"),
+        row.and_then(|r| row_num(r, "frozen_replay_tracking_rms_free_m")),
+        claims,
+    );
     Ok(())
 }
 
@@ -818,11 +911,7 @@ fn bounded_nn_claims(
     claims: &mut Vec<Claim>,
 ) -> Result<(), Error> {
     let v = "nn-consistent-sea";
-    let (free_mm, residual_pct) = ACCURACY
-        .iter()
-        .find(|a| a.0 == v)
-        .map(|a| (a.1, a.2))
-        .expect("listed");
+    let (free_mm, residual_pct) = accuracy_of(v);
     let walls = sweep_of(
         v,
         path,
