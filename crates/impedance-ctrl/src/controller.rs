@@ -10,7 +10,8 @@
 //! with `h = M Ȧ + C A + G` from the compensation (model or NN), `c = I` (A15 as printed) or
 //! `K_1` (derived), `r_s = −K_q ψ(s)` the robust term, and `ϑ_d, ϑ̇_d, ϑ̈_d` from the command
 //! filter. NN weights adapt on `η` in the literal SEA law and on `z` otherwise
-//! (`docs/math.md` §3–§4).
+//! (`docs/math.md` §3–§4). With a contact-onset schedule ([`crate::ContactOnset`]) the
+//! consistent laws use `K_1(t)` in place of `K_1` (`docs/math.md` §3.5).
 //!
 //! `q_a` is where the SEA's spring meets the link in actuator coordinates and `Jᵀ` maps task
 //! forces to actuator forces ([`Measurement::sea_link_position`],
