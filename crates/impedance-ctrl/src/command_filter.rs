@@ -129,7 +129,7 @@ impl<const N: usize> CommandFilter<N> {
     }
 
     /// The same filter with its acceleration limited to `|ϑ̈_d,i| ≤ r` per axis (`r > 0`,
-    /// checked by the caller): the time-optimal tracker [`fhan`] of the input `u` and its rate
+    /// checked by the caller): the time-optimal tracker `fhan` of the input `u` and its rate
     /// `(u_k − u_{k−1})/dt`, whose small-signal part is critically damped at `ω_n` (`ζ` is not
     /// used). It bounds the actuator effort `M_p ϑ̈_d` the filter asks for without the
     /// overshoot that clipping a linear filter's acceleration causes (`docs/math.md` §3.5).
