@@ -166,6 +166,38 @@ const GATES: &[(&str, &str)] = &[
         "nn-consistent-sea, bounded effort, k_w = 1000.0 N/m",
     ),
     (
+        "6 bounded effort: contact onsets",
+        "model-consistent-sea, bounded effort, k_w = 250.0 N/m",
+    ),
+    (
+        "6 bounded effort: contact onsets",
+        "model-consistent-sea, bounded effort, k_w = 375.0 N/m",
+    ),
+    (
+        "6 bounded effort: contact onsets",
+        "model-consistent-sea, bounded effort, k_w = 500.0 N/m",
+    ),
+    (
+        "6 bounded effort: contact onsets",
+        "model-consistent-sea, bounded effort, k_w = 750.0 N/m",
+    ),
+    (
+        "6 bounded effort: contact onsets",
+        "model-consistent-sea, bounded effort, k_w = 1000.0 N/m",
+    ),
+    (
+        "6 bounded effort: contact onsets",
+        "nn-consistent-sea, bounded effort, k_w = 250.0 N/m",
+    ),
+    (
+        "6 bounded effort: contact onsets",
+        "nn-consistent-sea, bounded effort, k_w = 500.0 N/m",
+    ),
+    (
+        "6 bounded effort: contact onsets",
+        "nn-consistent-sea, bounded effort, k_w = 1000.0 N/m",
+    ),
+    (
         "4 free-space RMS, adaptation off / on",
         "nn-consistent-sea, bounded effort",
     ),
@@ -836,6 +868,7 @@ fn bounded_effort_claims(
             "mm",
             paper_wall.then_some(Bound::AtMost(BOUNDED_FREE_MM)),
         ));
+        claims.push(onset_claim(r, &v));
     }
     bounded_nn_claims(&bounded, &path, &sweep_of, sim, claims)?;
     let rows = sweep(
@@ -896,6 +929,18 @@ fn bounded_effort_claims(
     })
 }
 
+/// "No repeated loss of contact": the desired path enters the wall twice in the 40 s run, so a
+/// robot that stays on the wall makes two contact onsets, one that bounces off it more.
+fn onset_claim(row: &Row, variant: &str) -> Claim {
+    claim(
+        "6 bounded effort: contact onsets",
+        variant,
+        row_num(row, "contact_onsets"),
+        "",
+        Some(Bound::AtMost(2.0)),
+    )
+}
+
 /// A sweep of one variant: `(variant, scenario, name, parameters)` → its rows.
 type SweepFn<'a> = dyn Fn(&str, &Path, &str, &[&str]) -> Result<Vec<Row>, Error> + 'a;
 
@@ -952,6 +997,7 @@ fn bounded_nn_claims(
                 Some(Bound::AtMost(bound)),
             ));
         }
+        claims.push(onset_claim(r, &label));
     }
     let paper_wall = walls
         .iter()

@@ -8,6 +8,8 @@
 //!   the target impedance `D_d ė + K_d e = −τ_f`);
 //! - peak force at first contact: max `‖τ_f‖` over `[t_c, t_c + window]`, `t_c` the first
 //!   sample in contact;
+//! - contact onsets: samples in contact whose previous sample was not (a robot that bounces
+//!   off the wall makes more onsets than the trajectory enters the wall);
 //! - command size: max and 99th percentile of `max_i |τ_i|`.
 
 use impedance_ctrl::ImpedanceTarget;
@@ -39,6 +41,8 @@ pub struct Metrics<const N: usize> {
     residual_sq: f64,
     force_sq: f64,
     first_contact: Option<f64>,
+    was_in_contact: bool,
+    contact_onsets: usize,
     peak_force: f64,
     max_error: f64,
     max_command: f64,
@@ -69,6 +73,8 @@ pub struct RunMetrics {
     pub command_p99: f64,
     /// Fraction of samples in contact.
     pub contact_fraction: f64,
+    /// Samples in contact whose previous sample was out of contact.
+    pub contact_onsets: usize,
     /// Max `‖e‖` over the run (m).
     pub max_error_m: f64,
     /// Max `‖z‖` over the run.
@@ -94,6 +100,8 @@ impl<const N: usize> Metrics<N> {
             residual_sq: 0.0,
             force_sq: 0.0,
             first_contact: None,
+            was_in_contact: false,
+            contact_onsets: 0,
             peak_force: 0.0,
             max_error: 0.0,
             max_command: 0.0,
@@ -134,6 +142,7 @@ impl<const N: usize> Metrics<N> {
             } else {
                 self.contact.0 as f64 / self.samples as f64
             },
+            contact_onsets: self.contact_onsets,
             max_error_m: self.max_error,
             max_z: self.max_z,
             max_eta: self.max_eta,
@@ -151,6 +160,10 @@ impl<const N: usize> Observer<N> for Metrics<N> {
         let err = e.norm();
         self.samples += 1;
         self.max_error = self.max_error.max(err);
+        if s.contact.in_contact && !self.was_in_contact {
+            self.contact_onsets += 1;
+        }
+        self.was_in_contact = s.contact.in_contact;
         if s.contact.in_contact {
             self.contact.0 += 1;
             self.contact.1 += err * err;

@@ -22,6 +22,7 @@ fn every_variant_runs_and_reports() {
         // The first contact (≈ 2.06 s on the desired path; earlier for a lagging law) is inside 3 s.
         let t_c = m.first_contact_s.expect("contact within 3 s");
         assert!((0.5..3.0).contains(&t_c), "{v}: first contact at {t_c}");
+        assert!(m.contact_onsets >= 1, "{v}: a first contact is an onset");
         assert_eq!(m.final_weight_norm.is_some(), v.law_name() == "nn");
         assert_eq!(r.trace.rows().len(), 300);
         let json = serde_json::to_value(&r.summary).unwrap();
@@ -42,11 +43,14 @@ fn every_variant_runs_and_reports() {
             "wall_time_s",
             "command_p99",
             "contact_fraction",
+            "contact_onsets",
         ] {
             assert!(json.get(key).is_some(), "{v}: missing {key}");
         }
         if v.to_string().starts_with("model-consistent") {
             assert!(r.summary.bounded, "{v}: {:?}", r.summary.error);
+            // It reaches the wall once in 3 s and stays on it.
+            assert_eq!(m.contact_onsets, 1, "{v}");
         }
     }
 }
