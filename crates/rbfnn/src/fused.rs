@@ -1,7 +1,8 @@
 //! The hot path of the NN law: one basis evaluation shared by several weight blocks.
 
 use crate::adapt::Step;
-use crate::{AdaptLaw, RbfError, RbfNet, WeightBlock, check_len};
+use crate::kernel::dispatch;
+use crate::{AdaptLaw, RbfError, RbfNet, WeightBlock, check_finite, check_len};
 
 /// One block's part of a fused step: its weights, law, per-output signals `s_i`, and where
 /// its predictions `ŷ_i = w_iᵀ φ` (pre-update) go.
@@ -24,6 +25,10 @@ impl<const D: usize> RbfNet<D> {
     /// `φ`). Consecutive blocks that share a law (the same `&AdaptLaw`) share its step
     /// coefficients, so `ExactDecay` costs its two `exp` calls once, not once per block.
     ///
+    /// The whole step runs on the network's instruction set ([`RbfNet::kernel`]) inside one
+    /// function compiled for it (one dispatch per step, not one per block); the blocks' own
+    /// kernels are not consulted.
+    ///
     /// For the paper (M̂: 4 outputs, Ĉ: 4, Ĝ: 2; L = 256) pass three [`BlockStep`]s.
     ///
     /// # Errors
@@ -43,18 +48,22 @@ impl<const D: usize> RbfNet<D> {
             check_len("out", step.block.outputs(), step.out.len())?;
             step.block.check_step(phi, step.signals, step.law, dt)?;
         }
-        self.basis_into(z, phi)?;
-        // Blocks that share a law (the same reference) share its step coefficients.
-        let mut last: Option<(&AdaptLaw, Step<'_>)> = None;
-        for step in steps.iter_mut() {
-            let rule = match last {
-                Some((law, rule)) if core::ptr::eq(law, step.law) => rule,
-                _ => step.law.step(dt),
-            };
-            last = Some((step.law, rule));
-            step.block
-                .step_unchecked(phi, step.signals, &rule, Some(step.out));
-        }
+        check_len("phi", self.nodes(), phi.len())?;
+        check_finite("z", z)?;
+        dispatch!(self.kernel(), |s| {
+            self.basis_with(s, z, phi);
+            // Blocks that share a law (the same reference) share its step coefficients.
+            let mut last: Option<(&AdaptLaw, Step<'_>)> = None;
+            for step in steps.iter_mut() {
+                let rule = match last {
+                    Some((law, rule)) if core::ptr::eq(law, step.law) => rule,
+                    _ => step.law.step(dt),
+                };
+                last = Some((step.law, rule));
+                step.block
+                    .step_with(s, phi, step.signals, &rule, Some(step.out));
+            }
+        });
         Ok(())
     }
 }

@@ -5,7 +5,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::aligned::AlignedVec;
-use crate::kernel::{Kernel, dispatch, ops};
+use crate::kernel::grid::{self, GridPlan};
+use crate::kernel::{Kernel, Simd, dispatch, ops};
 use crate::{Centres, RbfError, Widths};
 
 /// The separable path keeps `Σ_a levels_a` values on the stack, at most this many (e.g. 8
@@ -28,7 +29,7 @@ const BATCH_ROWS: usize = 64;
 ///   [`Widths::Uniform`] and `Σ_a levels_a ≤` [`MAX_GRID_LEVELS`]): `φ_k = Π_a e_{a,j_a}`
 ///   with `e_{a,j} = exp(−(Z_a − level_a[j])²/b²)`: `Σ_a levels_a` exps (17 for the paper's
 ///   grid instead of 256) and about `L` products (one pass over the output; see
-///   `kernel::ops::grid_product`).
+///   `kernel::grid::grid_basis`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(try_from = "NetRepr<D>", into = "NetRepr<D>")]
 pub struct RbfNet<const D: usize> {
@@ -36,50 +37,8 @@ pub struct RbfNet<const D: usize> {
     widths: Widths,
     /// `−1/b_k²`, padded with zeros and aligned like the centres.
     neg_q: AlignedVec,
-    grid: Option<GridPath<D>>,
+    grid: Option<GridPlan<D>>,
     kernel: Kernel,
-}
-
-/// Data of the separable path.
-#[derive(Debug, Clone)]
-struct GridPath<const D: usize> {
-    /// Levels of all axes, concatenated.
-    levels: Vec<f64>,
-    /// Number of levels per axis.
-    counts: [usize; D],
-    /// Where each axis starts in `levels`.
-    offsets: [usize; D],
-    /// The leading axes whose nodes form the inner table of `ops::grid_product`: the
-    /// fewest with at least `MAX_LANES` nodes (all axes if the grid is smaller), the same
-    /// for every instruction set, so that all compute the same products.
-    inner: usize,
-    /// `−1/b²`.
-    neg_q: f64,
-}
-
-impl<const D: usize> GridPath<D> {
-    fn new(levels: &[Vec<f64>], b: f64) -> Self {
-        let mut counts = [0; D];
-        let mut offsets = [0; D];
-        let mut at = 0;
-        for ((count, offset), axis) in counts.iter_mut().zip(&mut offsets).zip(levels) {
-            (*count, *offset) = (axis.len(), at);
-            at += axis.len();
-        }
-        let mut inner = 0;
-        let mut nodes = 1;
-        while inner < D && nodes < ops::MAX_LANES {
-            nodes *= counts[inner];
-            inner += 1;
-        }
-        Self {
-            levels: levels.concat(),
-            counts,
-            offsets,
-            inner,
-            neg_q: -1.0 / (b * b),
-        }
-    }
 }
 
 impl<const D: usize> RbfNet<D> {
@@ -101,11 +60,7 @@ impl<const D: usize> RbfNet<D> {
             }
         }
         let grid = match (&widths, centres.grid_levels()) {
-            (Widths::Uniform(b), Some(levels))
-                if levels.iter().map(Vec::len).sum::<usize>() <= MAX_GRID_LEVELS =>
-            {
-                Some(GridPath::new(levels, *b))
-            }
+            (Widths::Uniform(b), Some(levels)) => GridPlan::new(levels, *b),
             _ => None,
         };
         Ok(Self {
@@ -169,10 +124,7 @@ impl<const D: usize> RbfNet<D> {
     /// coordinate of `z` is not finite. `out` is unchanged on error.
     pub fn basis_into(&self, z: &[f64; D], out: &mut [f64]) -> Result<(), RbfError> {
         self.check_point(z, out)?;
-        match &self.grid {
-            Some(grid) => self.grid_basis(grid, z, out),
-            None => self.direct_basis(z, out),
-        }
+        dispatch!(self.kernel, |s| self.basis_with(s, z, out));
         Ok(())
     }
 
@@ -183,7 +135,7 @@ impl<const D: usize> RbfNet<D> {
     /// As [`RbfNet::basis_into`].
     pub fn basis_direct_into(&self, z: &[f64; D], out: &mut [f64]) -> Result<(), RbfError> {
         self.check_point(z, out)?;
-        self.direct_basis(z, out);
+        dispatch!(self.kernel, |s| self.direct_with(s, z, out));
         Ok(())
     }
 
@@ -214,14 +166,16 @@ impl<const D: usize> RbfNet<D> {
                 || vec![0.0; BATCH_ROWS * nodes],
                 |rows, (chunk, mut block)| {
                     let rows = &mut rows[..block.nrows() * nodes];
-                    for (r, row) in rows.chunks_exact_mut(nodes).enumerate() {
-                        let i = chunk * BATCH_ROWS + r;
-                        let z: [f64; D] = core::array::from_fn(|a| points[(i, a)]);
-                        match &self.grid {
-                            Some(grid) => self.grid_basis(grid, &z, row),
-                            None => self.direct_basis(&z, row),
+                    dispatch!(self.kernel, |s| {
+                        for (r, row) in rows.chunks_exact_mut(nodes).enumerate() {
+                            let i = chunk * BATCH_ROWS + r;
+                            let mut z = [0.0; D];
+                            for (a, z) in z.iter_mut().enumerate() {
+                                *z = points[(i, a)];
+                            }
+                            self.basis_with(s, &z, row);
                         }
-                    }
+                    });
                     // Transpose into the column-major block in tiles of 8 nodes: each row's
                     // tile is one cache line, each column's writes are sequential.
                     for k0 in (0..nodes).step_by(8) {
@@ -242,31 +196,20 @@ impl<const D: usize> RbfNet<D> {
         crate::check_finite("z", z)
     }
 
-    fn direct_basis(&self, z: &[f64; D], out: &mut [f64]) {
-        let (coords, stride) = self.centres.padded();
-        let neg_q = self.neg_q.as_slice();
-        dispatch!(self.kernel, |s| ops::basis(
-            s, coords, stride, neg_q, z, out
-        ));
+    /// The basis by the network's path (separable grid or direct) with the vector
+    /// operations of `s`; for callers already inside [`dispatch!`] (the fused step).
+    #[inline(always)]
+    pub(crate) fn basis_with<S: Simd>(&self, s: S, z: &[f64; D], out: &mut [f64]) {
+        match &self.grid {
+            Some(plan) => grid::grid_basis(s, plan, z, out),
+            None => self.direct_with(s, z, out),
+        }
     }
 
-    fn grid_basis(&self, grid: &GridPath<D>, z: &[f64; D], out: &mut [f64]) {
-        // The arguments, zero-padded to whole vectors (MAX_GRID_LEVELS is a multiple of
-        // MAX_LANES), so the exps take no partial-vector path.
-        let mut x = [0.0; MAX_GRID_LEVELS];
-        for ((&za, &m), &at) in z.iter().zip(&grid.counts).zip(&grid.offsets) {
-            for (x, &level) in x[at..at + m].iter_mut().zip(&grid.levels[at..at + m]) {
-                let d = za - level;
-                *x = d * d * grid.neg_q;
-            }
-        }
-        let x = &x[..grid.levels.len().div_ceil(ops::MAX_LANES) * ops::MAX_LANES];
-        dispatch!(self.kernel, |s| {
-            let mut e = [0.0; MAX_GRID_LEVELS];
-            let e = &mut e[..x.len()];
-            ops::exp_slice(s, x, e);
-            ops::grid_product(s, e, &grid.counts, &grid.offsets, grid.inner, out);
-        });
+    #[inline(always)]
+    fn direct_with<S: Simd>(&self, s: S, z: &[f64; D], out: &mut [f64]) {
+        let (coords, stride) = self.centres.padded();
+        ops::basis(s, coords, stride, self.neg_q.as_slice(), z, out);
     }
 }
 

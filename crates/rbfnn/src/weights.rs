@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::adapt::{AdaptLaw, Step, check_dt};
 use crate::aligned::AlignedVec;
-use crate::kernel::{Kernel, dispatch, ops};
+use crate::kernel::{Kernel, Simd, dispatch, ops};
 use crate::{RbfError, check_finite, check_len};
 
 /// Node chunk for per-node (diagonal-gain) coefficients, kept on the stack.
@@ -202,70 +202,80 @@ impl WeightBlock {
         phi: &[f64],
         signals: &[f64],
         step: &Step<'_>,
+        out: Option<&mut [f64]>,
+    ) {
+        dispatch!(self.kernel, |s| self.step_with(s, phi, signals, step, out));
+    }
+
+    /// [`WeightBlock::step_unchecked`] with the vector operations of `s`, for callers
+    /// already inside [`dispatch!`] (the fused step of [`crate::RbfNet::predict_adapt`]).
+    #[inline(always)]
+    pub(crate) fn step_with<S: Simd>(
+        &mut self,
+        s: S,
+        phi: &[f64],
+        signals: &[f64],
+        step: &Step<'_>,
         mut out: Option<&mut [f64]>,
     ) {
-        let (kernel, nodes) = (self.kernel, self.nodes);
+        let nodes = self.nodes;
         // `max(1)`: a block of zero nodes has no weights to visit (`chunks` needs a size).
         let row_len = nodes.max(1);
         let w = self.w.as_mut_slice();
         match *step {
             Step::Uniform(c) => {
-                dispatch!(kernel, |s| {
-                    let decay = s.splat(c.decay);
-                    ops::weight_pass(
-                        s,
-                        w.chunks_exact_mut(row_len),
-                        phi,
-                        [],
-                        #[inline(always)]
-                        |i| -c.step * signals[i],
-                        #[inline(always)]
-                        |w, p, [], drive| s.mul_add(p, drive, s.mul(w, decay)),
-                        #[inline(always)]
-                        |i, y| {
-                            if let Some(out) = out.as_deref_mut() {
-                                out[i] = y;
-                            }
-                        },
-                    );
-                });
+                let decay = s.splat(c.decay);
+                ops::weight_pass(
+                    s,
+                    w.chunks_exact_mut(row_len),
+                    phi,
+                    [],
+                    #[inline(always)]
+                    |i| -c.step * signals[i],
+                    #[inline(always)]
+                    |w, p, [], drive| s.mul_add(p, drive, s.mul(w, decay)),
+                    #[inline(always)]
+                    |i, y| {
+                        if let Some(out) = out.as_deref_mut() {
+                            out[i] = y;
+                        }
+                    },
+                );
             }
             Step::PerNode { law, gamma, dt } => {
                 if let Some(out) = out.as_deref_mut() {
                     out.fill(0.0);
                 }
                 // The coefficients of a chunk of nodes are computed once for all outputs.
-                dispatch!(kernel, |s| {
-                    let (mut decay, mut g) = ([0.0; COEFF_CHUNK], [0.0; COEFF_CHUNK]);
-                    for start in (0..nodes).step_by(COEFF_CHUNK) {
-                        let end = (start + COEFF_CHUNK).min(nodes);
-                        let n = end - start;
-                        for (j, k) in (start..end).enumerate() {
-                            let c = law.coefficients(gamma[k], dt);
-                            decay[j] = c.decay;
-                            g[j] = -c.step * phi[k];
-                        }
-                        ops::weight_pass(
-                            s,
-                            w.chunks_exact_mut(row_len).map(
-                                #[inline(always)]
-                                |w| &mut w[start..end],
-                            ),
-                            &phi[start..end],
-                            [&decay[..n], &g[..n]],
-                            #[inline(always)]
-                            |i| signals[i],
-                            #[inline(always)]
-                            |w, _, [d, g], signal| s.mul_add(g, signal, s.mul(w, d)),
-                            #[inline(always)]
-                            |i, y| {
-                                if let Some(out) = out.as_deref_mut() {
-                                    out[i] += y;
-                                }
-                            },
-                        );
+                let (mut decay, mut g) = ([0.0; COEFF_CHUNK], [0.0; COEFF_CHUNK]);
+                for start in (0..nodes).step_by(COEFF_CHUNK) {
+                    let end = (start + COEFF_CHUNK).min(nodes);
+                    let n = end - start;
+                    for (j, k) in (start..end).enumerate() {
+                        let c = law.coefficients(gamma[k], dt);
+                        decay[j] = c.decay;
+                        g[j] = -c.step * phi[k];
                     }
-                });
+                    ops::weight_pass(
+                        s,
+                        w.chunks_exact_mut(row_len).map(
+                            #[inline(always)]
+                            |w| &mut w[start..end],
+                        ),
+                        &phi[start..end],
+                        [&decay[..n], &g[..n]],
+                        #[inline(always)]
+                        |i| signals[i],
+                        #[inline(always)]
+                        |w, _, [d, g], signal| s.mul_add(g, signal, s.mul(w, d)),
+                        #[inline(always)]
+                        |i, y| {
+                            if let Some(out) = out.as_deref_mut() {
+                                out[i] += y;
+                            }
+                        },
+                    );
+                }
             }
         }
     }

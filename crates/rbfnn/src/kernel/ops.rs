@@ -319,12 +319,22 @@ where
                     At::Block(b, o) => &p_blocks[b][o..],
                     At::Rest(i) => &p_rest[i..],
                 });
-                for ((w, acc), &c) in w.iter_mut().zip(&mut acc).zip(&c) {
+                // All rows' loads before any store: rows of 256 weights are 4 KiB apart in
+                // pairs, and a load that follows a store to the same address modulo 4 KiB
+                // waits for it (4K aliasing).
+                let mut old = [s.splat(0.0); R];
+                for (old, w) in old.iter_mut().zip(w.iter()) {
+                    *old = s.load(match at {
+                        At::Block(b, o) => &w.0[b][o..],
+                        At::Rest(i) => &w.1[i..],
+                    });
+                }
+                for (((w, acc), &c), &old) in w.iter_mut().zip(&mut acc).zip(&c).zip(&old) {
                     let w = match at {
                         At::Block(b, o) => &mut w.0[b][o..],
                         At::Rest(i) => &mut w.1[i..],
                     };
-                    self.vector(w, p, x, c, &mut acc[u]);
+                    s.store(w, self.vector(old, p, x, c, &mut acc[u]));
                 }
             },
         );
@@ -337,8 +347,9 @@ where
             let p = s.load(&pad(&p_rest[tail..]));
             for ((w, acc), &c) in w.iter_mut().zip(&mut acc).zip(&c) {
                 let w = &mut w.1[tail..];
-                let mut tmp = pad(w);
-                self.vector(&mut tmp, p, x, c, &mut acc[0]);
+                let mut tmp = [0.0; MAX_LANES];
+                let new = self.vector(s.load(&pad(w)), p, x, c, &mut acc[0]);
+                s.store(&mut tmp, new);
                 let m = w.len();
                 w.copy_from_slice(&tmp[..m]);
             }
@@ -350,154 +361,11 @@ where
         y
     }
 
-    /// One vector of one row (`w` starts at it; `p`, `x`: the matching vectors of `φ` and
-    /// the inputs): the update, and `acc += w·φ`.
+    /// One vector of one row (`w`: its weights on entry; `p`, `x`: the matching vectors
+    /// of `φ` and the inputs): `acc += w·φ`, and the updated weights.
     #[inline(always)]
-    fn vector(&self, w: &mut [f64], p: S::V, x: [S::V; N], c: S::V, acc: &mut S::V) {
-        let s = self.s;
-        let wv = s.load(w);
-        s.store(w, (self.update)(wv, p, x, c));
-        *acc = s.mul_add(wv, p, *acc);
+    fn vector(&self, w: S::V, p: S::V, x: [S::V; N], c: S::V, acc: &mut S::V) -> S::V {
+        *acc = self.s.mul_add(w, p, *acc);
+        (self.update)(w, p, x, c)
     }
 }
-
-/// Tensor-product expansion: on entry `out[..len]` holds the products over the axes so far;
-/// on exit `out[j·len + i] = out_in[i]·f[j]` for `j < f.len()`, `i < len` (the new axis
-/// varies slowest). `out.len() ≥ len·f.len()`.
-///
-/// Stages shorter than a vector run as scalar loops (same IEEE products, no padding).
-#[inline(always)]
-fn expand<S: Simd>(s: S, out: &mut [f64], len: usize, f: &[f64]) {
-    let Some((&f0, rest)) = f.split_first() else {
-        return;
-    };
-    let (head, tail) = out.split_at_mut(len);
-    for (&fj, block) in rest.iter().zip(tail.chunks_exact_mut(len)) {
-        scale(s, block, head, fj);
-    }
-    scale_in_place(s, head, f0);
-}
-
-/// `dst[i] = src[i]·f` (`src.len() ≥ dst.len()`): whole vectors, then the partial last one
-/// zero-padded; shorter than a vector: a scalar loop (the same IEEE products).
-#[inline(always)]
-fn scale<S: Simd>(s: S, dst: &mut [f64], src: &[f64], f: f64) {
-    if dst.len() < S::LANES {
-        for (d, &x) in dst.iter_mut().zip(src) {
-            *d = x * f;
-        }
-        return;
-    }
-    let f = s.splat(f);
-    let src = &src[..dst.len()];
-    let mut dst = dst.chunks_exact_mut(S::LANES);
-    let mut src = src.chunks_exact(S::LANES);
-    for (d, x) in (&mut dst).zip(&mut src) {
-        s.store(d, s.mul(s.load(x), f));
-    }
-    let (d, x) = (dst.into_remainder(), src.remainder());
-    if !d.is_empty() {
-        let v = s.mul(s.load(&pad(x)), f);
-        let mut tmp = [0.0; MAX_LANES];
-        s.store(&mut tmp, v);
-        let n = d.len();
-        d.copy_from_slice(&tmp[..n]);
-    }
-}
-
-/// `x[i] *= f`, as [`scale`] does it.
-#[inline(always)]
-fn scale_in_place<S: Simd>(s: S, x: &mut [f64], f: f64) {
-    if x.len() < S::LANES {
-        x.iter_mut().for_each(|x| *x *= f);
-        return;
-    }
-    let f = s.splat(f);
-    let mut whole = x.chunks_exact_mut(S::LANES);
-    for x in &mut whole {
-        let v = s.mul(s.load(x), f);
-        s.store(x, v);
-    }
-    let x = whole.into_remainder();
-    if !x.is_empty() {
-        let v = s.mul(s.load(&pad(x)), f);
-        let mut tmp = [0.0; MAX_LANES];
-        s.store(&mut tmp, v);
-        let n = x.len();
-        x.copy_from_slice(&tmp[..n]);
-    }
-}
-
-/// The products over the axes of `counts`/`offsets` (as in [`grid_product`]), expanded into
-/// `buf` (first axis fastest); returns their number.
-#[inline(always)]
-fn axes_product<S: Simd>(
-    s: S,
-    buf: &mut [f64],
-    e: &[f64],
-    counts: &[usize],
-    offsets: &[usize],
-) -> usize {
-    buf[0] = 1.0;
-    let mut len = 1;
-    for (&m, &at) in counts.iter().zip(offsets) {
-        expand(s, buf, len, &e[at..at + m]);
-        len *= m;
-    }
-    len
-}
-
-/// The separable grid basis from the per-axis factors: `out[k] = Π_a e_{a, j_a(k)}` for the
-/// node `k = j_0 + m_0·(j_1 + m_1·(…))`, where axis `a` has `counts[a]` levels whose factors
-/// are `e[offsets[a]..][..counts[a]]`; `out.len() = Π_a counts[a]`.
-///
-/// The first `inner` axes (`P = Π_{a<inner} m_a` nodes) are expanded into the table
-/// `T = out[..P]`, the other axes into the row factors `U` (`L/P` of them, first outer axis
-/// fastest) in the last `L/P` entries of `out`; then row `o` of `P` nodes is `U[o]·T`, one
-/// vector product per vector of nodes. Rows are written in increasing order, and row `o`
-/// overwrites at most `U[..=o]` (row `o` ends at `(o+1)P ≤ L − L/P + o + 1`, as
-/// `o + 1 ≤ L/P`), each read before; `T` (row 0) is scaled last. With two or more rows
-/// `P ≥ 8`, so `U` does not overlap `T`. About `L + 2(P + L/P)` products, each
-/// node the product of its D factors with D − 1 roundings (a factor 1 is exact).
-#[inline(always)]
-pub(crate) fn grid_product<S: Simd, const D: usize>(
-    s: S,
-    e: &[f64],
-    counts: &[usize; D],
-    offsets: &[usize; D],
-    inner: usize,
-    out: &mut [f64],
-) {
-    let l = out.len();
-    let p = axes_product(s, out, e, &counts[..inner], &offsets[..inner]);
-    let rows: usize = counts[inner..].iter().product();
-    if rows < 2 {
-        return; // No outer axes (or only single-level ones: all factors in T already).
-    }
-    axes_product(
-        s,
-        &mut out[l - rows..],
-        e,
-        &counts[inner..],
-        &offsets[inner..],
-    );
-    let u0 = out[l - rows];
-    let (table, rest) = out.split_at_mut(p);
-    // The factors of rows 1.. are copied out a chunk at a time, before any row of the chunk
-    // is written (which the order above allows), so the row loop streams `rest` alone.
-    let mut u = [0.0; ROW_CHUNK];
-    for first in (1..rows).step_by(ROW_CHUNK) {
-        let n = (rows - first).min(ROW_CHUNK);
-        let at = l - rows + first - p;
-        u[..n].copy_from_slice(&rest[at..at + n]);
-        let dst = &mut rest[(first - 1) * p..(first - 1 + n) * p];
-        // Rows by index products, not `chunks_exact_mut(p)` (a division by the run-time `p`).
-        for (o, &u) in u[..n].iter().enumerate() {
-            scale(s, &mut dst[o * p..(o + 1) * p], table, u);
-        }
-    }
-    scale_in_place(s, table, u0);
-}
-
-/// Rows of [`grid_product`] whose factors are copied out at a time.
-const ROW_CHUNK: usize = 64;

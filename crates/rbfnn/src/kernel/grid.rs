@@ -1,0 +1,274 @@
+//! The separable basis of a uniform-width tensor grid:
+//! `φ_k(Z) = Π_a exp(−(Z_a − level_a[j_a(k)])²/b²)` (the Gaussian of `‖Z − c_k‖²` factorises
+//! over the axes), so `Σ_a m_a` exps and about 2L products replace L exps and L·D flops.
+
+use super::Simd;
+use super::ops::MAX_LANES;
+use crate::exp::exp_v;
+use crate::net::MAX_GRID_LEVELS;
+
+/// What [`grid_basis`] needs, laid out once when the network is built. It depends on the
+/// grid only, not on the instruction set, so that every kernel computes the same products.
+#[derive(Debug, Clone)]
+pub(crate) struct GridPlan<const D: usize> {
+    /// The levels of all axes, concatenated in axis order; zero past `levels`.
+    level: [f64; MAX_GRID_LEVELS],
+    /// `Σ_a m_a`.
+    levels: usize,
+    /// `−1/b²`.
+    neg_q: f64,
+    /// `z_a` spread over the levels of axis `a`, one widest vector of levels at a time:
+    /// `src` is the axis, a run per vector.
+    spread: Vec<Masked>,
+    /// Where the factors of the single-level axes are (they multiply every node); the first
+    /// `constants` entries are used.
+    constant: [usize; D],
+    constants: usize,
+    /// The first axes of two or more levels with at most `MAX_LANES` nodes together (the
+    /// vector `T`), one run per axis selecting its factor per lane: `src` is the index of
+    /// the factor.
+    select: Vec<Masked>,
+    /// Nodes of `T`.
+    table: usize,
+    /// `(offset, m_a)` of the other axes of two or more levels, in axis order; the first
+    /// `stages` entries are used.
+    stage: [(usize, usize); D],
+    stages: usize,
+}
+
+/// One term of a run of masked broadcasts, `v[src]·mask`, added to an accumulator of one
+/// widest vector (`at` says which: its first lane); `last` ends the run. A run's masks are
+/// 1 in disjoint lanes and 0 elsewhere, so its sum selects one term per lane, exactly.
+#[derive(Debug, Clone)]
+struct Masked {
+    src: usize,
+    at: usize,
+    mask: [f64; MAX_LANES],
+    last: bool,
+}
+
+/// Appends a 1 at lane `lane` of vector `at` of run `(src, at)`: to the last term if it is
+/// that run's, else as a new term (ending the previous run if it was another vector's or
+/// `new_run`).
+fn mark(terms: &mut Vec<Masked>, src: usize, at: usize, lane: usize, new_run: bool) {
+    match terms.last_mut() {
+        Some(t) if (t.src, t.at) == (src, at) => t.mask[lane] = 1.0,
+        last => {
+            if let Some(t) = last {
+                t.last = new_run || t.at != at;
+            }
+            let mut mask = [0.0; MAX_LANES];
+            mask[lane] = 1.0;
+            terms.push(Masked {
+                src,
+                at,
+                mask,
+                last: false,
+            });
+        }
+    }
+}
+
+impl<const D: usize> GridPlan<D> {
+    /// The plan for the grid of `levels` (one list per axis) and width `b`, if the levels
+    /// fit the separable path (`Σ_a m_a ≤ MAX_GRID_LEVELS`).
+    pub(crate) fn new(levels: &[Vec<f64>], b: f64) -> Option<Self> {
+        if levels.iter().map(Vec::len).sum::<usize>() > MAX_GRID_LEVELS {
+            return None;
+        }
+        let mut plan = Self {
+            level: [0.0; MAX_GRID_LEVELS],
+            levels: 0,
+            neg_q: -1.0 / (b * b),
+            spread: Vec::new(),
+            constant: [0; D],
+            constants: 0,
+            select: Vec::new(),
+            table: 1,
+            stage: [(0, 0); D],
+            stages: 0,
+        };
+        let (mut select, mut selected) = ([(0, 0); D], 0);
+        for (a, values) in levels.iter().enumerate() {
+            let (at, m) = (plan.levels, values.len());
+            plan.level[at..at + m].copy_from_slice(values);
+            for j in at..at + m {
+                mark(&mut plan.spread, a, j - j % MAX_LANES, j % MAX_LANES, false);
+            }
+            if m == 1 {
+                plan.constant[plan.constants] = at;
+                plan.constants += 1;
+            } else if plan.stages == 0 && plan.table * m <= MAX_LANES {
+                select[selected] = (at, m);
+                selected += 1;
+                plan.table *= m;
+            } else {
+                plan.stage[plan.stages] = (at, m);
+                plan.stages += 1;
+            }
+            plan.levels += m;
+        }
+        // Lane i of T is node i: its level on the k-th selected axis is (i / stride) mod m,
+        // stride = Π of the levels of the axes selected before.
+        let mut stride = 1;
+        for &(at, m) in &select[..selected] {
+            for j in 0..m {
+                for lane in (0..plan.table).filter(|lane| (lane / stride) % m == j) {
+                    mark(&mut plan.select, at + j, 0, lane, j == 0);
+                }
+            }
+            stride *= m;
+        }
+        for run in [&mut plan.spread, &mut plan.select] {
+            if let Some(t) = run.last_mut() {
+                t.last = true;
+            }
+        }
+        Some(plan)
+    }
+}
+
+/// The separable grid basis into `out` (`out.len() = L`): node
+/// `k = j_0 + m_0·(j_1 + m_1·(…))` (first axis fastest) gets `Π_a e_{a, j_a}` with
+/// `e_{a,j} = exp(−(z_a − level_a[j])²/b²)`.
+///
+/// 1. `z_a` spread over the levels of axis `a` in registers ([`runs`]), the arguments
+///    `(z_a − level)²·(−1/b²)` (two roundings, the same on every kernel) and their exps,
+///    a whole vector at a time (padding lanes are exp(0), unused).
+/// 2. The product of the single-level axes' factors (e.g. a bias input), times the
+///    factors of the first axes selected per lane ([`runs`]): the vector `T` of the first
+///    `P ≤ MAX_LANES` nodes, stored once (a vector load of values stored one by one would
+///    wait for the stores to reach the cache: no store forwarding).
+/// 3. One [`stage`] per other axis: `len` products become `m·len`.
+///
+/// Every node is the product of its D factors, in axis order, with at most D − 1
+/// roundings (factors of 1 are exact). For the paper's grid (8 axes of 2 levels, a bias
+/// axis) on AVX-512: 17 exps (3 vectors of 8), `T` of 8 nodes, then 5 stages of 2 levels:
+/// 3 + 62 vector products.
+#[inline(always)]
+pub(crate) fn grid_basis<S: Simd, const D: usize>(
+    s: S,
+    g: &GridPlan<D>,
+    z: &[f64; D],
+    out: &mut [f64],
+) {
+    let neg_q = s.splat(g.neg_q);
+    let mut e = [0.0; MAX_GRID_LEVELS];
+    runs(
+        s,
+        &g.spread,
+        z,
+        #[inline(always)]
+        |at, zs| {
+            for (&z, i) in zs.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
+                let d = s.sub(z, s.load(&g.level[at + i..]));
+                s.store(&mut e[at + i..], exp_v(s, s.mul(s.mul(d, d), neg_q)));
+            }
+        },
+    );
+    let seed = g.constant[..g.constants]
+        .iter()
+        .fold(1.0, |p, &at| p * e[at]);
+    let mut t = [s.splat(seed); MAX_LANES];
+    runs(
+        s,
+        &g.select,
+        &e,
+        #[inline(always)]
+        |_, factors| {
+            for ((t, &f), _) in t
+                .iter_mut()
+                .zip(factors)
+                .zip((0..MAX_LANES).step_by(S::LANES))
+            {
+                *t = s.mul(*t, f);
+            }
+        },
+    );
+    let mut len = g.table;
+    if out.len() >= MAX_LANES {
+        for (&t, i) in t.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
+            s.store(&mut out[i..], t);
+        }
+    } else {
+        let mut tmp = [0.0; MAX_LANES];
+        for (&t, i) in t.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
+            s.store(&mut tmp[i..], t);
+        }
+        out[..len].copy_from_slice(&tmp[..len]);
+    }
+    for &(at, m) in &g.stage[..g.stages] {
+        stage(s, out, len, &e[at..at + m]);
+        len *= m;
+    }
+}
+
+/// Evaluates runs of masked broadcasts: for each run, the sum `Σ v[src]·mask` over its
+/// terms, as the `MAX_LANES / LANES` vectors of one widest vector, goes to
+/// `done(at, sums)` (the sums sit in the first `MAX_LANES / LANES` entries).
+#[inline(always)]
+fn runs<S: Simd>(
+    s: S,
+    terms: &[Masked],
+    v: &[f64],
+    mut done: impl FnMut(usize, &[S::V; MAX_LANES]),
+) {
+    let zero = s.splat(0.0);
+    let mut acc = [zero; MAX_LANES];
+    for t in terms {
+        let x = s.splat(v[t.src]);
+        for (acc, i) in acc.iter_mut().zip((0..MAX_LANES).step_by(S::LANES)) {
+            *acc = s.mul_add(x, s.load(&t.mask[i..]), *acc);
+        }
+        if t.last {
+            done(t.at, &acc);
+            acc = [zero; MAX_LANES];
+        }
+    }
+}
+
+/// One tensor-product stage: on entry `buf[..len]` holds the products so far; on exit
+/// block `j < f.len()`, `buf[j·len..][..len]`, holds them times `f[j]` (the new factor
+/// varies slowest): blocks `j ≥ 1` from block 0, then block 0 in place.
+#[inline(always)]
+fn stage<S: Simd>(s: S, buf: &mut [f64], len: usize, f: &[f64]) {
+    let Some((&f0, rest)) = f.split_first() else {
+        return;
+    };
+    let (head, mut tail) = buf.split_at_mut(len);
+    for &fj in rest {
+        let (block, after) = tail.split_at_mut(len);
+        scale(s, block, head, fj);
+        tail = after;
+    }
+    scale_in_place(s, head, f0);
+}
+
+/// `dst[i] = src[i]·f` (equal lengths): whole vectors, then scalar products for a partial
+/// rest (the same IEEE products).
+#[inline(always)]
+fn scale<S: Simd>(s: S, dst: &mut [f64], src: &[f64], f: f64) {
+    let fv = s.splat(f);
+    let mut d = dst.chunks_exact_mut(S::LANES);
+    let mut x = src.chunks_exact(S::LANES);
+    for (d, x) in (&mut d).zip(&mut x) {
+        s.store(d, s.mul(s.load(x), fv));
+    }
+    for (d, &x) in d.into_remainder().iter_mut().zip(x.remainder()) {
+        *d = x * f;
+    }
+}
+
+/// `x[i] *= f`, as [`scale`] computes it.
+#[inline(always)]
+fn scale_in_place<S: Simd>(s: S, x: &mut [f64], f: f64) {
+    let fv = s.splat(f);
+    let mut v = x.chunks_exact_mut(S::LANES);
+    for x in &mut v {
+        let p = s.mul(s.load(x), fv);
+        s.store(x, p);
+    }
+    for x in v.into_remainder() {
+        *x *= f;
+    }
+}
