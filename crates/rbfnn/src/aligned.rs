@@ -42,10 +42,12 @@ impl AlignedVec {
         Self { buf, start, len }
     }
 
+    #[inline]
     pub(crate) fn as_slice(&self) -> &[f64] {
         &self.buf[self.start..self.start + self.len]
     }
 
+    #[inline]
     pub(crate) fn as_mut_slice(&mut self) -> &mut [f64] {
         &mut self.buf[self.start..self.start + self.len]
     }

@@ -1,6 +1,6 @@
 //! The hot path of the NN law: one basis evaluation shared by several weight blocks.
 
-use crate::adapt::Step;
+use crate::adapt::{Step, check_dt};
 use crate::kernel::dispatch;
 use crate::{AdaptLaw, RbfError, RbfNet, WeightBlock, check_finite, check_len};
 
@@ -43,12 +43,20 @@ impl<const D: usize> RbfNet<D> {
         phi: &mut [f64],
         steps: &mut [BlockStep<'_>],
     ) -> Result<(), RbfError> {
+        // The checks of `WeightBlock::predict_adapt` for every block, those shared by all
+        // blocks once, and a law shared by consecutive blocks once.
+        check_dt(dt)?;
+        check_len("phi", self.nodes(), phi.len())?;
+        let mut checked: Option<&AdaptLaw> = None;
         for step in steps.iter() {
             check_len("block nodes", self.nodes(), step.block.nodes())?;
             check_len("out", step.block.outputs(), step.out.len())?;
-            step.block.check_step(phi, step.signals, step.law, dt)?;
+            step.block.check_signals(step.signals)?;
+            if !checked.is_some_and(|law| core::ptr::eq(law, step.law)) {
+                step.law.validate(Some(self.nodes()))?;
+                checked = Some(step.law);
+            }
         }
-        check_len("phi", self.nodes(), phi.len())?;
         check_finite("z", z)?;
         dispatch!(self.kernel(), |s| {
             self.basis_with(s, z, phi);

@@ -180,9 +180,14 @@ impl WeightBlock {
         dt: f64,
     ) -> Result<(), RbfError> {
         check_len("phi", self.nodes, phi.len())?;
-        check_len("signals", self.outputs, signals.len())?;
+        self.check_signals(signals)?;
         law.validate(Some(self.nodes))?;
-        check_dt(dt)?;
+        check_dt(dt)
+    }
+
+    /// `signals`: one finite value per output.
+    pub(crate) fn check_signals(&self, signals: &[f64]) -> Result<(), RbfError> {
+        check_len("signals", self.outputs, signals.len())?;
         check_finite("signals", signals)
     }
 

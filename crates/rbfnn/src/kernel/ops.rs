@@ -295,8 +295,11 @@ where
     ) -> [f64; R] {
         let (s, n) = (self.s, self.phi.len());
         let mut w: [Row<'w>; R] = core::array::from_fn(|_| (&mut [][..], &mut [][..]));
-        for (w, row) in w.iter_mut().zip(rows) {
-            *w = row[..n].as_chunks_mut::<BLOCK>();
+        // Every row sliced to `n` (the caller passes at least `R` rows; a missing one would
+        // panic here), so the compiler knows all have `phi`'s blocks: no bounds checks in
+        // the loop.
+        for w in &mut w {
+            *w = rows.next().unwrap_or_default()[..n].as_chunks_mut::<BLOCK>();
         }
         let mut c = [s.splat(0.0); R];
         for (j, c) in c.iter_mut().enumerate() {
