@@ -28,8 +28,8 @@ const BATCH_ROWS: usize = 64;
 /// * **Separable grid** (automatic when the centres are a tensor grid with
 ///   [`Widths::Uniform`] and `Σ_a levels_a ≤` [`MAX_GRID_LEVELS`]): `φ_k = Π_a e_{a,j_a}`
 ///   with `e_{a,j} = exp(−(Z_a − level_a[j])²/b²)`: `Σ_a levels_a` exps (17 for the paper's
-///   grid instead of 256) and about `L` products (one pass over the output; see
-///   `kernel::grid::grid_basis`).
+///   grid instead of 256) and about `2L` products (doubling the products axis by axis;
+///   see `kernel::grid::grid_basis`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(try_from = "NetRepr<D>", into = "NetRepr<D>")]
 pub struct RbfNet<const D: usize> {
