@@ -20,6 +20,12 @@ struct Measured {
 
 /// Runs the benchmarks and writes the report.
 pub fn run(root: &Path, quick: bool) -> Result<(), Error> {
+    // Criterion's folder keeps every benchmark ever run there; the report must show this
+    // run's only, so it starts empty.
+    let criterion = sim::target_dir(root).join("criterion");
+    if criterion.exists() {
+        fs::remove_dir_all(&criterion)?;
+    }
     let mut cmd = Command::new(env!("CARGO"));
     cmd.current_dir(root)
         .args(["bench", "-p", "benches", "--bench", "rbf", "--"]);
@@ -29,7 +35,7 @@ pub fn run(root: &Path, quick: bool) -> Result<(), Error> {
     if !cmd.status()?.success() {
         return Err("cargo bench failed".into());
     }
-    let measured = collect(&root.join("target/criterion"))?;
+    let measured = collect(&criterion)?;
     let closed_loop = closed_loop_speed(root)?;
     let md = render(&measured, closed_loop)?;
     fs::write(root.join("docs/performance.md"), md)?;

@@ -18,6 +18,14 @@ pub struct SeaSim {
     work: PathBuf,
 }
 
+/// The build's target folder: `CARGO_TARGET_DIR` (relative to the workspace) if set, else
+/// the workspace's `target/`.
+pub fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .filter(|d| !d.is_empty())
+        .map_or_else(|| root.join("target"), |d| root.join(d))
+}
+
 impl SeaSim {
     /// Builds `sea-sim` in release mode; scratch files go under `<target>/xtask/<task>`, with
     /// `<target>` the workspace's `target/` or `CARGO_TARGET_DIR` (relative to the workspace),
@@ -30,9 +38,7 @@ impl SeaSim {
         if !status.success() {
             return Err("building sea-sim failed".into());
         }
-        let target = std::env::var_os("CARGO_TARGET_DIR")
-            .filter(|d| !d.is_empty())
-            .map_or_else(|| root.join("target"), |d| root.join(d));
+        let target = target_dir(root);
         let work = target.join("xtask").join(task);
         fs::create_dir_all(&work)?;
         Ok(Self {
