@@ -70,6 +70,22 @@ impl SeaSim {
         })
     }
 
+    /// [`Self::sweep`] of one variant over `params` (each `NAME=V1,V2,…`).
+    pub fn sweep_variant(
+        &self,
+        name: &str,
+        scenario: &Path,
+        variant: &str,
+        params: &[&str],
+    ) -> Result<Vec<BTreeMap<String, String>>, Error> {
+        let mut args: Vec<String> = params
+            .iter()
+            .flat_map(|p| ["--param".to_owned(), (*p).to_owned()])
+            .collect();
+        args.extend(["--variant".to_owned(), variant.to_owned()]);
+        self.sweep(name, scenario, &args)
+    }
+
     /// `sea-sim sweep SCENARIO --param …` or `--monte-carlo N --seed S`, one CSV row per run,
     /// returned as column → value maps.
     pub fn sweep(

@@ -527,20 +527,13 @@ fn adaptation_claims(
     }
     let (sigma, gamma, width) = LEARNING_RIGID;
     let v = "nn-consistent-rigid";
-    let rows = sim.sweep(
-        "learning-rigid",
-        paper_path,
-        &[
-            "--param".into(),
-            format!("sigma={sigma}"),
-            "--param".into(),
-            format!("gamma={gamma}"),
-            "--param".into(),
-            format!("width={width}"),
-            "--variant".into(),
-            v.into(),
-        ],
-    )?;
+    let params = [
+        format!("sigma={sigma}"),
+        format!("gamma={gamma}"),
+        format!("width={width}"),
+    ];
+    let params: Vec<&str> = params.iter().map(String::as_str).collect();
+    let rows = sim.sweep_variant("learning-rigid", paper_path, v, &params)?;
     let row = rows.first();
     let label = format!("{v}, σ = {sigma}, Γ = {gamma}, b = {width}");
     let (free_mm, residual_pct) = accuracy_of(v);
@@ -634,15 +627,12 @@ pub fn row_num(row: &Row, key: &str) -> Option<f64> {
 /// Claim 4: the NN law's free-space error shrinks as `K_1`, `K_2` grow together.
 fn gain_sweep_claims(sim: &SeaSim, paper: &Path, claims: &mut Vec<Claim>) -> Result<(), Error> {
     let pairs = [(30.0, 40.0), (60.0, 80.0), (120.0, 160.0)];
-    let args = vec![
-        "--param".to_string(),
-        "k1=30,60,120".into(),
-        "--param".into(),
-        "k2=40,80,160".into(),
-        "--variant".into(),
-        "nn-consistent-rigid".into(),
-    ];
-    let rows = sim.sweep("gain-sweep", paper, &args)?;
+    let rows = sim.sweep_variant(
+        "gain-sweep",
+        paper,
+        "nn-consistent-rigid",
+        &["k1=30,60,120", "k2=40,80,160"],
+    )?;
     let rms = |k1: f64, k2: f64| {
         rows.iter()
             .find(|r| row_num(r, "k1") == Some(k1) && row_num(r, "k2") == Some(k2))
@@ -741,15 +731,12 @@ fn wall_sweep_claims(
     paper: &Path,
     claims: &mut Vec<Claim>,
 ) -> Result<Vec<Row>, Error> {
-    let args: Vec<String> = [
-        "--param",
-        "wall_stiffness=250,500,1000",
-        "--variant",
+    let rows = sim.sweep_variant(
+        "wall-sweep",
+        paper,
         "model-consistent-sea",
-    ]
-    .map(String::from)
-    .to_vec();
-    let rows = sim.sweep("wall-sweep", paper, &args)?;
+        &["wall_stiffness=250,500,1000"],
+    )?;
     for r in &rows {
         let k = r.get("wall_stiffness").cloned().unwrap_or_default();
         let v = format!("model-consistent-sea, k_w = {k} N/m");
@@ -774,17 +761,12 @@ fn wall_sweep_claims(
 /// Claim 6, the trade-off: free-space error, residual and effort of the model law on the SEA
 /// plant over command-filter bandwidths and force-rate time constants, as a markdown table.
 fn tradeoff_table(sim: &SeaSim, paper: &Path) -> Result<(String, Vec<Row>), Error> {
-    let args: Vec<String> = [
-        "--param",
-        "omega=200,300,500,1000",
-        "--param",
-        "force_tau=0.01,0.05,0.2",
-        "--variant",
+    let rows = sim.sweep_variant(
+        "tradeoff",
+        paper,
         "model-consistent-sea",
-    ]
-    .map(String::from)
-    .to_vec();
-    let rows = sim.sweep("tradeoff", paper, &args)?;
+        &["omega=200,300,500,1000", "force_tau=0.01,0.05,0.2"],
+    )?;
     let mut md = String::from(
         "\n## Effort against accuracy (model law, SEA plant)\n\n\
          `sea-sim sweep --param omega=200,300,500,1000 --param force_tau=0.01,0.05,0.2 \
@@ -793,17 +775,23 @@ fn tradeoff_table(sim: &SeaSim, paper: &Path) -> Result<(String, Vec<Row>), Erro
          |---:|---:|---:|---:|---:|---:|\n",
     );
     for r in &rows {
-        md.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} |\n",
-            r["omega"],
-            r["force_tau"],
-            cell(r, "tracking_rms_free_m", 1e3),
-            cell(r, "impedance_residual_rel", 1e2),
-            cell(r, "max_command", 1.0),
-            cell(r, "command_p99", 1.0),
-        ));
+        md.push_str(&effort_row(r, ["omega", "force_tau"]));
     }
     Ok((md, rows))
+}
+
+/// One row of an effort table: the two swept parameters, then free RMS (mm), residual (%),
+/// peak and 99th percentile of `|τ|` (N).
+fn effort_row(r: &Row, params: [&str; 2]) -> String {
+    format!(
+        "| {} | {} | {} | {} | {} | {} |\n",
+        r[params[0]],
+        r[params[1]],
+        cell(r, "tracking_rms_free_m", 1e3),
+        cell(r, "impedance_residual_rel", 1e2),
+        cell(r, "max_command", 1.0),
+        cell(r, "command_p99", 1.0),
+    )
 }
 
 /// The bounded-effort runs: the wall sweep, the trade-off sweep and its markdown table.
@@ -826,15 +814,9 @@ fn bounded_effort_claims(
         sim::set(&mut bounded, key, *value);
     }
     let path = sim.write_scenario("bounded-effort", &bounded)?;
-    let sweep_of = |variant: &str, scenario: &Path, name: &str, params: &[&str]| {
-        let mut args: Vec<String> = params
-            .iter()
-            .flat_map(|p| ["--param".to_owned(), (*p).to_owned()])
-            .collect();
-        args.extend(["--variant".to_owned(), variant.to_owned()]);
-        sim.sweep(name, scenario, &args)
+    let sweep = |name: &str, params: &[&str]| {
+        sim.sweep_variant(name, &path, "model-consistent-sea", params)
     };
-    let sweep = |name: &str, params: &[&str]| sweep_of("model-consistent-sea", &path, name, params);
     let walls = sweep(
         "bounded-effort-walls",
         &["wall_stiffness=250,375,500,750,1000"],
@@ -870,7 +852,7 @@ fn bounded_effort_claims(
         ));
         claims.push(onset_claim(r, &v));
     }
-    bounded_nn_claims(&bounded, &path, &sweep_of, sim, claims)?;
+    bounded_nn_claims(&bounded, &path, sim, claims)?;
     let rows = sweep(
         "bounded-effort-tradeoff",
         &["acc_limit=250,320,500,1000", "damping=4,5,6,7,8"],
@@ -886,15 +868,7 @@ fn bounded_effort_claims(
          |---:|---:|---:|---:|---:|---:|\n",
     );
     for r in &rows {
-        md.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} |\n",
-            r["acc_limit"],
-            r["damping"],
-            cell(r, "tracking_rms_free_m", 1e3),
-            cell(r, "impedance_residual_rel", 1e2),
-            cell(r, "max_command", 1.0),
-            cell(r, "command_p99", 1.0),
-        ));
+        md.push_str(&effort_row(r, ["acc_limit", "damping"]));
     }
     md.push_str(
         "\nEach ingredient of the design taken out in turn (the same sweep over the wall \
@@ -941,9 +915,6 @@ fn onset_claim(row: &Row, variant: &str) -> Claim {
     )
 }
 
-/// A sweep of one variant: `(variant, scenario, name, parameters)` → its rows.
-type SweepFn<'a> = dyn Fn(&str, &Path, &str, &[&str]) -> Result<Vec<Row>, Error> + 'a;
-
 /// The open goal of claim 6: the NN law from zero weights on the SEA plant within 500 N, run
 /// with the bounded-effort design ([`BOUNDED_EFFORT`], its `K_1 = 180` override) on walls
 /// from 250 to 1000 N/m against its accuracy targets (20 mm, 5 %), and whether the network
@@ -951,16 +922,15 @@ type SweepFn<'a> = dyn Fn(&str, &Path, &str, &[&str]) -> Result<Vec<Row>, Error>
 fn bounded_nn_claims(
     bounded: &toml::Table,
     path: &Path,
-    sweep_of: &SweepFn<'_>,
     sim: &SeaSim,
     claims: &mut Vec<Claim>,
 ) -> Result<(), Error> {
     let v = "nn-consistent-sea";
     let (free_mm, residual_pct) = accuracy_of(v);
-    let walls = sweep_of(
-        v,
-        path,
+    let walls = sim.sweep_variant(
         "bounded-effort-nn-walls",
+        path,
+        v,
         &["wall_stiffness=250,500,1000"],
     )?;
     for r in &walls {
@@ -1005,7 +975,7 @@ fn bounded_nn_claims(
     let mut off = bounded.clone();
     sim::set(&mut off, "nn.adapt", false);
     let off_path = sim.write_scenario("bounded-effort-no-adaptation", &off)?;
-    let off = sweep_of(v, &off_path, "bounded-effort-nn-no-adaptation", &[])?;
+    let off = sim.sweep_variant("bounded-effort-nn-no-adaptation", &off_path, v, &[])?;
     learning_claims(
         &format!("{v}, bounded effort"),
         paper_wall.and_then(|r| row_num(r, "tracking_rms_free_m")),
