@@ -48,10 +48,7 @@ pub struct TaskSpace<A: InverseKinematics<N>, const N: usize> {
     threshold: f64,
 }
 
-impl<A, const N: usize> TaskSpace<A, N>
-where
-    A: LinkDynamics<N> + InverseKinematics<N>,
-{
+impl<A: InverseKinematics<N>, const N: usize> TaskSpace<A, N> {
     /// The task-space view of `arm`, inverting kinematics on `branch`, refusing configurations
     /// whose singular-value bound falls below [`DEFAULT_SINGULARITY_THRESHOLD`].
     pub fn new(arm: A, branch: A::Branch) -> Self {
@@ -90,6 +87,23 @@ where
         }
     }
 
+    /// Joint state `(q, q̇)` of the task state `(x, ẋ)` on the view's branch.
+    pub fn joint_state(
+        &self,
+        x: &SVector<f64, N>,
+        xd: &SVector<f64, N>,
+    ) -> Result<(SVector<f64, N>, SVector<f64, N>), ModelError> {
+        crate::linalg::check_finite_vec("xd", xd)?;
+        let q = self.arm.inverse(x, self.branch)?;
+        let qd = self.jacobian_inverse(&q)? * xd;
+        Ok((q, qd))
+    }
+}
+
+impl<A, const N: usize> TaskSpace<A, N>
+where
+    A: LinkDynamics<N> + InverseKinematics<N>,
+{
     /// Task-space state and dynamics at the joint state `(q, q̇)`.
     pub fn at_joint(
         &self,
@@ -112,18 +126,6 @@ where
                 gravity: j_inv_t * joint.gravity,
             },
         })
-    }
-
-    /// Joint state `(q, q̇)` of the task state `(x, ẋ)` on the view's branch.
-    pub fn joint_state(
-        &self,
-        x: &SVector<f64, N>,
-        xd: &SVector<f64, N>,
-    ) -> Result<(SVector<f64, N>, SVector<f64, N>), ModelError> {
-        crate::linalg::check_finite_vec("xd", xd)?;
-        let q = self.arm.inverse(x, self.branch)?;
-        let qd = self.jacobian_inverse(&q)? * xd;
-        Ok((q, qd))
     }
 }
 
