@@ -22,7 +22,8 @@ mod start_blend;
 
 pub use command_filter::{CommandFilter, FilterOutput};
 pub use compensation::{
-    LinkCompensation, ModelCompensation, NnCompensation, NnConfig, NnInputScale,
+    JointSpace, LinkCompensation, ModelCompensation, NnCompensation, NnConfig, NnCoordinates,
+    NnInputScale,
 };
 pub use config::{
     ActuatorConfig, ContactOnsetConfig, ControllerConfig, ControllerParams, FilterConfig, Form,

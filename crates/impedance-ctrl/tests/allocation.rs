@@ -7,8 +7,8 @@ use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use impedance_ctrl::{
-    ActuatorState, Form, ImpedanceController, Measurement, ModelCompensation, NnCompensation,
-    Reference, Transmission,
+    ActuatorState, Form, ImpedanceController, JointSpace, Measurement, ModelCompensation,
+    NnCompensation, Reference, Transmission,
 };
 use nalgebra::{Matrix2, Vector2};
 
@@ -116,6 +116,16 @@ fn every_law_steps_without_allocating() {
                     allocations_of_steps(&mut nn, t),
                     0,
                     "nn {form:?} sea={sea} joint={joint}"
+                );
+                let on_joints = JointSpace::new(
+                    common::task(),
+                    NnCompensation::<2, 9>::new(&common::nn_config()).unwrap(),
+                );
+                let mut on_joints = ImpedanceController::new(params, on_joints);
+                assert_eq!(
+                    allocations_of_steps(&mut on_joints, t),
+                    0,
+                    "nn on the joints {form:?} sea={sea} joint={joint}"
                 );
             }
         }

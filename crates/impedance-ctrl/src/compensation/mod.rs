@@ -1,14 +1,17 @@
 //! Link compensation: the estimate `h = M Ȧ + C A + G` that a law feeds forward.
 //!
 //! The model-based laws compute it from a model ([`ModelCompensation`]); the NN laws learn it
-//! ([`NnCompensation`], the paper's (16)–(17)). The law itself is one type,
+//! ([`NnCompensation`], the paper's (16)–(17)). [`JointSpace`] runs either in the arm's joint
+//! coordinates for a law in task coordinates. The law itself is one type,
 //! [`crate::ImpedanceController`], generic over this trait.
 
+mod joint_space;
 mod model;
 mod nn;
 
+pub use joint_space::JointSpace;
 pub use model::ModelCompensation;
-pub use nn::{NnCompensation, NnConfig, NnInputScale};
+pub use nn::{NnCompensation, NnConfig, NnCoordinates, NnInputScale};
 
 use nalgebra::{SMatrix, SVector};
 

@@ -52,6 +52,23 @@ pub struct NnConfig {
     /// Integrate the σ term exactly (exponential decay) rather than by forward Euler.
     #[serde(default)]
     pub exact_decay: bool,
+    /// The coordinates the network learns `M, C, G` in. The network itself is the same in
+    /// either; whoever assembles the law reads this (`sea-sim` wraps the network in
+    /// [`super::JointSpace`] for [`NnCoordinates::Joint`]).
+    #[serde(default)]
+    pub coordinates: NnCoordinates,
+}
+
+/// Where the network's `M̂, Ĉ, Ĝ` live (`docs/math.md` §4, *Coordinates of the network*).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NnCoordinates {
+    /// The law's own coordinates (the paper: task space).
+    #[default]
+    Law,
+    /// The arm's joints, mapped into the law's task coordinates by its kinematics
+    /// ([`super::JointSpace`]).
+    Joint,
 }
 
 fn default_true() -> bool {

@@ -70,6 +70,7 @@ pub fn nn_config() -> NnConfig {
         },
         adapt: true,
         exact_decay: false,
+        coordinates: Default::default(),
     }
 }
 
