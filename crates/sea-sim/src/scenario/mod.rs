@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use impedance_ctrl::{
-    ActuatorConfig, ControllerConfig, ControllerParams, ImpedanceController, LinkCompensation,
-    ModelCompensation, NnCompensation, NnConfig,
+    ActuatorConfig, ControllerConfig, ControllerParams, ImpedanceController, JointSpace,
+    LinkCompensation, ModelCompensation, NnCompensation, NnConfig, NnCoordinates,
 };
 use nalgebra::Vector2;
 use rand::{Rng, SeedableRng};
@@ -435,15 +435,19 @@ impl Scenario {
             plant_arm,
             progress,
         };
-        let model = || ModelCompensation::new(TaskSpace::new(nominal, c.elbow));
-        let network = || NnCompensation::<2, 9>::new(&nn).map_err(|e| self.control_error(v, "", e));
+        let kinematics = TaskSpace::new(nominal, c.elbow);
+        let model = || ModelCompensation::new(kinematics);
         Ok(match (v.law, v.actuation) {
             (Law::Model, Actuation::Sea) => setup.run(&setup.sea_plant()?, model()),
             (Law::Model, Actuation::Rigid) => setup.run(&setup.rigid_plant(), model()),
-            (Law::Nn, Actuation::Sea) => setup.run(&setup.sea_plant()?, network()?),
-            (Law::Nn, Actuation::Rigid) => setup.run(&setup.rigid_plant(), network()?),
             (Law::Model, Actuation::JointSea) => setup.run(&setup.joint_sea_plant()?, model()),
-            (Law::Nn, Actuation::JointSea) => setup.run(&setup.joint_sea_plant()?, network()?),
+            (Law::Nn, Actuation::Sea) => setup.run_network(&setup.sea_plant()?, &nn, kinematics)?,
+            (Law::Nn, Actuation::Rigid) => {
+                setup.run_network(&setup.rigid_plant(), &nn, kinematics)?
+            }
+            (Law::Nn, Actuation::JointSea) => {
+                setup.run_network(&setup.joint_sea_plant()?, &nn, kinematics)?
+            }
         })
     }
 }
@@ -493,6 +497,22 @@ impl Setup<'_> {
             arm: self.plant_arm,
             env: self.wall,
         }
+    }
+
+    /// Runs the NN law on `plant` with the network of `nn`, in the coordinates it names (on the
+    /// joints through the nominal arm's `kinematics`).
+    fn run_network<P: LoopPlant<2>>(
+        &self,
+        plant: &P,
+        nn: &NnConfig,
+        kinematics: TaskSpace<PlanarTwoLink, 2>,
+    ) -> Result<VariantRun, ScenarioError> {
+        let network = NnCompensation::<2, 9>::new(nn)
+            .map_err(|e| self.scenario.control_error(self.variant, "", e))?;
+        Ok(match nn.coordinates {
+            NnCoordinates::Law => self.run(plant, network),
+            NnCoordinates::Joint => self.run(plant, JointSpace::new(kinematics, network)),
+        })
     }
 
     /// Closes the loop of the variant's controller with `compensation` around `plant`, every
