@@ -221,6 +221,42 @@ const GATES: &[(&str, &str)] = &[
         "4 frozen-weight replay: share of the gain kept",
         "nn-consistent-rigid, σ = 0.001, Γ = 300, b = 4",
     ),
+    (
+        "1 free-space RMS error",
+        "nn-consistent-rigid, network on the joints, σ = 0.002, Γ = 100",
+    ),
+    (
+        "2 impedance residual (RMS, rel.)",
+        "nn-consistent-rigid, network on the joints, σ = 0.002, Γ = 100",
+    ),
+    (
+        "4 final weight norm (bounded)",
+        "nn-consistent-rigid, network on the joints, σ = 0.002, Γ = 100",
+    ),
+    (
+        "4 free-space RMS, adaptation off / on",
+        "nn-consistent-rigid, network on the joints, σ = 0.002, Γ = 100",
+    ),
+    (
+        "4 frozen-weight replay: share of the gain kept",
+        "nn-consistent-rigid, network on the joints, σ = 0.002, Γ = 100",
+    ),
+    (
+        "2 impedance residual (RMS, rel.)",
+        "nn-consistent-sea, network on the joints, σ = 0.002, Γ = 30",
+    ),
+    (
+        "4 final weight norm (bounded)",
+        "nn-consistent-sea, network on the joints, σ = 0.002, Γ = 30",
+    ),
+    (
+        "4 free-space RMS, adaptation off / on",
+        "nn-consistent-sea, network on the joints, σ = 0.002, Γ = 30",
+    ),
+    (
+        "4 frozen-weight replay: share of the gain kept",
+        "nn-consistent-sea, network on the joints, σ = 0.002, Γ = 30",
+    ),
 ];
 
 /// The thresholds of claims 1 and 2 for the consistent variants: (variant, free-space RMS
@@ -490,6 +526,16 @@ fn static_contact_claims(
 /// The slow-forgetting setting of the rigid robot's NN law ([`adaptation_claims`]):
 /// `σ`, `Γ`, width `b`.
 const LEARNING_RIGID: (f64, f64, f64) = (0.001, 300.0, 4.0);
+/// The input scaling of the network on the arm's joints (`nn.coordinates = "joint"`,
+/// `docs/math.md` §4): offsets `q₀` (rad) and scale `s_q`. On the inverse-kinematics branch the
+/// paper's trajectory spans `q1 ∈ [−4.18, 2.10]` (a full turn: `s_q = π`),
+/// `q2 ∈ [2.04, 2.96]` rad.
+const JOINT_NETWORK_SCALE: (f64, f64, f64) = (-1.04, 2.5, std::f64::consts::PI);
+/// Its learning settings: variant, `σ`, `Γ` (widths as in the paper scenario).
+const JOINT_LEARNING: &[(&str, f64, f64)] = &[
+    ("nn-consistent-rigid", 0.002, 100.0),
+    ("nn-consistent-sea", 0.002, 30.0),
+];
 
 /// Claim 4: the NN law from zero weights keeps its weights bounded, and learning is what
 /// does the work (adaptation off is clearly worse); whether a frozen-weight replay keeps the
@@ -527,16 +573,69 @@ fn adaptation_claims(
     }
     let (sigma, gamma, width) = LEARNING_RIGID;
     let v = "nn-consistent-rigid";
-    let params = [
-        format!("sigma={sigma}"),
-        format!("gamma={gamma}"),
-        format!("width={width}"),
-    ];
+    learning_setting_claims(
+        sim,
+        &LearningSetting {
+            name: "learning-rigid",
+            scenario: paper_path,
+            variant: v,
+            params: &[("sigma", sigma), ("gamma", gamma), ("width", width)],
+            label: format!("{v}, σ = {sigma}, Γ = {gamma}, b = {width}"),
+        },
+        off.num(v, "tracking_rms_free_m"),
+        claims,
+    )?;
+    // The same network on the arm's joints, against the same baseline: adaptation off means
+    // zero weights, `h = 0` in either coordinates (the joint view's own run with adaptation
+    // off ends where the sagging arm nears a singularity, which the view refuses).
+    let mut joint = paper.clone();
+    let (q1, q2, scale) = JOINT_NETWORK_SCALE;
+    sim::set(&mut joint, "nn.coordinates", "joint");
+    sim::set(&mut joint, "nn.scale.position_offset", vec![q1, q2]);
+    sim::set(&mut joint, "nn.scale.position", scale);
+    let joint_path = sim.write_scenario("joint-network", &joint)?;
+    for &(v, sigma, gamma) in JOINT_LEARNING {
+        learning_setting_claims(
+            sim,
+            &LearningSetting {
+                name: &format!("learning-joint-{v}"),
+                scenario: &joint_path,
+                variant: v,
+                params: &[("sigma", sigma), ("gamma", gamma)],
+                label: format!("{v}, network on the joints, σ = {sigma}, Γ = {gamma}"),
+            },
+            off.num(v, "tracking_rms_free_m"),
+            claims,
+        )?;
+    }
+    Ok(())
+}
+
+/// One learning setting of claim 4: a variant of a scenario under sweep parameters.
+struct LearningSetting<'a> {
+    /// Work folder of the sweep.
+    name: &'a str,
+    scenario: &'a Path,
+    variant: &'a str,
+    params: &'a [(&'a str, f64)],
+    /// How the report names it.
+    label: String,
+}
+
+/// Claims 1, 2, 4 and 6 of one learning setting: its accuracy, its weight norm, its peak
+/// effort, and what adaptation and a frozen-weight replay do against `off`, the same law with
+/// adaptation off.
+fn learning_setting_claims(
+    sim: &SeaSim,
+    s: &LearningSetting,
+    off: Option<f64>,
+    claims: &mut Vec<Claim>,
+) -> Result<(), Error> {
+    let params: Vec<String> = s.params.iter().map(|(k, v)| format!("{k}={v}")).collect();
     let params: Vec<&str> = params.iter().map(String::as_str).collect();
-    let rows = sim.sweep_variant("learning-rigid", paper_path, v, &params)?;
+    let rows = sim.sweep_variant(s.name, s.scenario, s.variant, &params)?;
     let row = rows.first();
-    let label = format!("{v}, σ = {sigma}, Γ = {gamma}, b = {width}");
-    let (free_mm, residual_pct) = accuracy_of(v);
+    let (free_mm, residual_pct) = accuracy_of(s.variant);
     for (name, key, scale, unit, bound) in [
         (
             "1 free-space RMS error",
@@ -562,16 +661,23 @@ fn adaptation_claims(
     ] {
         claims.push(claim(
             name,
-            &label,
+            &s.label,
             row.and_then(|r| row_num(r, key)).map(|x| x * scale),
             unit,
             Some(Bound::AtMost(bound)),
         ));
     }
+    claims.push(claim(
+        "6 peak |τ|",
+        &s.label,
+        row.and_then(|r| row_num(r, "max_command")),
+        "N",
+        (s.variant == "nn-consistent-sea").then_some(Bound::AtMost(EFFORT_NN_SEA)),
+    ));
     learning_claims(
-        &label,
+        &s.label,
         row.and_then(|r| row_num(r, "tracking_rms_free_m")),
-        off.num(v, "tracking_rms_free_m"),
+        off,
         row.and_then(|r| row_num(r, "frozen_replay_tracking_rms_free_m")),
         claims,
     );
