@@ -99,6 +99,7 @@ impl AdaptLaw {
 
     /// What one step over `dt` needs: for a scalar gain its two coefficients (for
     /// `ExactDecay` two `exp` calls, made here once per step, not once per block or row).
+    #[inline]
     pub(crate) fn step(&self, dt: f64) -> Step<'_> {
         match &self.gain {
             Gain::Scalar(gamma) => Step::Uniform(self.coefficients(*gamma, dt)),
@@ -111,6 +112,7 @@ impl AdaptLaw {
     }
 
     /// The step coefficients for gain `gamma` over `dt`.
+    #[inline]
     pub(crate) fn coefficients(&self, gamma: f64, dt: f64) -> StepCoefficients {
         let rate = gamma * self.sigma * dt;
         match self.scheme {
@@ -118,10 +120,25 @@ impl AdaptLaw {
                 decay: 1.0 - rate,
                 step: gamma * dt,
             },
-            Discretisation::ExactDecay if self.sigma > 0.0 => StepCoefficients {
-                decay: (-rate).exp(),
-                step: -(-rate).exp_m1() / self.sigma,
-            },
+            // One libm call per node, not two (a diagonal gain makes this call per node and
+            // step). Small rates: `e^{−r} − 1` (`expm1`, no cancellation) gives the step, and
+            // the decay is `1 + (e^{−r} − 1)` (within 1.5 ulp of `e^{−r}` for r < ln 2, where
+            // `|e^{−r} − 1| < ½`). Larger rates: `e^{−r}` itself, and `1 − e^{−r} ≥ ½` has no
+            // cancellation.
+            Discretisation::ExactDecay if self.sigma > 0.0 && rate < core::f64::consts::LN_2 => {
+                let decrement = (-rate).exp_m1();
+                StepCoefficients {
+                    decay: 1.0 + decrement,
+                    step: -decrement / self.sigma,
+                }
+            }
+            Discretisation::ExactDecay if self.sigma > 0.0 => {
+                let decay = (-rate).exp();
+                StepCoefficients {
+                    decay,
+                    step: (1.0 - decay) / self.sigma,
+                }
+            }
             Discretisation::ExactDecay => StepCoefficients {
                 decay: 1.0,
                 step: gamma * dt,
@@ -153,5 +170,32 @@ pub(crate) fn check_dt(dt: f64) -> Result<(), RbfError> {
             value: dt,
             rule: "> 0 and finite",
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both branches of `ExactDecay` (around r = ln 2) against the closed forms: the decay
+    /// within 1.5 ulp of `e^{−r}`, the step to rounding of `(1 − e^{−r})/σ` by `expm1`.
+    #[test]
+    fn exact_decay_coefficients_match_the_closed_forms_on_both_sides_of_ln2() {
+        let sigma = 0.5;
+        let law = AdaptLaw::new(Gain::Scalar(1.0), sigma, Discretisation::ExactDecay).unwrap();
+        for rate in [1e-12, 1e-6, 2e-3, 0.3, 0.69, 0.7, 1.5, 40.0, 700.0] {
+            let c = law.coefficients(1.0, rate / sigma);
+            let (decay, step) = ((-rate).exp(), -(-rate).exp_m1() / sigma);
+            assert!(
+                (c.decay - decay).abs() <= 1.5 * f64::EPSILON * decay,
+                "rate {rate}: {} vs {decay}",
+                c.decay
+            );
+            assert!(
+                (c.step - step).abs() <= 2.0 * f64::EPSILON * step,
+                "rate {rate}: {} vs {step}",
+                c.step
+            );
+        }
     }
 }
