@@ -101,12 +101,17 @@ fn grid_path_matches_direct_path_and_formula_on_every_kernel() {
 }
 
 /// The separable path splits the grid into an inner table (the first axes, at least 8 nodes
-/// when the grid has them) and row factors: uneven levels, single-level axes, tables that
-/// are not a whole number of vectors, grids smaller than a vector.
+/// when the grid has them), an outer table (the next axes, up to 64 nodes, when the inner
+/// one fills a vector) and row factors: uneven levels, single-level axes, tables that are
+/// not a whole number of vectors, outer vectors that do not start at level 0, grids smaller
+/// than a vector.
 #[test]
 fn grid_path_matches_the_formula_on_uneven_grids_on_every_kernel() {
     let mut rng = Rng(8);
-    let shapes: [[usize; 4]; 9] = [
+    let shapes: [[usize; 4]; 12] = [
+        [8, 3, 3, 1],
+        [2, 4, 9, 2],
+        [8, 9, 8, 1],
         [3, 3, 3, 1],
         [2, 5, 1, 3],
         [1, 1, 1, 1],

@@ -7,6 +7,10 @@ use super::ops::MAX_LANES;
 use crate::exp::exp_v;
 use crate::net::MAX_GRID_LEVELS;
 
+/// Largest outer table `U` (nodes): the one stage that multiplies `T` by `U` replaces
+/// several doubling stages, each of which waits for the stores of the one before.
+const MAX_OUTER: usize = 8 * MAX_LANES;
+
 /// What [`grid_basis`] needs, laid out once when the network is built. It depends on the
 /// grid only, not on the instruction set, so that every kernel computes the same products.
 #[derive(Debug, Clone)]
@@ -30,6 +34,13 @@ pub(crate) struct GridPlan<const D: usize> {
     select: Vec<Masked>,
     /// Nodes of `T`.
     table: usize,
+    /// If `T` fills a widest vector: the next axes of two or more levels with at most
+    /// [`MAX_OUTER`] nodes together (the table `U`), one run per widest vector of `U` and
+    /// axis (vector-major) selecting its factor per lane: `src` is the index of the factor,
+    /// `at` the first node of the vector.
+    outer: Vec<Masked>,
+    /// Nodes of `U` (1 if there are no such axes).
+    outer_len: usize,
     /// `(offset, m_a)` of the other axes of two or more levels, in axis order; the first
     /// `stages` entries are used.
     stage: [(usize, usize); D],
@@ -85,10 +96,13 @@ impl<const D: usize> GridPlan<D> {
             constants: 0,
             select: Vec::new(),
             table: 1,
+            outer: Vec::new(),
+            outer_len: 1,
             stage: [(0, 0); D],
             stages: 0,
         };
         let (mut select, mut selected) = ([(0, 0); D], 0);
+        let (mut outer, mut outers) = ([(0, 0); D], 0);
         for (a, values) in levels.iter().enumerate() {
             let (at, m) = (plan.levels, values.len());
             plan.level[at..at + m].copy_from_slice(values);
@@ -98,10 +112,15 @@ impl<const D: usize> GridPlan<D> {
             if m == 1 {
                 plan.constant[plan.constants] = at;
                 plan.constants += 1;
-            } else if plan.stages == 0 && plan.table * m <= MAX_LANES {
+            } else if outers == 0 && plan.stages == 0 && plan.table * m <= MAX_LANES {
                 select[selected] = (at, m);
                 selected += 1;
                 plan.table *= m;
+            } else if plan.stages == 0 && plan.table == MAX_LANES && plan.outer_len * m <= MAX_OUTER
+            {
+                outer[outers] = (at, m);
+                outers += 1;
+                plan.outer_len *= m;
             } else {
                 plan.stage[plan.stages] = (at, m);
                 plan.stages += 1;
@@ -119,7 +138,24 @@ impl<const D: usize> GridPlan<D> {
             }
             stride *= m;
         }
-        for run in [&mut plan.spread, &mut plan.select] {
+        // Node u of U sits at lane u mod MAX_LANES of widest vector u / MAX_LANES; its level
+        // on the k-th outer axis is (u / stride) mod m as above. One run per vector and
+        // axis (a vector's lanes need not include level 0: the run starts at its first term).
+        for v in (0..plan.outer_len).step_by(MAX_LANES) {
+            let mut stride = 1;
+            for &(at, m) in &outer[..outers] {
+                let mut first = true;
+                for j in 0..m {
+                    let lanes = v..plan.outer_len.min(v + MAX_LANES);
+                    for u in lanes.filter(|u| (u / stride) % m == j) {
+                        mark(&mut plan.outer, at + j, v, u - v, first);
+                        first = false;
+                    }
+                }
+                stride *= m;
+            }
+        }
+        for run in [&mut plan.spread, &mut plan.select, &mut plan.outer] {
             if let Some(t) = run.last_mut() {
                 t.last = true;
             }
@@ -139,12 +175,18 @@ impl<const D: usize> GridPlan<D> {
 ///    factors of the first axes selected per lane ([`runs`]): the vector `T` of the first
 ///    `P ≤ MAX_LANES` nodes, stored once (a vector load of values stored one by one would
 ///    wait for the stores to reach the cache: no store forwarding).
-/// 3. One [`stage`] per other axis: `len` products become `m·len`.
+/// 3. If `T` fills a widest vector, the outer table `U` of the next axes (at most
+///    [`MAX_OUTER`] nodes), also selected per lane ([`outer_table`], independent of `T`),
+///    and block `j` of the output is `T·U[j]` from the registers: one pass instead of a
+///    [`stage`] per axis (each stage waits for the stores of the one before: that chain
+///    was the critical path of the basis).
+/// 4. One [`stage`] per other axis: `len` products become `m·len`.
 ///
-/// Every node is the product of its D factors, in axis order, with at most D − 1
-/// roundings (factors of 1 are exact). For the paper's grid (8 axes of 2 levels, a bias
-/// axis) on AVX-512: 17 exps (3 vectors of 8), `T` of 8 nodes, then 5 stages of 2 levels:
-/// 3 + 62 vector products.
+/// Every node is the product of its D factors with at most D − 1 roundings (factors of 1
+/// are exact): `T`'s in axis order, times `U`'s in axis order, then the other axes'. For
+/// the paper's grid (8 axes of 2 levels, a bias axis) on AVX-512: 17 exps (3 vectors of
+/// 8), `T` of 8 nodes (axes 0–2), `U` of 32 (axes 3–7, 4 vectors), then 32 vector
+/// products.
 #[inline(always)]
 pub(crate) fn grid_basis<S: Simd, const D: usize>(
     s: S,
@@ -170,6 +212,7 @@ pub(crate) fn grid_basis<S: Simd, const D: usize>(
         .iter()
         .fold(1.0, |p, &at| p * e[at]);
     let mut t = [s.splat(seed); MAX_LANES];
+    // `T`: lanes past `table` are unused.
     runs(
         s,
         &g.select,
@@ -186,7 +229,18 @@ pub(crate) fn grid_basis<S: Simd, const D: usize>(
         },
     );
     let mut len = g.table;
-    if out.len() >= MAX_LANES {
+    if g.outer_len > 1 {
+        // `T` fills a widest vector (see `GridPlan::outer`): block `j` is `T·U[j]`,
+        // straight from the registers.
+        len *= g.outer_len;
+        let u = outer_table(s, g, &e);
+        for (block, &u) in out[..len].chunks_exact_mut(MAX_LANES).zip(&u) {
+            let u = s.splat(u);
+            for (&t, i) in t.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
+                s.store(&mut block[i..], s.mul(t, u));
+            }
+        }
+    } else if out.len() >= MAX_LANES {
         for (&t, i) in t.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
             s.store(&mut out[i..], t);
         }
@@ -201,6 +255,47 @@ pub(crate) fn grid_basis<S: Simd, const D: usize>(
         stage(s, out, len, &e[at..at + m]);
         len *= m;
     }
+}
+
+/// The outer table `U` of [`GridPlan::outer`]: node `u` gets the product of its factors on
+/// the outer axes, in axis order (the first product is by 1, exact); lanes past
+/// `outer_len` are 0.
+#[inline(always)]
+fn outer_table<S: Simd, const D: usize>(
+    s: S,
+    g: &GridPlan<D>,
+    e: &[f64; MAX_GRID_LEVELS],
+) -> [f64; MAX_OUTER] {
+    let mut u = [0.0; MAX_OUTER];
+    // The product of one widest vector of `U` in registers; stored when the next begins.
+    let one = [s.splat(1.0); MAX_LANES];
+    let (mut product, mut vector) = (one, 0);
+    let mut store = |product: &[S::V; MAX_LANES], at: usize| {
+        for (&p, i) in product.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
+            s.store(&mut u[at + i..], p);
+        }
+    };
+    runs(
+        s,
+        &g.outer,
+        e,
+        #[inline(always)]
+        |at, factors| {
+            if at != vector {
+                store(&product, vector);
+                (product, vector) = (one, at);
+            }
+            for ((p, &f), _) in product
+                .iter_mut()
+                .zip(factors)
+                .zip((0..MAX_LANES).step_by(S::LANES))
+            {
+                *p = s.mul(*p, f);
+            }
+        },
+    );
+    store(&product, vector);
+    u
 }
 
 /// Evaluates runs of masked broadcasts: for each run, the sum `Σ v[src]·mask` over its
