@@ -97,6 +97,17 @@ impl AdaptLaw {
         }
     }
 
+    /// Whether [`AdaptLaw::validate`] passes for `nodes` nodes (no error built).
+    #[inline]
+    pub(crate) fn is_valid(&self, nodes: usize) -> bool {
+        match &self.gain {
+            Gain::Scalar(g) => {
+                self.sigma >= 0.0 && self.sigma.is_finite() && *g > 0.0 && g.is_finite()
+            }
+            Gain::Diagonal(_) => self.validate(Some(nodes)).is_ok(),
+        }
+    }
+
     /// What one step over `dt` needs: for a scalar gain its two coefficients (for
     /// `ExactDecay` two `exp` calls, made here once per step, not once per block or row).
     #[inline]

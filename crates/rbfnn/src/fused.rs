@@ -43,21 +43,9 @@ impl<const D: usize> RbfNet<D> {
         phi: &mut [f64],
         steps: &mut [BlockStep<'_>],
     ) -> Result<(), RbfError> {
-        // The checks of `WeightBlock::predict_adapt` for every block, those shared by all
-        // blocks once, and a law shared by consecutive blocks once.
-        check_dt(dt)?;
-        check_len("phi", self.nodes(), phi.len())?;
-        let mut checked: Option<&AdaptLaw> = None;
-        for step in steps.iter() {
-            check_len("block nodes", self.nodes(), step.block.nodes())?;
-            check_len("out", step.block.outputs(), step.out.len())?;
-            step.block.check_signals(step.signals)?;
-            if !checked.is_some_and(|law| core::ptr::eq(law, step.law)) {
-                step.law.validate(Some(self.nodes()))?;
-                checked = Some(step.law);
-            }
+        if !self.arguments_valid(z, dt, phi, steps) {
+            self.check_arguments(z, dt, phi, steps)?;
         }
-        check_finite("z", z)?;
         dispatch!(self.kernel(), |s| {
             self.basis_with(s, z, phi);
             // Blocks that share a law (the same reference) share its step coefficients.
@@ -73,5 +61,56 @@ impl<const D: usize> RbfNet<D> {
             }
         });
         Ok(())
+    }
+
+    /// Whether [`RbfNet::check_arguments`] would pass: the same conditions, without
+    /// building errors, and every value's finiteness in one branch-free sum (`x·0` is 0
+    /// for finite `x`, NaN otherwise). This is the common case of the control loop; it cost
+    /// ≈ 4 % of the paper's grid step as a chain of checks, each with its own branch.
+    #[inline]
+    fn arguments_valid(&self, z: &[f64; D], dt: f64, phi: &[f64], steps: &[BlockStep<'_>]) -> bool {
+        let nodes = self.nodes();
+        let finite = |x: &[f64]| x.iter().fold(0.0, |acc, &x| acc + x * 0.0);
+        let mut zero = finite(z);
+        let mut ok = dt > 0.0 && dt.is_finite() && phi.len() == nodes;
+        let mut last: Option<&AdaptLaw> = None;
+        for step in steps {
+            let outputs = step.block.outputs();
+            ok &= step.block.nodes() == nodes
+                && step.out.len() == outputs
+                && step.signals.len() == outputs;
+            zero += finite(step.signals);
+            if !last.is_some_and(|law| core::ptr::eq(law, step.law)) {
+                ok &= step.law.is_valid(nodes);
+                last = Some(step.law);
+            }
+        }
+        ok && zero == 0.0
+    }
+
+    /// The checks of `WeightBlock::predict_adapt` for every block, those shared by all
+    /// blocks once, and a law shared by consecutive blocks once, in this order: the first
+    /// failure is the error.
+    #[cold]
+    fn check_arguments(
+        &self,
+        z: &[f64; D],
+        dt: f64,
+        phi: &[f64],
+        steps: &[BlockStep<'_>],
+    ) -> Result<(), RbfError> {
+        check_dt(dt)?;
+        check_len("phi", self.nodes(), phi.len())?;
+        let mut checked: Option<&AdaptLaw> = None;
+        for step in steps {
+            check_len("block nodes", self.nodes(), step.block.nodes())?;
+            check_len("out", step.block.outputs(), step.out.len())?;
+            step.block.check_signals(step.signals)?;
+            if !checked.is_some_and(|law| core::ptr::eq(law, step.law)) {
+                step.law.validate(Some(self.nodes()))?;
+                checked = Some(step.law);
+            }
+        }
+        check_finite("z", z)
     }
 }
