@@ -22,6 +22,7 @@
 //! same path every lane is identical. The basis only ever needs `x ≤ 0`; `0 < x ≤ 709.78`
 //! is computed by the same formula and `x > 709.78` gives `+∞`.
 
+use crate::kernel::ROUND_SHIFTER;
 use crate::kernel::Simd;
 use crate::kernel::scalar::Scalar;
 
@@ -56,7 +57,15 @@ const INV_FACTORIAL: [f64; 14] = [
 #[inline(always)]
 pub(crate) fn exp_v<S: Simd>(s: S, x: S::V) -> S::V {
     let x = s.clamp(x, X_MIN, X_MAX);
-    let k = s.round(s.mul(x, s.splat(core::f64::consts::LOG2_E)));
+    // `x·log₂e + 1.5·2⁵²` rounds to an integer, which subtracting the shifter leaves exact:
+    // `round(x·log₂e)` in two operations (one rounding where `mul_add` is fused, which
+    // only makes `k` the nearest integer to the exact product; without FMA the product is
+    // rounded first, as before).
+    let shifter = s.splat(ROUND_SHIFTER);
+    let k = s.sub(
+        s.mul_add(x, s.splat(core::f64::consts::LOG2_E), shifter),
+        shifter,
+    );
     let r = s.mul_add(k, s.splat(-LN2_HI), x);
     let r = s.mul_add(k, s.splat(-LN2_LO), r);
     s.ldexp(polynomial(s, r), k)

@@ -19,7 +19,7 @@ pub(crate) mod ops;
 pub(crate) mod scalar;
 mod simd;
 
-pub(crate) use simd::Simd;
+pub(crate) use simd::{ROUND_SHIFTER, Simd};
 
 use crate::RbfError;
 
