@@ -34,11 +34,16 @@ pub(crate) struct GridPlan<const D: usize> {
     select: Vec<Masked>,
     /// Nodes of `T`.
     table: usize,
-    /// If `T` fills a widest vector: the next axes of two or more levels with at most
-    /// [`MAX_OUTER`] nodes together (the table `U`), one run per widest vector of `U` and
-    /// axis (vector-major) selecting its factor per lane: `src` is the index of the factor,
-    /// `at` the first node of the vector.
+    /// If `T` fills a widest vector, the next axes of two or more levels with at most
+    /// [`MAX_OUTER`] nodes together make the outer table `U`: its first axes (at most
+    /// `MAX_LANES` nodes, the vector `A`) selected per lane like `T`, ...
     outer: Vec<Masked>,
+    /// ... (nodes of `A`) ...
+    outer_table: usize,
+    /// ... and `(offset, m_a)` of the other axes of `U`, as stages on `A`; the first
+    /// `outer_stages` entries are used.
+    outer_stage: [(usize, usize); D],
+    outer_stages: usize,
     /// Nodes of `U` (1 if there are no such axes).
     outer_len: usize,
     /// `(offset, m_a)` of the other axes of two or more levels, in axis order; the first
@@ -97,6 +102,9 @@ impl<const D: usize> GridPlan<D> {
             select: Vec::new(),
             table: 1,
             outer: Vec::new(),
+            outer_table: 1,
+            outer_stage: [(0, 0); D],
+            outer_stages: 0,
             outer_len: 1,
             stage: [(0, 0); D],
             stages: 0,
@@ -112,14 +120,20 @@ impl<const D: usize> GridPlan<D> {
             if m == 1 {
                 plan.constant[plan.constants] = at;
                 plan.constants += 1;
-            } else if outers == 0 && plan.stages == 0 && plan.table * m <= MAX_LANES {
+            } else if plan.outer_len == 1 && plan.stages == 0 && plan.table * m <= MAX_LANES {
                 select[selected] = (at, m);
                 selected += 1;
                 plan.table *= m;
             } else if plan.stages == 0 && plan.table == MAX_LANES && plan.outer_len * m <= MAX_OUTER
             {
-                outer[outers] = (at, m);
-                outers += 1;
+                if plan.outer_stages == 0 && plan.outer_table * m <= MAX_LANES {
+                    outer[outers] = (at, m);
+                    outers += 1;
+                    plan.outer_table *= m;
+                } else {
+                    plan.outer_stage[plan.outer_stages] = (at, m);
+                    plan.outer_stages += 1;
+                }
                 plan.outer_len *= m;
             } else {
                 plan.stage[plan.stages] = (at, m);
@@ -127,41 +141,33 @@ impl<const D: usize> GridPlan<D> {
             }
             plan.levels += m;
         }
-        // Lane i of T is node i: its level on the k-th selected axis is (i / stride) mod m,
-        // stride = Π of the levels of the axes selected before.
-        let mut stride = 1;
-        for &(at, m) in &select[..selected] {
-            for j in 0..m {
-                for lane in (0..plan.table).filter(|lane| (lane / stride) % m == j) {
-                    mark(&mut plan.select, at + j, 0, lane, j == 0);
-                }
-            }
-            stride *= m;
-        }
-        // Node u of U sits at lane u mod MAX_LANES of widest vector u / MAX_LANES; its level
-        // on the k-th outer axis is (u / stride) mod m as above. One run per vector and
-        // axis (a vector's lanes need not include level 0: the run starts at its first term).
-        for v in (0..plan.outer_len).step_by(MAX_LANES) {
-            let mut stride = 1;
-            for &(at, m) in &outer[..outers] {
-                let mut first = true;
-                for j in 0..m {
-                    let lanes = v..plan.outer_len.min(v + MAX_LANES);
-                    for u in lanes.filter(|u| (u / stride) % m == j) {
-                        mark(&mut plan.outer, at + j, v, u - v, first);
-                        first = false;
-                    }
-                }
-                stride *= m;
-            }
-        }
-        for run in [&mut plan.spread, &mut plan.select, &mut plan.outer] {
-            if let Some(t) = run.last_mut() {
-                t.last = true;
-            }
+        plan.select = select_runs(&select[..selected], plan.table);
+        plan.outer = select_runs(&outer[..outers], plan.outer_table);
+        if let Some(t) = plan.spread.last_mut() {
+            t.last = true;
         }
         Some(plan)
     }
+}
+
+/// The runs that select, in lane `i < nodes ≤ MAX_LANES`, the factor of node `i` of the
+/// table of `axes` (`(offset, m)` each, first axis fastest): its level on the k-th axis is
+/// `(i / stride) mod m`, `stride` = Π of the levels of the axes before. One run per axis.
+fn select_runs(axes: &[(usize, usize)], nodes: usize) -> Vec<Masked> {
+    let mut terms = Vec::new();
+    let mut stride = 1;
+    for &(at, m) in axes {
+        for j in 0..m {
+            for lane in (0..nodes).filter(|lane| (lane / stride) % m == j) {
+                mark(&mut terms, at + j, 0, lane, j == 0);
+            }
+        }
+        stride *= m;
+    }
+    if let Some(t) = terms.last_mut() {
+        t.last = true;
+    }
+    terms
 }
 
 /// The separable grid basis into `out` (`out.len() = L`): node
@@ -176,17 +182,17 @@ impl<const D: usize> GridPlan<D> {
 ///    `P ≤ MAX_LANES` nodes, stored once (a vector load of values stored one by one would
 ///    wait for the stores to reach the cache: no store forwarding).
 /// 3. If `T` fills a widest vector, the outer table `U` of the next axes (at most
-///    [`MAX_OUTER`] nodes), also selected per lane ([`outer_table`], independent of `T`),
-///    and block `j` of the output is `T·U[j]` from the registers: one pass instead of a
-///    [`stage`] per axis (each stage waits for the stores of the one before: that chain
-///    was the critical path of the basis).
+///    [`MAX_OUTER`] nodes; [`outer_table`], independent of `T`), and block `j` of the
+///    output is `T·U[j]` from the registers: one pass instead of a [`stage`] per axis over
+///    the whole output (each stage waits for the stores of the one before: that chain was
+///    the critical path of the basis).
 /// 4. One [`stage`] per other axis: `len` products become `m·len`.
 ///
 /// Every node is the product of its D factors with at most D − 1 roundings (factors of 1
 /// are exact): `T`'s in axis order, times `U`'s in axis order, then the other axes'. For
 /// the paper's grid (8 axes of 2 levels, a bias axis) on AVX-512: 17 exps (3 vectors of
-/// 8), `T` of 8 nodes (axes 0–2), `U` of 32 (axes 3–7, 4 vectors), then 32 vector
-/// products.
+/// 8), `T` of 8 nodes (axes 0–2), `U` of 32 (`A` of axes 3–5, stages of axes 6 and 7:
+/// 6 vector products), then 32 vector products.
 #[inline(always)]
 pub(crate) fn grid_basis<S: Simd, const D: usize>(
     s: S,
@@ -211,23 +217,7 @@ pub(crate) fn grid_basis<S: Simd, const D: usize>(
     let seed = g.constant[..g.constants]
         .iter()
         .fold(1.0, |p, &at| p * e[at]);
-    let mut t = [s.splat(seed); MAX_LANES];
-    // `T`: lanes past `table` are unused.
-    runs(
-        s,
-        &g.select,
-        &e,
-        #[inline(always)]
-        |_, factors| {
-            for ((t, &f), _) in t
-                .iter_mut()
-                .zip(factors)
-                .zip((0..MAX_LANES).step_by(S::LANES))
-            {
-                *t = s.mul(*t, f);
-            }
-        },
-    );
+    let t = select_product(s, &g.select, &e, seed);
     let mut len = g.table;
     if g.outer_len > 1 {
         // `T` fills a widest vector (see `GridPlan::outer`): block `j` is `T·U[j]`,
@@ -257,9 +247,38 @@ pub(crate) fn grid_basis<S: Simd, const D: usize>(
     }
 }
 
-/// The outer table `U` of [`GridPlan::outer`]: node `u` gets the product of its factors on
-/// the outer axes, in axis order (the first product is by 1, exact); lanes past
-/// `outer_len` are 0.
+/// `seed` times the factors the runs `terms` select per lane, in their order (lanes past
+/// the table's nodes are unused): `T`, or `A` with seed 1 (exact).
+#[inline(always)]
+fn select_product<S: Simd>(
+    s: S,
+    terms: &[Masked],
+    e: &[f64; MAX_GRID_LEVELS],
+    seed: f64,
+) -> [S::V; MAX_LANES] {
+    let mut t = [s.splat(seed); MAX_LANES];
+    runs(
+        s,
+        terms,
+        e,
+        #[inline(always)]
+        |_, factors| {
+            for ((t, &f), _) in t
+                .iter_mut()
+                .zip(factors)
+                .zip((0..MAX_LANES).step_by(S::LANES))
+            {
+                *t = s.mul(*t, f);
+            }
+        },
+    );
+    t
+}
+
+/// The outer table `U` of [`GridPlan::outer`]: the vector `A` of its first axes, then one
+/// [`stage`] per other axis of `U` (short: `U` has at most [`MAX_OUTER`] nodes, and they
+/// overlap with `T`). Node `u` is the product of its factors in axis order, the first by
+/// 1 (exact); entries past `outer_len` are unused.
 #[inline(always)]
 fn outer_table<S: Simd, const D: usize>(
     s: S,
@@ -267,34 +286,15 @@ fn outer_table<S: Simd, const D: usize>(
     e: &[f64; MAX_GRID_LEVELS],
 ) -> [f64; MAX_OUTER] {
     let mut u = [0.0; MAX_OUTER];
-    // The product of one widest vector of `U` in registers; stored when the next begins.
-    let one = [s.splat(1.0); MAX_LANES];
-    let (mut product, mut vector) = (one, 0);
-    let mut store = |product: &[S::V; MAX_LANES], at: usize| {
-        for (&p, i) in product.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
-            s.store(&mut u[at + i..], p);
-        }
-    };
-    runs(
-        s,
-        &g.outer,
-        e,
-        #[inline(always)]
-        |at, factors| {
-            if at != vector {
-                store(&product, vector);
-                (product, vector) = (one, at);
-            }
-            for ((p, &f), _) in product
-                .iter_mut()
-                .zip(factors)
-                .zip((0..MAX_LANES).step_by(S::LANES))
-            {
-                *p = s.mul(*p, f);
-            }
-        },
-    );
-    store(&product, vector);
+    let a = select_product(s, &g.outer, e, 1.0);
+    for (&a, i) in a.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
+        s.store(&mut u[i..], a);
+    }
+    let mut len = g.outer_table;
+    for &(at, m) in &g.outer_stage[..g.outer_stages] {
+        stage(s, &mut u, len, &e[at..at + m]);
+        len *= m;
+    }
     u
 }
 
