@@ -109,7 +109,7 @@ impl AdaptLaw {
     }
 
     /// What one step over `dt` needs: for a scalar gain its two coefficients (for
-    /// `ExactDecay` two `exp` calls, made here once per step, not once per block or row).
+    /// `ExactDecay` one libm call, made here once per step, not once per block or row).
     #[inline]
     pub(crate) fn step(&self, dt: f64) -> Step<'_> {
         match &self.gain {

@@ -2,6 +2,7 @@
 
 use crate::adapt::{Step, check_dt};
 use crate::kernel::dispatch;
+use crate::weights::{COEFF_CHUNK, NodeChunk};
 use crate::{AdaptLaw, RbfError, RbfNet, WeightBlock, check_finite, check_len};
 
 /// One block's part of a fused step: its weights, law, per-output signals `s_i`, and where
@@ -23,7 +24,8 @@ impl<const D: usize> RbfNet<D> {
     /// every block, `out_i = w_iᵀ φ` and one step of `ẇ_i = −Γ(φ s_i + σ w_i)` over `dt`,
     /// each in a single pass over the weights (rows in groups of four sharing each load of
     /// `φ`). Consecutive blocks that share a law (the same `&AdaptLaw`) share its step
-    /// coefficients, so `ExactDecay` costs its two `exp` calls once, not once per block.
+    /// coefficients, so `ExactDecay` costs its libm call once per step (scalar gain) or once
+    /// per node and step (diagonal gain), not once per block.
     ///
     /// The whole step runs on the network's instruction set ([`RbfNet::kernel`]) inside one
     /// function compiled for it (one dispatch per step, not one per block); the blocks' own
@@ -48,16 +50,38 @@ impl<const D: usize> RbfNet<D> {
         }
         dispatch!(self.kernel(), |s| {
             self.basis_with(s, z, phi);
-            // Blocks that share a law (the same reference) share its step coefficients.
-            let mut last: Option<(&AdaptLaw, Step<'_>)> = None;
-            for step in steps.iter_mut() {
-                let rule = match last {
-                    Some((law, rule)) if core::ptr::eq(law, step.law) => rule,
-                    _ => step.law.step(dt),
-                };
-                last = Some((step.law, rule));
-                step.block
-                    .step_with(s, phi, step.signals, &rule, Some(step.out));
+            // Consecutive blocks that share a law (the same reference) share its step
+            // coefficients: per step for a scalar gain, per chunk of nodes for a diagonal one.
+            let mut rest = &mut steps[..];
+            while let Some(first) = rest.first() {
+                let law = first.law;
+                let shared = rest
+                    .iter()
+                    .take_while(|step| core::ptr::eq(step.law, law))
+                    .count();
+                let (run, after) = rest.split_at_mut(shared);
+                rest = after;
+                match law.step(dt) {
+                    Step::PerNode { law, gamma, dt } => {
+                        for step in run.iter_mut() {
+                            step.out.fill(0.0);
+                        }
+                        let mut chunk = NodeChunk::new();
+                        for start in (0..phi.len()).step_by(COEFF_CHUNK) {
+                            chunk.compute(law, gamma, dt, phi, start);
+                            for step in run.iter_mut() {
+                                step.block
+                                    .chunk_step(s, &chunk, phi, step.signals, Some(step.out));
+                            }
+                        }
+                    }
+                    rule => {
+                        for step in run.iter_mut() {
+                            step.block
+                                .step_with(s, phi, step.signals, &rule, Some(step.out));
+                        }
+                    }
+                }
             }
         });
         Ok(())

@@ -8,7 +8,7 @@ use crate::kernel::{Kernel, Simd, dispatch, ops};
 use crate::{RbfError, check_finite, check_len};
 
 /// Node chunk for per-node (diagonal-gain) coefficients, kept on the stack.
-const COEFF_CHUNK: usize = 64;
+pub(crate) const COEFF_CHUNK: usize = 64;
 
 /// The weights of one estimated quantity in the Ge–Lee layout: `outputs` vectors
 /// `w_0 … w_{outputs−1}` of length L, with estimate `ŷ_i = w_iᵀ φ(Z)`. An n×n matrix such as
@@ -251,37 +251,90 @@ impl WeightBlock {
                 if let Some(out) = out.as_deref_mut() {
                     out.fill(0.0);
                 }
-                // The coefficients of a chunk of nodes are computed once for all outputs.
-                let (mut decay, mut g) = ([0.0; COEFF_CHUNK], [0.0; COEFF_CHUNK]);
+                let mut chunk = NodeChunk::new();
                 for start in (0..nodes).step_by(COEFF_CHUNK) {
-                    let end = (start + COEFF_CHUNK).min(nodes);
-                    let n = end - start;
-                    for (j, k) in (start..end).enumerate() {
-                        let c = law.coefficients(gamma[k], dt);
-                        decay[j] = c.decay;
-                        g[j] = -c.step * phi[k];
-                    }
-                    ops::weight_pass(
-                        s,
-                        w.chunks_exact_mut(row_len).map(
-                            #[inline(always)]
-                            |w| &mut w[start..end],
-                        ),
-                        &phi[start..end],
-                        [&decay[..n], &g[..n]],
-                        #[inline(always)]
-                        |i| signals[i],
-                        #[inline(always)]
-                        |w, _, [d, g], signal| s.mul_add(g, signal, s.mul(w, d)),
-                        #[inline(always)]
-                        |i, y| {
-                            if let Some(out) = out.as_deref_mut() {
-                                out[i] += y;
-                            }
-                        },
-                    );
+                    chunk.compute(law, gamma, dt, phi, start);
+                    self.chunk_step(s, &chunk, phi, signals, out.as_deref_mut());
                 }
             }
+        }
+    }
+
+    /// The per-node (diagonal-gain) update of the nodes of `chunk`, predictions added to
+    /// `out` (zeroed by the caller before the first chunk).
+    #[inline(always)]
+    pub(crate) fn chunk_step<S: Simd>(
+        &mut self,
+        s: S,
+        chunk: &NodeChunk,
+        phi: &[f64],
+        signals: &[f64],
+        mut out: Option<&mut [f64]>,
+    ) {
+        let (start, end) = (chunk.start, chunk.end);
+        let n = end - start;
+        ops::weight_pass(
+            s,
+            self.w
+                .as_mut_slice()
+                .chunks_exact_mut(self.nodes.max(1))
+                .map(
+                    #[inline(always)]
+                    |w| &mut w[start..end],
+                ),
+            &phi[start..end],
+            [&chunk.decay[..n], &chunk.g[..n]],
+            #[inline(always)]
+            |i| signals[i],
+            #[inline(always)]
+            |w, _, [d, g], signal| s.mul_add(g, signal, s.mul(w, d)),
+            #[inline(always)]
+            |i, y| {
+                if let Some(out) = out.as_deref_mut() {
+                    out[i] += y;
+                }
+            },
+        );
+    }
+}
+
+/// The coefficients of a diagonal-gain step for one chunk of nodes `start..end`, computed
+/// once for every output of every block that shares the law (two libm-class calls per
+/// node would otherwise be made per block).
+pub(crate) struct NodeChunk {
+    start: usize,
+    end: usize,
+    /// The decay factor per node.
+    decay: [f64; COEFF_CHUNK],
+    /// `−step·φ_k` per node (the signal is the row factor).
+    g: [f64; COEFF_CHUNK],
+}
+
+impl NodeChunk {
+    pub(crate) fn new() -> Self {
+        Self {
+            start: 0,
+            end: 0,
+            decay: [0.0; COEFF_CHUNK],
+            g: [0.0; COEFF_CHUNK],
+        }
+    }
+
+    /// The chunk from node `start` (at most [`COEFF_CHUNK`] nodes, up to `phi.len()`).
+    pub(crate) fn compute(
+        &mut self,
+        law: &AdaptLaw,
+        gamma: &[f64],
+        dt: f64,
+        phi: &[f64],
+        start: usize,
+    ) {
+        self.start = start;
+        self.end = (start + COEFF_CHUNK).min(phi.len());
+        for (j, k) in (self.start..self.end).enumerate() {
+            let c = law.coefficients(gamma[k], dt);
+            self.decay[j] = c.decay;
+            self.g[j] = -c.step * phi[k];
         }
     }
 }

@@ -336,62 +336,67 @@ fn weight_pass_matches_the_textbook_step_for_every_shape_and_kernel() {
 }
 
 /// The fused step computes each law's coefficients once and shares them among the blocks
-/// that use the same law; blocks with another law get their own.
+/// that use the same law (a diagonal gain chunk by chunk of nodes: one chunk, and several
+/// with a partial last one); blocks with another law get their own.
 #[test]
 fn fused_network_step_equals_block_steps_with_shared_and_distinct_laws() {
     let mut rng = Rng(12);
-    let net = RbfNet::new(
-        Centres::latin_hypercube(37, [(-1.0, 1.0); 9], 5).unwrap(),
-        Widths::Uniform(1.5),
-    )
-    .unwrap();
-    let a = law(100.0, 0.02, Discretisation::ExactDecay);
-    let b = law(30.0, 0.5, Discretisation::ExactDecay);
-    let c = AdaptLaw::new(
-        Gain::Diagonal(vec![7.0; 37]),
-        0.1,
-        Discretisation::ExactDecay,
-    )
-    .unwrap();
-    let laws = [&a, &a, &b, &a, &c];
-    for kernel in Kernel::available() {
-        let net = net.clone().with_kernel(kernel);
-        let blocks: Vec<WeightBlock> = (0..laws.len())
-            .map(|i| {
-                let w = (0..(i + 1) * 37).map(|_| rng.uniform(-1.0, 1.0)).collect();
-                WeightBlock::from_weights(i + 1, 37, w)
-                    .unwrap()
-                    .with_kernel(kernel)
-            })
-            .collect();
-        let signals: Vec<Vec<f64>> = (0..laws.len())
-            .map(|i| (0..=i).map(|_| rng.uniform(-1.0, 1.0)).collect())
-            .collect();
-        let z: [f64; 9] = rng.point(-1.0, 1.0);
-        let mut phi = vec![0.0; 37];
-        let mut fused = blocks.clone();
-        let mut outs: Vec<Vec<f64>> = (0..laws.len()).map(|i| vec![0.0; i + 1]).collect();
-        let mut steps: Vec<BlockStep<'_>> = fused
-            .iter_mut()
-            .zip(&mut outs)
-            .zip(laws.iter().zip(&signals))
-            .map(|((block, out), (law, signals))| BlockStep {
-                block,
-                law,
-                signals,
-                out,
-            })
-            .collect();
-        net.predict_adapt(&z, 1e-3, &mut phi, &mut steps).unwrap();
-        let mut separate = blocks;
-        for (i, block) in separate.iter_mut().enumerate() {
-            let mut y = vec![0.0; i + 1];
-            block
-                .predict_adapt(&phi, &signals[i], laws[i], 1e-3, &mut y)
-                .unwrap();
-            assert_eq!(y, outs[i], "{:?} block {i}", kernel.isa());
+    for nodes in [37, 150] {
+        let net = RbfNet::new(
+            Centres::latin_hypercube(nodes, [(-1.0, 1.0); 9], 5).unwrap(),
+            Widths::Uniform(1.5),
+        )
+        .unwrap();
+        let a = law(100.0, 0.02, Discretisation::ExactDecay);
+        let b = law(30.0, 0.5, Discretisation::ExactDecay);
+        let c = AdaptLaw::new(
+            Gain::Diagonal((0..nodes).map(|k| 7.0 + k as f64).collect()),
+            0.1,
+            Discretisation::ExactDecay,
+        )
+        .unwrap();
+        let laws = [&a, &a, &b, &a, &c, &c, &c];
+        for kernel in Kernel::available() {
+            let net = net.clone().with_kernel(kernel);
+            let blocks: Vec<WeightBlock> = (0..laws.len())
+                .map(|i| {
+                    let w = (0..(i + 1) * nodes)
+                        .map(|_| rng.uniform(-1.0, 1.0))
+                        .collect();
+                    WeightBlock::from_weights(i + 1, nodes, w)
+                        .unwrap()
+                        .with_kernel(kernel)
+                })
+                .collect();
+            let signals: Vec<Vec<f64>> = (0..laws.len())
+                .map(|i| (0..=i).map(|_| rng.uniform(-1.0, 1.0)).collect())
+                .collect();
+            let z: [f64; 9] = rng.point(-1.0, 1.0);
+            let mut phi = vec![0.0; nodes];
+            let mut fused = blocks.clone();
+            let mut outs: Vec<Vec<f64>> = (0..laws.len()).map(|i| vec![0.0; i + 1]).collect();
+            let mut steps: Vec<BlockStep<'_>> = fused
+                .iter_mut()
+                .zip(&mut outs)
+                .zip(laws.iter().zip(&signals))
+                .map(|((block, out), (law, signals))| BlockStep {
+                    block,
+                    law,
+                    signals,
+                    out,
+                })
+                .collect();
+            net.predict_adapt(&z, 1e-3, &mut phi, &mut steps).unwrap();
+            let mut separate = blocks;
+            for (i, block) in separate.iter_mut().enumerate() {
+                let mut y = vec![0.0; i + 1];
+                block
+                    .predict_adapt(&phi, &signals[i], laws[i], 1e-3, &mut y)
+                    .unwrap();
+                assert_eq!(y, outs[i], "{:?} block {i}", kernel.isa());
+            }
+            assert_eq!(fused, separate, "{:?}", kernel.isa());
         }
-        assert_eq!(fused, separate, "{:?}", kernel.isa());
     }
 }
 
