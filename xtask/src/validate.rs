@@ -276,13 +276,14 @@ const ACCURACY: &[(&str, f64, f64)] = &[
     ("nn-consistent-joint-sea", 20.0, 5.0),
 ];
 
-/// The free-space RMS (mm) and residual (%) thresholds of a variant listed in [`ACCURACY`].
+/// The free-space RMS (mm) and residual (%) thresholds of `variant`, if [`ACCURACY`] lists it.
+fn accuracy_limits(variant: &str) -> Option<(f64, f64)> {
+    ACCURACY.iter().find(|a| a.0 == variant).map(|a| (a.1, a.2))
+}
+
+/// [`accuracy_limits`] of a variant that [`ACCURACY`] lists.
 fn accuracy_of(variant: &str) -> (f64, f64) {
-    ACCURACY
-        .iter()
-        .find(|a| a.0 == variant)
-        .map(|a| (a.1, a.2))
-        .expect("a variant listed in ACCURACY")
+    accuracy_limits(variant).expect("a variant listed in ACCURACY")
 }
 
 /// The physically plausible effort target on the SEA plant (N), and the open goal for the NN
@@ -396,13 +397,13 @@ fn claim(
 /// contact, for every variant (thresholds for the consistent ones).
 fn accuracy_claims(s: &Summary, claims: &mut Vec<Claim>) {
     for name in s.names() {
-        let limits = ACCURACY.iter().find(|(v, ..)| *v == name);
+        let limits = accuracy_limits(&name);
         claims.push(claim(
             "1 free-space RMS error",
             &name,
             s.num(&name, "tracking_rms_free_m").map(|m| m * 1e3),
             "mm",
-            limits.map(|l| Bound::AtMost(l.1)),
+            limits.map(|(free_mm, _)| Bound::AtMost(free_mm)),
         ));
         claims.push(claim(
             "1 free-space max error",
@@ -416,8 +417,17 @@ fn accuracy_claims(s: &Summary, claims: &mut Vec<Claim>) {
             &name,
             s.num(&name, "impedance_residual_rel").map(|r| r * 1e2),
             "%",
-            limits.map(|l| Bound::AtMost(l.2)),
+            limits.map(|(_, residual_pct)| Bound::AtMost(residual_pct)),
         ));
+    }
+}
+
+/// The plausibility target of a variant's peak `|τ|`: on the SEA plant only.
+fn effort_bound(variant: &str) -> Option<Bound> {
+    match variant {
+        "model-consistent-sea" => Some(Bound::AtMost(EFFORT_MODEL_SEA)),
+        "nn-consistent-sea" => Some(Bound::AtMost(EFFORT_NN_SEA)),
+        _ => None,
     }
 }
 
@@ -425,17 +435,12 @@ fn accuracy_claims(s: &Summary, claims: &mut Vec<Claim>) {
 /// on the SEA plant.
 fn effort_claims(s: &Summary, claims: &mut Vec<Claim>) {
     for name in s.names() {
-        let bound = match name.as_str() {
-            "model-consistent-sea" => Some(Bound::AtMost(EFFORT_MODEL_SEA)),
-            "nn-consistent-sea" => Some(Bound::AtMost(EFFORT_NN_SEA)),
-            _ => None,
-        };
         claims.push(claim(
             "6 peak |τ|",
             &name,
             s.num(&name, "max_command"),
             "N",
-            bound,
+            effort_bound(&name),
         ));
         claims.push(claim(
             "6 99th percentile |τ|",
@@ -527,9 +532,9 @@ fn static_contact_claims(
     Ok(())
 }
 
-/// The slow-forgetting setting of the rigid robot's NN law ([`adaptation_claims`]):
-/// `σ`, `Γ`, width `b`.
-const LEARNING_RIGID: (f64, f64, f64) = (0.001, 300.0, 4.0);
+/// The slow-forgetting setting of the rigid robot's NN law ([`adaptation_claims`]): sweep
+/// parameters `σ`, `Γ`, width `b`.
+const LEARNING_RIGID: &[(&str, f64)] = &[("sigma", 0.001), ("gamma", 300.0), ("width", 4.0)];
 /// The input scaling of the network on the arm's joints (`nn.coordinates = "joint"`,
 /// `docs/math.md` §4): offsets `q₀` (rad) and scale `s_q`. On the inverse-kinematics branch the
 /// paper's trajectory spans `q1 ∈ [−4.18, 2.10]` (a full turn: `s_q = π`),
@@ -581,17 +586,15 @@ fn adaptation_claims(
             claims,
         );
     }
-    let (sigma, gamma, width) = LEARNING_RIGID;
-    let v = "nn-consistent-rigid";
     learning_setting_claims(
         sim,
         &LearningSetting {
             name: "learning-rigid",
             scenario: paper_path,
             off_scenario: &path,
-            variant: v,
-            params: &[("sigma", sigma), ("gamma", gamma), ("width", width)],
-            label: format!("{v}, σ = {sigma}, Γ = {gamma}, b = {width}"),
+            variant: "nn-consistent-rigid",
+            params: LEARNING_RIGID,
+            on_joints: false,
         },
         claims,
     )?;
@@ -605,10 +608,6 @@ fn adaptation_claims(
     sim::set(&mut joint, "nn.scale.position", scale);
     let joint_path = sim.write_scenario("joint-network", &joint)?;
     for &(v, params) in JOINT_LEARNING {
-        let settings: Vec<String> = params
-            .iter()
-            .map(|(k, x)| format!("{} = {x}", symbol(k)))
-            .collect();
         learning_setting_claims(
             sim,
             &LearningSetting {
@@ -617,22 +616,12 @@ fn adaptation_claims(
                 off_scenario: &path,
                 variant: v,
                 params,
-                label: format!("{v}, network on the joints, {}", settings.join(", ")),
+                on_joints: true,
             },
             claims,
         )?;
     }
     Ok(())
-}
-
-/// How the report writes a sweep parameter of [`JOINT_LEARNING`].
-fn symbol(param: &str) -> &str {
-    match param {
-        "k1" => "K_1",
-        "sigma" => "σ",
-        "gamma" => "Γ",
-        other => other,
-    }
 }
 
 /// One learning setting of claim 4: a variant of a scenario under sweep parameters.
@@ -644,8 +633,32 @@ struct LearningSetting<'a> {
     off_scenario: &'a Path,
     variant: &'a str,
     params: &'a [(&'a str, f64)],
-    /// How the report names it.
-    label: String,
+    /// Whether the scenario's network learns on the arm's joints.
+    on_joints: bool,
+}
+
+impl LearningSetting<'_> {
+    /// How the report names it: the variant, where the network learns, and the parameters,
+    /// e.g. `nn-consistent-rigid, σ = 0.001, Γ = 300, b = 4`.
+    fn label(&self) -> String {
+        let symbol = |param: &str| match param {
+            "k1" => "K_1",
+            "sigma" => "σ",
+            "gamma" => "Γ",
+            "width" => "b",
+            _ => unreachable!("a sweep parameter of a learning setting: {param}"),
+        };
+        let mut parts = vec![self.variant.to_owned()];
+        if self.on_joints {
+            parts.push("network on the joints".to_owned());
+        }
+        parts.extend(
+            self.params
+                .iter()
+                .map(|(k, x)| format!("{} = {x}", symbol(k))),
+        );
+        parts.join(", ")
+    }
 }
 
 /// Claims 1, 2, 4 and 6 of one learning setting: its accuracy, its weight norm, its peak
@@ -656,6 +669,7 @@ fn learning_setting_claims(
     s: &LearningSetting,
     claims: &mut Vec<Claim>,
 ) -> Result<(), Error> {
+    let label = s.label();
     let params: Vec<String> = s.params.iter().map(|(k, v)| format!("{k}={v}")).collect();
     let params: Vec<&str> = params.iter().map(String::as_str).collect();
     let rows = sim.sweep_variant(s.name, s.scenario, s.variant, &params)?;
@@ -695,7 +709,7 @@ fn learning_setting_claims(
     ] {
         claims.push(claim(
             name,
-            &s.label,
+            &label,
             row.and_then(|r| row_num(r, key)).map(|x| x * scale),
             unit,
             Some(Bound::AtMost(bound)),
@@ -703,13 +717,13 @@ fn learning_setting_claims(
     }
     claims.push(claim(
         "6 peak |τ|",
-        &s.label,
+        &label,
         row.and_then(|r| row_num(r, "max_command")),
         "N",
-        (s.variant == "nn-consistent-sea").then_some(Bound::AtMost(EFFORT_NN_SEA)),
+        effort_bound(s.variant),
     ));
     learning_claims(
-        &s.label,
+        &label,
         row.and_then(|r| row_num(r, "tracking_rms_free_m")),
         off,
         row.and_then(|r| row_num(r, "frozen_replay_tracking_rms_free_m")),
