@@ -299,8 +299,8 @@ impl WeightBlock {
 }
 
 /// The coefficients of a diagonal-gain step for one chunk of nodes `start..end`, computed
-/// once for every output of every block that shares the law (two libm-class calls per
-/// node would otherwise be made per block).
+/// once for every output of every block that shares the law (its libm call per node would
+/// otherwise be made per block).
 pub(crate) struct NodeChunk {
     start: usize,
     end: usize,
