@@ -14,7 +14,8 @@ use benches::naive_rbf::{NaiveBlock, NaiveNet};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{DMatrix, DVector};
 use rbfnn::{
-    AdaptLaw, BlockStep, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock, Widths,
+    AdaptLaw, BasisBuffer, BlockStep, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock,
+    Widths,
 };
 
 const D: usize = 9;
@@ -55,7 +56,7 @@ fn naive_net(centres: &Centres<D>) -> NaiveNet {
 fn single_point(c: &mut Criterion) {
     let mut group = c.benchmark_group("basis_single_L256_D9");
     let zs = inputs();
-    let mut phi = vec![0.0; L];
+    let mut phi = BasisBuffer::zeros(L);
     for (name, centres) in [("scattered", scattered()), ("grid", paper_grid())] {
         let net = RbfNet::new(centres, Widths::Uniform(WIDTH)).expect("valid net");
         group.bench_function(BenchmarkId::new("rbfnn", name), |b| {
@@ -90,7 +91,7 @@ fn nn_step(c: &mut Criterion) {
     for (name, centres) in [("scattered", scattered()), ("grid", paper_grid())] {
         let net = RbfNet::new(centres, Widths::Uniform(WIDTH)).expect("valid net");
         let mut blocks = OUTPUTS.map(|n| WeightBlock::zeros(n, L));
-        let mut phi = vec![0.0; L];
+        let mut phi = net.basis_buffer();
         let mut out = [[0.0; 4]; 3];
         let zs = inputs();
         let mut i = 0;

@@ -24,7 +24,7 @@ fn main() -> Result<(), RbfError> {
             WeightBlock::zeros(2, 256),
         );
         let (mut m_hat, mut c_hat, mut g_hat) = ([0.0; 4], [0.0; 4], [0.0; 2]);
-        let mut phi = vec![0.0; net.nodes()];
+        let mut phi = net.basis_buffer(); // 64-byte aligned: whole-cache-line vectors
         let iterations = 1_000_000;
         let start = Instant::now();
         for i in 0..iterations {

@@ -51,13 +51,38 @@ impl AlignedVec {
     pub(crate) fn as_mut_slice(&mut self) -> &mut [f64] {
         &mut self.buf[self.start..self.start + self.len]
     }
+}
 
-    /// The values as a plain vector (reusing the buffer).
-    pub(crate) fn into_vec(self) -> Vec<f64> {
-        let mut buf = self.buf;
-        buf.truncate(self.start + self.len);
-        buf.drain(..self.start);
-        buf
+/// A buffer for a basis vector `φ` (or any `f64` values the kernels stream) whose first
+/// value sits on a 64-byte boundary; it dereferences to `[f64]`, so it goes wherever a
+/// `&mut [f64]` does. The kernels take any alignment, but on AVX-512 a `φ` that straddles
+/// cache lines splits every vector load and store of it: the paper's fused step on the grid
+/// path was ≈ 10 % slower with a `Vec` that happened to start 32 bytes past a boundary.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BasisBuffer(AlignedVec);
+
+impl BasisBuffer {
+    /// `len` zeros.
+    ///
+    /// # Panics
+    /// If the allocation fails or its size overflows, like `vec!`.
+    #[must_use]
+    pub fn zeros(len: usize) -> Self {
+        Self(AlignedVec::zeros(len))
+    }
+}
+
+impl core::ops::Deref for BasisBuffer {
+    type Target = [f64];
+
+    fn deref(&self) -> &[f64] {
+        self.0.as_slice()
+    }
+}
+
+impl core::ops::DerefMut for BasisBuffer {
+    fn deref_mut(&mut self) -> &mut [f64] {
+        self.0.as_mut_slice()
     }
 }
 
@@ -78,7 +103,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn values_start_aligned_and_survive_clone_and_into_vec() {
+    fn values_start_aligned_and_survive_clone() {
         for len in [0usize, 1, 7, 8, 9, 100, 2560] {
             let values: Vec<f64> = (0..len).map(|i| i as f64 - 3.5).collect();
             let v = AlignedVec::from_slice(&values);
@@ -92,7 +117,8 @@ mod tests {
                 );
             }
             assert_eq!(copy, v);
-            assert_eq!(v.into_vec(), values);
+            let phi = BasisBuffer::zeros(len);
+            assert_eq!((phi.len(), phi.as_ptr() as usize % ALIGN_BYTES), (len, 0));
         }
     }
 }

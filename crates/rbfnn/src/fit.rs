@@ -146,7 +146,8 @@ fn check_finite_fit(weights: &[f64]) -> Result<(), RbfError> {
 /// Max and RMS of `Φ·Wᵀ − Y`.
 fn errors(phi: &Mat<f64>, block: &WeightBlock, targets: MatRef<'_, f64>) -> ErrorStats {
     let (rows, outputs) = (targets.nrows(), targets.ncols());
-    let w = MatRef::from_row_major_slice(block.as_slice(), outputs, block.nodes());
+    let weights = block.to_vec();
+    let w = MatRef::from_row_major_slice(&weights, outputs, block.nodes());
     let predicted = phi * w.transpose();
     let (mut max_abs, mut sum_sq) = (0.0_f64, 0.0);
     for j in 0..outputs {

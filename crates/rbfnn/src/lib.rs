@@ -53,6 +53,7 @@ mod weights;
 mod widths;
 
 pub use adapt::{AdaptLaw, Discretisation, Gain};
+pub use aligned::BasisBuffer;
 pub use centres::Centres;
 pub use error::RbfError;
 pub use fit::{ErrorStats, Solver};

@@ -4,7 +4,7 @@ use faer::{Mat, MatRef};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::aligned::AlignedVec;
+use crate::aligned::{AlignedVec, BasisBuffer};
 use crate::kernel::grid::{self, GridPlan};
 use crate::kernel::{Kernel, Simd, dispatch, ops};
 use crate::{Centres, RbfError, Widths};
@@ -89,6 +89,13 @@ impl<const D: usize> RbfNet<D> {
     #[must_use]
     pub fn nodes(&self) -> usize {
         self.centres.len()
+    }
+
+    /// A zeroed buffer for `φ` (L values, 64-byte aligned: the fastest `out` of
+    /// [`RbfNet::basis_into`] and `phi` of [`RbfNet::predict_adapt`]).
+    #[must_use]
+    pub fn basis_buffer(&self) -> BasisBuffer {
+        BasisBuffer::zeros(self.nodes())
     }
 
     /// The centres.

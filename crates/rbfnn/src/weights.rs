@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::adapt::{AdaptLaw, Step, check_dt};
+use crate::adapt::{AdaptLaw, Step, StepCoefficients, check_dt};
 use crate::aligned::AlignedVec;
 use crate::kernel::{Kernel, Simd, dispatch, ops};
 use crate::{RbfError, check_finite, check_len};
@@ -10,26 +10,43 @@ use crate::{RbfError, check_finite, check_len};
 /// Node chunk for per-node (diagonal-gain) coefficients, kept on the stack.
 pub(crate) const COEFF_CHUNK: usize = 64;
 
+/// The range of `|scale|` a scalar-gain step keeps (see [`WeightBlock`]); a step whose
+/// decay would take the scale outside it folds the scale into the stored vectors instead.
+/// Any range around 1 is exact to rounding; this one keeps the stored vectors within
+/// 2^16 of the weights, and with a decay of `1 − 10⁻³` per step it folds once in about
+/// 11,000 steps.
+const SCALE_RANGE: core::ops::RangeInclusive<f64> = (1.0 / 65_536.0)..=65_536.0;
+
 /// The weights of one estimated quantity in the Ge–Lee layout: `outputs` vectors
 /// `w_0 … w_{outputs−1}` of length L, with estimate `ŷ_i = w_iᵀ φ(Z)`. An n×n matrix such as
 /// M̂ is a block of n² outputs (entry `(r, c)` is output `r·n + c`, row-major, by the
 /// caller's convention), an n-vector such as Ĝ a block of n.
 ///
-/// Stored row-major (`w_i` contiguous). Serialises as `{outputs, nodes, weights}` with the
-/// flat row-major weights; the instruction set is chosen again on loading.
+/// Stored as one scale for the block times row-major vectors (`v_i` contiguous):
+/// `w_i = scale · v_i`. The σ term of a scalar-gain step, `w ← d·w − h·φ s`, then changes
+/// only the scale (`scale ← d·scale`, `v_i ← v_i − (h s_i / scale)·φ`), so each weight
+/// costs two vector operations per step (the prediction and the update) instead of three;
+/// the weight pass is bound by them and by its loads and stores. Every value this type
+/// reports is a weight (`scale · v`, one rounding), never a stored value.
+///
+/// Serialises as `{outputs, nodes, weights}` with the flat row-major weights; the
+/// instruction set is chosen again on loading.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(try_from = "BlockRepr", into = "BlockRepr")]
 pub struct WeightBlock {
     outputs: usize,
     nodes: usize,
-    w: AlignedVec,
+    /// `w = scale · v`; `|scale|` in [`SCALE_RANGE`].
+    scale: f64,
+    v: AlignedVec,
     kernel: Kernel,
 }
 
-/// Equal shapes and weights (the instruction set is not compared).
+/// Equal shapes and weights (the instruction set, and how the weights are split into scale
+/// and vectors, are not compared).
 impl PartialEq for WeightBlock {
     fn eq(&self, other: &Self) -> bool {
-        (self.outputs, self.nodes) == (other.outputs, other.nodes) && self.w == other.w
+        (self.outputs, self.nodes) == (other.outputs, other.nodes) && self.iter().eq(other.iter())
     }
 }
 
@@ -43,7 +60,8 @@ impl WeightBlock {
         Self {
             outputs,
             nodes,
-            w: AlignedVec::zeros(outputs.saturating_mul(nodes)),
+            scale: 1.0,
+            v: AlignedVec::zeros(outputs.saturating_mul(nodes)),
             kernel: Kernel::detect(),
         }
     }
@@ -62,7 +80,8 @@ impl WeightBlock {
         Ok(Self {
             outputs,
             nodes,
-            w: AlignedVec::from_slice(&weights),
+            scale: 1.0,
+            v: AlignedVec::from_slice(&weights),
             kernel: Kernel::detect(),
         })
     }
@@ -92,25 +111,40 @@ impl WeightBlock {
         self.nodes
     }
 
-    /// `w_output`.
+    /// `w_output[node]`, or `None` past the block.
+    #[must_use]
+    pub fn weight(&self, output: usize, node: usize) -> Option<f64> {
+        (output < self.outputs && node < self.nodes)
+            .then(|| self.scale * self.v.as_slice()[output * self.nodes + node])
+    }
+
+    /// The weights of `w_output`, node by node.
     ///
     /// # Panics
     /// If `output >= outputs()` (an index, like slice indexing).
-    #[must_use]
-    pub fn weights(&self, output: usize) -> &[f64] {
-        &self.w.as_slice()[output * self.nodes..(output + 1) * self.nodes]
+    pub fn weights(&self, output: usize) -> impl ExactSizeIterator<Item = f64> + '_ {
+        let scale = self.scale;
+        self.v.as_slice()[output * self.nodes..(output + 1) * self.nodes]
+            .iter()
+            .map(move |v| scale * v)
     }
 
-    /// All weights, row-major.
+    /// All weights, row-major (`w_i[k]` at `i·nodes + k`).
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = f64> + '_ {
+        let scale = self.scale;
+        self.v.as_slice().iter().map(move |v| scale * v)
+    }
+
+    /// All weights, row-major, as a new vector.
     #[must_use]
-    pub fn as_slice(&self) -> &[f64] {
-        self.w.as_slice()
+    pub fn to_vec(&self) -> Vec<f64> {
+        self.iter().collect()
     }
 
     /// `‖W‖_F = (Σ_i Σ_k w_i[k]²)^½`.
     #[must_use]
     pub fn norm(&self) -> f64 {
-        self.w.as_slice().iter().map(|w| w * w).sum::<f64>().sqrt()
+        self.scale.abs() * self.v.as_slice().iter().map(|v| v * v).sum::<f64>().sqrt()
     }
 
     /// `out[i] = w_iᵀ φ`.
@@ -124,8 +158,8 @@ impl WeightBlock {
         self.check_phi(phi)?;
         let nodes = self.nodes.max(1);
         dispatch!(self.kernel, |s| {
-            for (o, w) in out.iter_mut().zip(self.w.as_slice().chunks_exact(nodes)) {
-                *o = ops::dot(s, w, phi);
+            for (o, v) in out.iter_mut().zip(self.v.as_slice().chunks_exact(nodes)) {
+                *o = self.scale * ops::dot(s, v, phi);
             }
         });
         Ok(())
@@ -223,36 +257,14 @@ impl WeightBlock {
         step: &Step<'_>,
         mut out: Option<&mut [f64]>,
     ) {
-        let nodes = self.nodes;
-        // `max(1)`: a block of zero nodes has no weights to visit (`chunks` needs a size).
-        let row_len = nodes.max(1);
-        let w = self.w.as_mut_slice();
         match *step {
-            Step::Uniform(c) => {
-                let decay = s.splat(c.decay);
-                ops::weight_pass(
-                    s,
-                    w.chunks_exact_mut(row_len),
-                    phi,
-                    [],
-                    #[inline(always)]
-                    |i| -c.step * signals[i],
-                    #[inline(always)]
-                    |w, p, [], drive| s.mul_add(p, drive, s.mul(w, decay)),
-                    #[inline(always)]
-                    |i, y| {
-                        if let Some(out) = out.as_deref_mut() {
-                            out[i] = y;
-                        }
-                    },
-                );
-            }
+            Step::Uniform(c) => self.uniform_step(s, phi, signals, c, out),
             Step::PerNode { law, gamma, dt } => {
                 if let Some(out) = out.as_deref_mut() {
                     out.fill(0.0);
                 }
                 let mut chunk = NodeChunk::new();
-                for start in (0..nodes).step_by(COEFF_CHUNK) {
+                for start in (0..self.nodes).step_by(COEFF_CHUNK) {
                     chunk.compute(law, gamma, dt, phi, start);
                     self.chunk_step(s, &chunk, phi, signals, out.as_deref_mut());
                 }
@@ -260,8 +272,63 @@ impl WeightBlock {
         }
     }
 
+    /// A scalar-gain step `w ← d·w − h·φ s_i`, predictions (pre-update) into `out`. With
+    /// `scale' = d·scale` in [`SCALE_RANGE`], the decay goes to the scale and each stored
+    /// vector takes one fused multiply-add, `v_i ← v_i − (h s_i / scale')·φ`; otherwise the
+    /// scale is folded in, `v_i ← scale'·v_i − h s_i·φ` with `scale ← 1` (also the path for
+    /// `d ≤ 0`, which forward Euler gives when `Γσ dt ≥ 1`).
+    #[inline(always)]
+    fn uniform_step<S: Simd>(
+        &mut self,
+        s: S,
+        phi: &[f64],
+        signals: &[f64],
+        c: StepCoefficients,
+        mut out: Option<&mut [f64]>,
+    ) {
+        let before = self.scale;
+        let after = c.decay * before;
+        // `max(1)`: a block of zero nodes has no weights to visit (`chunks` needs a size).
+        let rows = self.v.as_mut_slice().chunks_exact_mut(self.nodes.max(1));
+        let mut emit = |i, y| {
+            if let Some(out) = out.as_deref_mut() {
+                out[i] = before * y;
+            }
+        };
+        if SCALE_RANGE.contains(&after.abs()) {
+            let h = c.step / after;
+            self.scale = after;
+            ops::weight_pass(
+                s,
+                rows,
+                phi,
+                [],
+                #[inline(always)]
+                |i| -h * signals[i],
+                #[inline(always)]
+                |v, p, [], drive| s.mul_add(p, drive, v),
+                &mut emit,
+            );
+        } else {
+            let decay = s.splat(after);
+            self.scale = 1.0;
+            ops::weight_pass(
+                s,
+                rows,
+                phi,
+                [],
+                #[inline(always)]
+                |i| -c.step * signals[i],
+                #[inline(always)]
+                |v, p, [], drive| s.mul_add(p, drive, s.mul(v, decay)),
+                &mut emit,
+            );
+        }
+    }
+
     /// The per-node (diagonal-gain) update of the nodes of `chunk`, predictions added to
-    /// `out` (zeroed by the caller before the first chunk).
+    /// `out` (zeroed by the caller before the first chunk). The decay differs per node, so
+    /// the scale stays and the drive is divided by it: `v_ik ← d_k·v_ik − h_k φ_k (s_i / scale)`.
     #[inline(always)]
     pub(crate) fn chunk_step<S: Simd>(
         &mut self,
@@ -273,25 +340,26 @@ impl WeightBlock {
     ) {
         let (start, end) = (chunk.start, chunk.end);
         let n = end - start;
+        let scale = self.scale;
         ops::weight_pass(
             s,
-            self.w
+            self.v
                 .as_mut_slice()
                 .chunks_exact_mut(self.nodes.max(1))
                 .map(
                     #[inline(always)]
-                    |w| &mut w[start..end],
+                    |v| &mut v[start..end],
                 ),
             &phi[start..end],
             [&chunk.decay[..n], &chunk.g[..n]],
             #[inline(always)]
-            |i| signals[i],
+            |i| signals[i] / scale,
             #[inline(always)]
-            |w, _, [d, g], signal| s.mul_add(g, signal, s.mul(w, d)),
+            |v, _, [d, g], signal| s.mul_add(g, signal, s.mul(v, d)),
             #[inline(always)]
             |i, y| {
                 if let Some(out) = out.as_deref_mut() {
-                    out[i] += y;
+                    out[i] += scale * y;
                 }
             },
         );
@@ -352,7 +420,7 @@ impl From<WeightBlock> for BlockRepr {
         Self {
             outputs: b.outputs,
             nodes: b.nodes,
-            weights: b.w.into_vec(),
+            weights: b.to_vec(),
         }
     }
 }

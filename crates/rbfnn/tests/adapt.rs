@@ -75,7 +75,7 @@ fn sigma_modification_bounds_the_weights_at_the_expected_fixed_point() {
         for (i, &si) in s.iter().enumerate() {
             for (k, &p) in phi.iter().enumerate() {
                 let want = -p * si / sigma;
-                let got = block.weights(i)[k];
+                let got = block.weight(i, k).unwrap();
                 assert!(
                     (got - want).abs() <= 1e-9 * want.abs().max(1.0),
                     "{scheme:?} w[{i}][{k}] = {got}, want {want}"
@@ -104,7 +104,7 @@ fn one_step_matches_the_closed_forms() {
             .unwrap();
         for k in 0..3 {
             let want = decay * w0[k] - step * phi[k] * s;
-            approx::assert_relative_eq!(block.weights(0)[k], want, max_relative = 1e-14);
+            approx::assert_relative_eq!(block.weight(0, k).unwrap(), want, max_relative = 1e-14);
         }
     }
     // σ = 0: both schemes are the plain Euler step of ẇ = −Γ φ s.
@@ -115,7 +115,7 @@ fn one_step_matches_the_closed_forms() {
             .unwrap();
         for k in 0..3 {
             approx::assert_relative_eq!(
-                block.weights(0)[k],
+                block.weight(0, k).unwrap(),
                 w0[k] - gamma * dt * phi[k] * s,
                 max_relative = 1e-15
             );
@@ -168,7 +168,7 @@ fn diagonal_gain_with_equal_entries_equals_scalar_gain() {
             .unwrap();
         b.predict_adapt(&phi, &[0.3, -0.4], &diagonal, 0.01, &mut yb)
             .unwrap();
-        for (x, y) in a.as_slice().iter().zip(b.as_slice()) {
+        for (x, y) in a.iter().zip(b.iter()) {
             approx::assert_relative_eq!(x, y, max_relative = 1e-14, epsilon = 1e-16);
         }
         approx::assert_relative_eq!(ya[..], yb[..], max_relative = 1e-13);
@@ -181,7 +181,7 @@ fn a_diagonal_gain_scales_each_node() {
     let law = AdaptLaw::new(Gain::Diagonal(vec![1.0, 4.0]), 0.0, Discretisation::Euler).unwrap();
     let mut block = WeightBlock::zeros(1, 2);
     block.adapt(&phi, &[1.0], &law, 0.5).unwrap();
-    assert_eq!(block.weights(0), &[-0.5, -2.0]);
+    assert_eq!(block.to_vec(), [-0.5, -2.0]);
 }
 
 #[test]
@@ -310,7 +310,7 @@ fn weight_pass_matches_the_textbook_step_for_every_shape_and_kernel() {
                             let g = gamma_k(k);
                             let want =
                                 (1.0 - g * sigma * dt) * row[k] - g * dt * phi[k] * signals[i];
-                            let got = block.weights(i)[k];
+                            let got = block.weight(i, k).unwrap();
                             assert!(
                                 (got - want).abs() <= 1e-15 * (1.0 + want.abs()),
                                 "{what}: w[{i}][{k}]"
@@ -432,11 +432,79 @@ fn a_non_finite_phi_is_rejected_on_every_kernel_wherever_it_is() {
 fn weights_stay_the_same_through_clone_and_serde() {
     let w: Vec<f64> = (0..3 * 21).map(|i| f64::from(i) * 0.25 - 3.0).collect();
     let block = WeightBlock::from_weights(3, 21, w.clone()).unwrap();
-    assert_eq!(block.as_slice(), &w[..]);
+    assert_eq!(block.to_vec(), w);
     let copy = block.clone();
-    assert_eq!(copy.as_slice(), &w[..]);
-    assert_eq!(copy.weights(2), &w[42..]);
+    assert_eq!(copy.to_vec(), w);
+    assert!(copy.weights(2).eq(w[42..].iter().copied()));
     let json = serde_json::to_string(&copy).unwrap();
     let back: WeightBlock = serde_json::from_str(&json).unwrap();
     assert_eq!(back, block);
+}
+
+/// A scalar-gain block keeps its weights as one scale times stored vectors and folds the
+/// scale in when the decay would take it out of range (and at once when the decay is zero
+/// or negative: forward Euler with Γσ dt ≥ 1). Over many steps, through folds, on every
+/// kernel, the weights and predictions follow the textbook recursion
+/// `w ← d·w − h·φ s` computed weight by weight.
+#[test]
+fn a_long_run_follows_the_textbook_recursion_through_every_rescaling() {
+    let (outputs, nodes) = (3, 37);
+    let mut rng = Rng(11);
+    let w0: Vec<f64> = (0..outputs * nodes)
+        .map(|_| rng.uniform(-1.0, 1.0))
+        .collect();
+    let inputs: Vec<(Vec<f64>, Vec<f64>)> = (0..64)
+        .map(|_| {
+            let phi = (0..nodes).map(|_| rng.uniform(0.0, 1.0)).collect();
+            let s = (0..outputs).map(|_| rng.uniform(-2.0, 2.0)).collect();
+            (phi, s)
+        })
+        .collect();
+    // Γσ dt: slow decay (a fold every ≈ 1,100 steps), fast decay (every ≈ 11), and the
+    // Euler cases of a zero and a negative decay factor.
+    let cases = [
+        (Discretisation::ExactDecay, 0.01),
+        (Discretisation::Euler, 0.01),
+        (Discretisation::ExactDecay, 1.0),
+        (Discretisation::Euler, 1.0),
+        (Discretisation::Euler, 1.5),
+    ];
+    for (scheme, rate) in cases {
+        let (gamma, dt) = (2.0, 0.01);
+        let sigma: f64 = rate / (gamma * dt);
+        let law = law(gamma, sigma, scheme);
+        let (decay, step) = match scheme {
+            Discretisation::Euler => (1.0 - rate, gamma * dt),
+            Discretisation::ExactDecay => ((-rate).exp(), -(-rate).exp_m1() / sigma),
+        };
+        for kernel in Kernel::available() {
+            let mut block = WeightBlock::from_weights(outputs, nodes, w0.clone())
+                .unwrap()
+                .with_kernel(kernel);
+            let mut want = w0.clone();
+            let mut y = vec![0.0; outputs];
+            for n in 0..3_000 {
+                let (phi, s) = &inputs[n % inputs.len()];
+                block.predict_adapt(phi, s, &law, dt, &mut y).unwrap();
+                for i in 0..outputs {
+                    let row = &mut want[i * nodes..(i + 1) * nodes];
+                    let y_want: f64 = row.iter().zip(phi).map(|(w, p)| w * p).sum();
+                    let size: f64 = row.iter().zip(phi).map(|(w, p)| (w * p).abs()).sum();
+                    let what = format!("{scheme:?} rate {rate}, {:?}, step {n}", kernel.isa());
+                    assert!((y[i] - y_want).abs() <= 1e-12 * size, "{what}: y[{i}]");
+                    for (w, p) in row.iter_mut().zip(phi) {
+                        *w = decay * *w - step * p * s[i];
+                    }
+                }
+            }
+            let size = want.iter().fold(0.0_f64, |m, w| m.max(w.abs()));
+            for (k, (got, want)) in block.iter().zip(&want).enumerate() {
+                assert!(
+                    (got - want).abs() <= 1e-12 * size,
+                    "{scheme:?} rate {rate}, {:?}: w[{k}] = {got}, want {want}",
+                    kernel.isa()
+                );
+            }
+        }
+    }
 }

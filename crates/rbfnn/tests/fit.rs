@@ -41,7 +41,7 @@ fn noise_free_samples_of_a_network_give_back_its_weights() {
         let stats = block
             .fit_ridge(&net, x.as_ref(), y.as_ref(), 0.0, solver)
             .unwrap();
-        for (got, want) in block.as_slice().iter().zip(truth.as_slice()) {
+        for (got, want) in block.iter().zip(truth.iter()) {
             assert!((got - want).abs() < tol, "{solver:?}: {got} vs {want}");
         }
         assert!(stats.max_abs < 1e-9 && stats.samples == 400, "{stats:?}");

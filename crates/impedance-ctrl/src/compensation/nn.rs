@@ -7,7 +7,10 @@
 //! Ȧ/s_Ȧ, 1]`.
 
 use nalgebra::SVector;
-use rbfnn::{AdaptLaw, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock, Widths};
+use rbfnn::{
+    AdaptLaw, BasisBuffer, BlockStep, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock,
+    Widths,
+};
 use serde::{Deserialize, Serialize};
 
 use super::{Adaptation, CompensationInput, Estimate, LinkCompensation};
@@ -84,9 +87,12 @@ pub struct NnCompensation<const N: usize, const D: usize> {
     offset: SVector<f64, N>,
     scale: [f64; 4],
     blocks: [WeightBlock; 3],
-    phi: Vec<f64>,
-    signals: Vec<f64>,
-    predictions: Vec<f64>,
+    /// `φ(Z)` of the last step.
+    phi: BasisBuffer,
+    /// Per block, the signal `s_i` of each output (see [`LinkCompensation::evaluate`]).
+    signals: [Vec<f64>; 3],
+    /// Per block, the predictions `ŷ_i`.
+    predictions: [Vec<f64>; 3],
 }
 
 /// Index of the blocks in `[M̂, Ĉ, Ĝ]`.
@@ -156,9 +162,9 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
                 WeightBlock::zeros(N * N, nodes),
                 WeightBlock::zeros(N, nodes),
             ],
-            phi: vec![0.0; nodes],
-            signals: vec![0.0; N * N],
-            predictions: vec![0.0; N * N],
+            phi: net.basis_buffer(),
+            signals: [vec![0.0; N * N], vec![0.0; N * N], vec![0.0; N]],
+            predictions: [vec![0.0; N * N], vec![0.0; N * N], vec![0.0; N]],
             net,
         })
     }
@@ -206,54 +212,74 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
         }
         z
     }
-
-    /// Predicts block `b` (and adapts it with per-entry signals `s_i · v_j`, or `s_i` when
-    /// `v` is `None`), returning the predictions in `self.predictions[..outputs]`.
-    fn run_block(
-        &mut self,
-        b: usize,
-        adapt: Option<&Adaptation<N>>,
-        v: Option<&SVector<f64, N>>,
-    ) -> Result<(), ControlError> {
-        let outputs = self.blocks[b].outputs();
-        let out = &mut self.predictions[..outputs];
-        match adapt {
-            Some(ad) if self.adapt => {
-                let sig = &mut self.signals[..outputs];
-                for (k, s) in sig.iter_mut().enumerate() {
-                    *s = match v {
-                        Some(v) => ad.signal[k / N] * v[k % N],
-                        None => ad.signal[k],
-                    };
-                }
-                self.blocks[b].predict_adapt(&self.phi, sig, &self.law, ad.dt, out)?;
-            }
-            _ => self.blocks[b].predict_into(&self.phi, out)?,
-        }
-        Ok(())
-    }
 }
 
 impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D> {
     /// `h = M̂ Ȧ + Ĉ A + Ĝ` with the weights before the step; adaptation (17):
     /// `ẇ_M,ij = −Γ(φ s_i Ȧ_j + σ w_M,ij)`, `ẇ_C,ij = −Γ(φ s_i A_j + σ w_C,ij)`,
-    /// `ẇ_G,i = −Γ(φ s_i + σ w_G,i)`.
+    /// `ẇ_G,i = −Γ(φ s_i + σ w_G,i)`, all three blocks in one fused step of the network
+    /// ([`RbfNet::predict_adapt`]: the basis once, one pass over each block's weights).
     fn evaluate(
         &mut self,
         input: &CompensationInput<N>,
         adapt: Option<&Adaptation<N>>,
     ) -> Result<Estimate<N>, ControlError> {
         let z = self.network_input(input);
-        self.net.basis_into(&z, &mut self.phi)?;
+        // Entry (i, j) of M̂ multiplies Ȧ_j, of Ĉ multiplies A_j; Ĝ's entry i stands alone.
+        let factors = [Some(&input.a_dot), Some(&input.a), None];
+        let [pm, pc, pg] = &mut self.predictions;
+        match adapt {
+            Some(ad) if self.adapt => {
+                for (signals, v) in self.signals.iter_mut().zip(factors) {
+                    for (k, s) in signals.iter_mut().enumerate() {
+                        *s = match v {
+                            Some(v) => ad.signal[k / N] * v[k % N],
+                            None => ad.signal[k],
+                        };
+                    }
+                }
+                let [bm, bc, bg] = &mut self.blocks;
+                let [sm, sc, sg] = &self.signals;
+                let law = &self.law;
+                self.net.predict_adapt(
+                    &z,
+                    ad.dt,
+                    &mut self.phi,
+                    &mut [
+                        BlockStep {
+                            block: bm,
+                            law,
+                            signals: sm,
+                            out: pm,
+                        },
+                        BlockStep {
+                            block: bc,
+                            law,
+                            signals: sc,
+                            out: pc,
+                        },
+                        BlockStep {
+                            block: bg,
+                            law,
+                            signals: sg,
+                            out: pg,
+                        },
+                    ],
+                )?;
+            }
+            _ => {
+                self.net.basis_into(&z, &mut self.phi)?;
+                for (block, out) in self.blocks.iter().zip([pm, pc, pg]) {
+                    block.predict_into(&self.phi, out)?;
+                }
+            }
+        }
         let mut h = SVector::<f64, N>::zeros();
-        for (b, v) in [(M, Some(&input.a_dot)), (C, Some(&input.a)), (G, None)] {
-            self.run_block(b, adapt, v)?;
+        for (predictions, v) in self.predictions.iter().zip(factors) {
             for i in 0..N {
                 h[i] += match v {
-                    Some(v) => (0..N)
-                        .map(|j| self.predictions[i * N + j] * v[j])
-                        .sum::<f64>(),
-                    None => self.predictions[i],
+                    Some(v) => (0..N).map(|j| predictions[i * N + j] * v[j]).sum::<f64>(),
+                    None => predictions[i],
                 };
             }
         }
