@@ -8,8 +8,12 @@
 //! 2. `k = round(x·log₂e)`, `r = x − k·ln2` by Cody–Waite with `ln2 = LN2_HI + LN2_LO`
 //!    (`LN2_HI` has 32 significant bits, so `k·LN2_HI` and `x − k·LN2_HI` are exact);
 //!    `|r| ≤ ½ln2 + 2⁻⁴⁰`.
-//! 3. `p = Σ_{n=0}^{13} rⁿ/n!` by Estrin's scheme for the terms n ≥ 3 and Horner for the last three
-//!    (truncation `|r|¹⁴/14! < 4·10⁻¹⁸`, far below an ulp).
+//! 3. `p = 1 + r + Σ_{n=2}^{11} c_n rⁿ`, where `Σ c_n r^{n−2}` is a degree-9 Chebyshev fit
+//!    of `(eʳ − 1 − r)/r²` on `|r| ≤ ½ln2 + 2⁻⁴⁰` (`tools/exp_coefficients.py`): with the
+//!    coefficients rounded to `f64`, `|p/eʳ − 1| ≤ 1.6·10⁻¹⁷` (0.07 ulp of 1) there,
+//!    evaluated in 60-digit arithmetic. The terms n ≥ 3 go by Estrin's scheme, the last three
+//!    by Horner. (The Taylor polynomial needs degree 13 for the same accuracy: three vector
+//!    operations more per exp.)
 //! 4. `exp(x) = p·2ᵏ`, with one correctly rounded scaling, so results in the subnormal range
 //!    (`x < −708.4`) are rounded once, to the nearest subnormal.
 //!
@@ -35,22 +39,21 @@ const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
 /// `ln 2 − LN2_HI` to double precision (fdlibm's `ln2LO`).
 const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
 
-/// Taylor coefficients 1/n!, n = 0..=13.
-const INV_FACTORIAL: [f64; 14] = [
+/// `c_n`, n = 0..=11, of `p(r) = Σ c_n rⁿ ≈ eʳ` (module docs, step 3): `c₀ = c₁ = 1`, the
+/// rest from `tools/exp_coefficients.py`, bit for bit (each within 0.3 % of `1/n!`).
+const COEFFICIENTS: [f64; 12] = [
     1.0,
     1.0,
-    1.0 / 2.0,
-    1.0 / 6.0,
-    1.0 / 24.0,
-    1.0 / 120.0,
-    1.0 / 720.0,
-    1.0 / 5_040.0,
-    1.0 / 40_320.0,
-    1.0 / 362_880.0,
-    1.0 / 3_628_800.0,
-    1.0 / 39_916_800.0,
-    1.0 / 479_001_600.0,
-    1.0 / 6_227_020_800.0,
+    f64::from_bits(0x3fe0_0000_0000_0001), // ≈ 0.5000000000000001
+    f64::from_bits(0x3fc5_5555_5555_5556), // ≈ 0.16666666666666669
+    f64::from_bits(0x3fa5_5555_5555_3d68), // ≈ 0.041666666666624164
+    f64::from_bits(0x3f81_1111_1111_09b5), // ≈ 0.008333333333330065
+    f64::from_bits(0x3f56_c16c_1788_9ef1), // ≈ 0.0013888888917196719
+    f64::from_bits(0x3f2a_01a0_1a7c_2efe), // ≈ 0.00019841269863040545
+    f64::from_bits(0x3efa_019b_9149_a41c), // ≈ 2.4801521322368692e-05
+    f64::from_bits(0x3ec7_1de0_db2f_6b19), // ≈ 2.7557268480310024e-06
+    f64::from_bits(0x3e92_8917_c89a_43e5), // ≈ 2.7620075879983695e-07
+    f64::from_bits(0x3e5a_f389_ecfc_4be9), // ≈ 2.510037583256149e-08
 ];
 
 /// `exp` of every lane of `x` (see the module documentation for the algorithm and bound).
@@ -71,22 +74,20 @@ pub(crate) fn exp_v<S: Simd>(s: S, x: S::V) -> S::V {
     s.ldexp(polynomial(s, r), k)
 }
 
-/// `Σ_{n=0}^{13} rⁿ/n!`: the tail `u = Σ_{n≥3} c_n r^{n−3}` by Estrin's scheme (four levels
-/// of `mul_add` instead of a chain of ten, so one vector's latency does not limit
+/// `Σ_{n=0}^{11} c_n rⁿ`: the tail `u = Σ_{n≥3} c_n r^{n−3}` by Estrin's scheme (three
+/// levels of `mul_add` instead of a chain of eight, so one vector's latency does not limit
 /// throughput), then `((u·r + c₂)·r + c₁)·r + c₀` by Horner, which keeps the rounding of the
 /// large low-order terms, and so the accuracy, of a full Horner evaluation (u's error is
-/// scaled by `|r|³ ≤ 0.042`).
+/// scaled by `|r|³ ≤ 0.042`). 13 vector operations.
 #[inline(always)]
 fn polynomial<S: Simd>(s: S, r: S::V) -> S::V {
-    let c = |n: usize| s.splat(INV_FACTORIAL[n]);
+    let c = |n: usize| s.splat(COEFFICIENTS[n]);
     let pair = |n: usize| s.mul_add(c(n + 1), r, c(n));
     let r2 = s.mul(r, r);
     let r4 = s.mul(r2, r2);
-    let r8 = s.mul(r4, r4);
     let s0 = s.mul_add(pair(5), r2, pair(3));
     let s1 = s.mul_add(pair(9), r2, pair(7));
-    let s2 = s.mul_add(c(13), r2, pair(11));
-    let u = s.mul_add(s2, r8, s.mul_add(s1, r4, s0));
+    let u = s.mul_add(s.mul_add(c(11), r4, s1), r4, s0);
     let u = s.mul_add(u, r, c(2));
     let u = s.mul_add(u, r, c(1));
     s.mul_add(u, r, c(0))
