@@ -12,10 +12,12 @@ use serde_json::Value;
 use crate::Error;
 use crate::sim::{self, SeaSim};
 
-/// One benchmark: its criterion id and median (ns).
+/// One benchmark: its criterion id, median (ns), and the per-iteration time of its fastest
+/// sample (ns).
 struct Measured {
     id: String,
     median_ns: f64,
+    fastest_ns: Option<f64>,
 }
 
 /// Runs the benchmarks and writes the report.
@@ -43,7 +45,8 @@ pub fn run(root: &Path, quick: bool) -> Result<(), Error> {
     Ok(())
 }
 
-/// Every `new/estimates.json` under criterion's folder, as (id, median).
+/// Every `new/estimates.json` under criterion's folder, as (id, median), with the fastest
+/// sample of `new/sample.json` beside it.
 fn collect(dir: &Path) -> Result<Vec<Measured>, Error> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
@@ -64,6 +67,7 @@ fn collect(dir: &Path) -> Result<Vec<Measured>, Error> {
                             out.push(Measured {
                                 id,
                                 median_ns: median,
+                                fastest_ns: fastest_sample(&path.join("sample.json")),
                             });
                         }
                     }
@@ -75,6 +79,18 @@ fn collect(dir: &Path) -> Result<Vec<Measured>, Error> {
     }
     out.sort_by(|a, b| a.id.cmp(&b.id));
     Ok(out)
+}
+
+/// The smallest `times[i] / iters[i]` of a criterion `sample.json`: on a shared host, where
+/// other guests' work slows some samples, the least disturbed sample.
+fn fastest_sample(path: &Path) -> Option<f64> {
+    let v: Value = serde_json::from_str(&fs::read_to_string(path).ok()?).ok()?;
+    let (iters, times) = (v["iters"].as_array()?, v["times"].as_array()?);
+    iters
+        .iter()
+        .zip(times)
+        .filter_map(|(n, t)| Some(t.as_f64()? / n.as_f64()?))
+        .min_by(f64::total_cmp)
 }
 
 /// Simulated seconds per wall-clock second of the paper scenario, model-consistent-sea (1 kHz
@@ -111,13 +127,14 @@ fn render(measured: &[Measured], closed_loop: f64) -> Result<String, Error> {
          {cores} cores. Medians from criterion; each figure is also given as a ratio to the \
          straightforward baseline of its group (nalgebra `DMatrix`, scalar `exp`, an \
          allocation per call) measured in the same run, since absolute times on a shared \
-         machine move from run to run.\n"
+         machine move from run to run. The last column is the per-iteration time of the \
+         fastest of criterion's samples: the least disturbed by other work on the host.\n"
     )?;
     writeln!(
         md,
-        "| benchmark | median | speed-up over the baseline of its group |"
+        "| benchmark | median | speed-up over the baseline of its group | fastest sample |"
     )?;
-    writeln!(md, "|---|---:|---:|")?;
+    writeln!(md, "|---|---:|---:|---:|")?;
     for m in measured {
         let group = m.id.split('/').next().unwrap_or("");
         let baseline = measured
@@ -125,19 +142,30 @@ fn render(measured: &[Measured], closed_loop: f64) -> Result<String, Error> {
             .find(|b| b.id.starts_with(group) && b.id.contains("naive"))
             .map(|b| b.median_ns);
         let ratio = baseline.map_or_else(|| "—".into(), |b| format!("{:.1}×", b / m.median_ns));
-        writeln!(md, "| `{}` | {} | {} |", m.id, fmt_time(m.median_ns), ratio)?;
+        let fastest = m.fastest_ns.map_or_else(|| "—".into(), fmt_time);
+        writeln!(
+            md,
+            "| `{}` | {} | {} | {} |",
+            m.id,
+            fmt_time(m.median_ns),
+            ratio,
+            fastest
+        )?;
     }
     writeln!(
         md,
         "\n## The NN step's floor\n\nThe paper's NN update: L = 256 nodes, D = 9 inputs, 10 \
-         weight vectors (M̂ 4, Ĉ 4, Ĝ 2: 2,560 weights). The basis is 256 × 9 × (sub + FMA) \
-         plus 256 `exp`; the weight pass is 2,560 × (FMA for the prediction + 2 for the \
-         update): about 20 kflop and 256 `exp`. On this machine class (two 512-bit FMA ports, \
-         8 doubles a vector, ≈ 3.4 GHz): basis 256 × 9 × 2 / 8 / 2 ≈ 290 cycles, 256 `exp` at \
-         ≈ 1.35 cycles ≈ 345 cycles, weight pass 2,560 × 3 / 8 / 2 ≈ 480 cycles: ≈ 1,100 cycles \
-         ≈ 0.33 µs direct; on the separable grid path (17 `exp` and products) the weight pass \
-         is the floor, ≈ 0.16 µs. The targets are ≤ 0.5 µs direct and ≤ 0.3 µs on the grid \
-         path (`crates/rbfnn/README.md`).\n"
+         weight vectors (M̂ 4, Ĉ 4, Ĝ 2: 2,560 weights). Per 8 nodes (one 512-bit vector) the \
+         direct basis takes 9 × (sub + FMA) + 2 for the distance and ≈ 20 for the `exp`; per 8 \
+         weights the weight pass takes 2 (an FMA for the prediction, one for the update, the σ \
+         decay going to one scale per block), one load and one store. FMA-port floor (two \
+         512-bit ports): basis 32 × 40 / 2 ≈ 640 cycles, weight pass 320 × 2 / 2 ≈ 320 cycles, \
+         ≈ 0.29 µs direct at 3.3 GHz; the separable grid basis (17 `exp` and products) is ≈ 75 \
+         cycles. The weight pass is bound by its L1 traffic rather than the FMA ports: on this \
+         host a plain C intrinsics loop of it (gcc -O3, rows 4 + 4 + 2 per `φ` load) takes \
+         190–200 ns, and the same C for the whole direct step 449 ns \
+         (`crates/rbfnn/README.md`, *Floor*). The targets are ≤ 0.5 µs direct and ≤ 0.3 µs on \
+         the grid path.\n"
     )?;
     writeln!(
         md,
