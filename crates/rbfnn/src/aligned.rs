@@ -57,7 +57,7 @@ impl AlignedVec {
 /// value sits on a 64-byte boundary; it dereferences to `[f64]`, so it goes wherever a
 /// `&mut [f64]` does. The kernels take any alignment, but on AVX-512 a `φ` that straddles
 /// cache lines splits every vector load and store of it: the paper's fused step on the grid
-/// path was ≈ 10 % slower with a `Vec` that happened to start 32 bytes past a boundary.
+/// path was 6–12 % slower with a `Vec` that happened to start 32 bytes past a boundary.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BasisBuffer(AlignedVec);
 
