@@ -508,3 +508,60 @@ fn a_long_run_follows_the_textbook_recursion_through_every_rescaling() {
         }
     }
 }
+
+/// A diagonal-gain step applies a decay per node, which cannot go to the block's scale: it
+/// divides the drive by the scale instead. After scalar-gain steps have moved the scale
+/// away from 1, alternating diagonal and scalar steps still follow the textbook recursion.
+#[test]
+fn diagonal_steps_after_scalar_ones_follow_the_textbook_recursion() {
+    let (outputs, nodes) = (2, 21);
+    let mut rng = Rng(23);
+    let w0: Vec<f64> = (0..outputs * nodes)
+        .map(|_| rng.uniform(-1.0, 1.0))
+        .collect();
+    let phi: Vec<f64> = (0..nodes).map(|_| rng.uniform(0.0, 1.0)).collect();
+    let gains: Vec<f64> = (0..nodes).map(|_| rng.uniform(0.5, 4.0)).collect();
+    let (sigma, dt) = (0.5, 0.01);
+    let scalar = law(2.0, sigma, Discretisation::Euler);
+    let diagonal =
+        AdaptLaw::new(Gain::Diagonal(gains.clone()), sigma, Discretisation::Euler).unwrap();
+    for kernel in Kernel::available() {
+        let mut block = WeightBlock::from_weights(outputs, nodes, w0.clone())
+            .unwrap()
+            .with_kernel(kernel);
+        let mut want = w0.clone();
+        let mut y = [0.0; 2];
+        for n in 0..400 {
+            let s = [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)];
+            // 100 scalar steps first (the scale falls to 0.99^100 ≈ 0.37), then alternating.
+            let diagonal_step = n >= 100 && n % 2 == 0;
+            let (law, gamma_k): (&AdaptLaw, &dyn Fn(usize) -> f64) = if diagonal_step {
+                (&diagonal, &|k| gains[k])
+            } else {
+                (&scalar, &|_| 2.0)
+            };
+            block.predict_adapt(&phi, &s, law, dt, &mut y).unwrap();
+            for i in 0..outputs {
+                let row = &mut want[i * nodes..(i + 1) * nodes];
+                let y_want: f64 = row.iter().zip(&phi).map(|(w, p)| w * p).sum();
+                let size: f64 = row.iter().zip(&phi).map(|(w, p)| (w * p).abs()).sum();
+                assert!(
+                    (y[i] - y_want).abs() <= 1e-12 * size,
+                    "{:?}, step {n}: y[{i}]",
+                    kernel.isa()
+                );
+                for (k, (w, p)) in row.iter_mut().zip(&phi).enumerate() {
+                    let g = gamma_k(k);
+                    *w = (1.0 - g * sigma * dt) * *w - g * dt * p * s[i];
+                }
+            }
+        }
+        for (k, (got, want)) in block.iter().zip(&want).enumerate() {
+            assert!(
+                (got - want).abs() <= 1e-12 * (1.0 + want.abs()),
+                "{:?}: w[{k}] = {got}, want {want}",
+                kernel.isa()
+            );
+        }
+    }
+}
