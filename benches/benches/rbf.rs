@@ -79,61 +79,78 @@ fn single_point(c: &mut Criterion) {
     group.finish();
 }
 
+/// The signals of the 10 rows (M̂, Ĉ, Ĝ stacked).
+const SIGNALS: [f64; 10] = [0.3, -0.2, 0.1, 0.05, 0.2, 0.1, -0.3, 0.4, 0.5, -0.5];
+/// The control period.
+const DT: f64 = 1e-3;
+
+/// The fused step of `net` over blocks of `rows` rows (10 in all), one `BlockStep` each.
+fn bench_step<const B: usize>(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    id: BenchmarkId,
+    net: &RbfNet<D>,
+    law: &AdaptLaw,
+    rows: [usize; B],
+) {
+    let mut blocks = rows.map(|n| WeightBlock::zeros(n, L));
+    let mut outs = rows.map(|n| vec![0.0; n]);
+    let mut start = 0;
+    let signals = rows.map(|n| {
+        start += n;
+        SIGNALS[start - n..start].to_vec()
+    });
+    let mut phi = net.basis_buffer();
+    let zs = inputs();
+    let mut i = 0;
+    group.bench_function(id, |b| {
+        b.iter(|| {
+            i = (i + 1) % zs.len();
+            let mut parts = blocks
+                .each_mut()
+                .into_iter()
+                .zip(outs.each_mut())
+                .zip(&signals);
+            let mut steps: [BlockStep<'_>; B] = core::array::from_fn(|_| {
+                let ((block, out), signals) = parts.next().expect("one part per block");
+                BlockStep {
+                    block,
+                    law,
+                    signals,
+                    out,
+                }
+            });
+            net.predict_adapt(black_box(&zs[i]), DT, &mut phi, &mut steps)
+                .expect("ok");
+        });
+    });
+}
+
 fn nn_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("nn_step_2560_weights");
     let law = AdaptLaw::new(Gain::Scalar(100.0), 0.02, Discretisation::Euler).expect("valid");
-    let dt = 1e-3;
-    let signals = [
-        [0.3, -0.2, 0.1, 0.05],
-        [0.2, 0.1, -0.3, 0.4],
-        [0.5, -0.5, 0.0, 0.0],
-    ];
+    // The NN law's layout (`impedance_ctrl::NnCompensation`): M̂, Ĉ, Ĝ stacked in one block
+    // of 10 rows; and the same weights as three blocks of 4, 4 and 2 rows.
     for (name, centres) in [("scattered", scattered()), ("grid", paper_grid())] {
         let net = RbfNet::new(centres, Widths::Uniform(WIDTH)).expect("valid net");
-        let mut blocks = OUTPUTS.map(|n| WeightBlock::zeros(n, L));
-        let mut phi = net.basis_buffer();
-        let mut out = [[0.0; 4]; 3];
-        let zs = inputs();
-        let mut i = 0;
-        group.bench_function(BenchmarkId::new("rbfnn", name), |b| {
-            b.iter(|| {
-                i = (i + 1) % zs.len();
-                let [m, cc, g] = &mut blocks;
-                let [om, oc, og] = &mut out;
-                let mut steps = [
-                    BlockStep {
-                        block: m,
-                        law: &law,
-                        signals: &signals[0],
-                        out: om,
-                    },
-                    BlockStep {
-                        block: cc,
-                        law: &law,
-                        signals: &signals[1],
-                        out: oc,
-                    },
-                    BlockStep {
-                        block: g,
-                        law: &law,
-                        signals: &signals[2][..2],
-                        out: &mut og[..2],
-                    },
-                ];
-                net.predict_adapt(black_box(&zs[i]), dt, &mut phi, &mut steps)
-                    .expect("ok");
-            });
-        });
+        bench_step(
+            &mut group,
+            BenchmarkId::new("rbfnn", name),
+            &net,
+            &law,
+            [10],
+        );
+        let id = BenchmarkId::new("rbfnn", format!("{name}_three_blocks"));
+        bench_step(&mut group, id, &net, &law, OUTPUTS);
     }
     let naive = naive_net(&scattered());
     let mut blocks = OUTPUTS.map(|n| NaiveBlock {
         w: DMatrix::zeros(n, L),
     });
-    let sig: Vec<DVector<f64>> = signals
-        .iter()
-        .zip(OUTPUTS)
-        .map(|(s, n)| DVector::from_column_slice(&s[..n]))
-        .collect();
+    let mut start = 0;
+    let sig = OUTPUTS.map(|n| {
+        start += n;
+        DVector::from_column_slice(&SIGNALS[start - n..start])
+    });
     let zs: Vec<DVector<f64>> = inputs()
         .iter()
         .map(|z| DVector::from_column_slice(z))
@@ -144,7 +161,7 @@ fn nn_step(c: &mut Criterion) {
             i = (i + 1) % zs.len();
             let phi = naive.basis(black_box(&zs[i]));
             for (block, s) in blocks.iter_mut().zip(&sig) {
-                black_box(block.predict_adapt(&phi, s, 100.0, 0.02, dt));
+                black_box(block.predict_adapt(&phi, s, 100.0, 0.02, DT));
             }
         });
     });

@@ -162,8 +162,9 @@ fn render(measured: &[Measured], closed_loop: f64) -> Result<String, Error> {
          512-bit ports): basis 32 × 40 / 2 ≈ 640 cycles, weight pass 320 × 2 / 2 ≈ 320 cycles, \
          ≈ 0.29 µs direct at 3.3 GHz; the separable grid basis (17 `exp` and products) is ≈ 75 \
          cycles. The weight pass is bound by its L1 traffic rather than the FMA ports: on this \
-         host a plain C intrinsics loop of it (gcc -O3, rows 4 + 4 + 2 per `φ` load) takes \
-         190–200 ns, and the same C for the whole direct step 449 ns \
+         host a plain C intrinsics loop of it (gcc -O3) takes 190–200 ns with rows 4 + 4 + 2 per \
+         `φ` load and 181 ns with 5 + 5 (the NN law's stacked block; `_three_blocks` is the \
+         4 + 4 + 2 layout), and the same C for the whole direct step 449 ns \
          (`crates/rbfnn/README.md`, *Floor*). The targets are ≤ 0.5 µs direct and ≤ 0.3 µs on \
          the grid path.\n"
     )?;

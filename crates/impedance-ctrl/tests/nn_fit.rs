@@ -74,7 +74,7 @@ fn fitted_network_tracks_like_the_model() {
     let model_run = common::run(&mut model, FreeSpace, x0, reference, DURATION);
     let samples = &model.compensation().inputs;
 
-    // Fit the three blocks to the true task-space terms in a tube around the visited samples
+    // Fit the stacked M, C, G rows to the true task-space terms in a tube around the visited samples
     // (samples on the trajectory alone leave the fit free off it).
     let mut nn = NnCompensation::<2, 9>::new(&nn_config()).unwrap();
     let task = common::task();
@@ -89,26 +89,23 @@ fn fitted_network_tracks_like_the_model() {
         .iter()
         .map(|s| task.dynamics(&s.q, &s.qd).unwrap())
         .collect();
-    let m_targets = Mat::from_fn(samples.len(), 4, |i, k| terms[i].inertia[(k / 2, k % 2)]);
-    let c_targets = Mat::from_fn(samples.len(), 4, |i, k| terms[i].coriolis[(k / 2, k % 2)]);
-    let g_targets = Mat::from_fn(samples.len(), 2, |i, k| terms[i].gravity[k]);
-    let mut blocks = [
-        WeightBlock::zeros(4, 256),
-        WeightBlock::zeros(4, 256),
-        WeightBlock::zeros(2, 256),
-    ];
-    for (block, targets) in blocks.iter_mut().zip([&m_targets, &c_targets, &g_targets]) {
-        block
-            .fit_ridge(
-                nn.net(),
-                inputs.as_ref(),
-                targets.as_ref(),
-                1e-6,
-                Solver::Qr,
-            )
-            .unwrap();
-    }
-    nn.set_blocks(blocks).unwrap();
+    // The stacked rows: M (row-major), C, G.
+    let targets = Mat::from_fn(samples.len(), 10, |i, k| match k {
+        0..4 => terms[i].inertia[(k / 2, k % 2)],
+        4..8 => terms[i].coriolis[((k - 4) / 2, (k - 4) % 2)],
+        _ => terms[i].gravity[k - 8],
+    });
+    let mut weights = WeightBlock::zeros(10, 256);
+    weights
+        .fit_ridge(
+            nn.net(),
+            inputs.as_ref(),
+            targets.as_ref(),
+            1e-6,
+            Solver::Qr,
+        )
+        .unwrap();
+    nn.set_weights(weights).unwrap();
 
     let mut fitted = ImpedanceController::new(params, nn);
     let fitted_run = common::run(&mut fitted, FreeSpace, x0, reference, DURATION);

@@ -255,16 +255,16 @@ fn invalid_laws_steps_and_sizes_are_errors_and_change_nothing() {
     assert_eq!(block, before);
 }
 
-/// The weight pass runs rows in groups of up to four and nodes in blocks of 16, whole
-/// vectors and a zero-padded partial one: every group size and tail, on every kernel,
-/// against the textbook step (and the scalar kernel), for both gains.
+/// The weight pass runs rows in groups of up to five (AVX-512) or four (other paths) and
+/// nodes in blocks of 16, whole vectors and a zero-padded partial one: every group size and
+/// tail, on every kernel, against the textbook step (and the scalar kernel), for both gains.
 #[test]
 fn weight_pass_matches_the_textbook_step_for_every_shape_and_kernel() {
     let mut rng = Rng(11);
     let scalar = Kernel::new(Isa::Scalar).unwrap();
     for nodes in [1usize, 3, 7, 8, 9, 15, 16, 17, 24, 33, 64, 150, 256] {
         let phi: Vec<f64> = (0..nodes).map(|_| rng.uniform(0.0, 1.0)).collect();
-        for outputs in 1..=9 {
+        for outputs in 1..=11 {
             let w: Vec<f64> = (0..outputs * nodes)
                 .map(|_| rng.uniform(-1.0, 1.0))
                 .collect();

@@ -2,7 +2,10 @@
 //!
 //! Ge–Lee layout: one weight vector per entry of `M̂` (N×N), `Ĉ` (N×N) and `Ĝ` (N), all on one
 //! basis `φ(Z)` with `Z = [q, q̇, A, Ȧ, 1]` (dimension `D = 4N + 1`), so that
-//! `h = M̂ Ȧ + Ĉ A + Ĝ` with `M̂_ij = w_M,ij · φ` and so on. The inputs are scaled into the
+//! `h = M̂ Ȧ + Ĉ A + Ĝ` with `M̂_ij = w_M,ij · φ` and so on. The three share one law, so
+//! their `2N² + N` rows are stacked in one [`WeightBlock`] (`M̂` row-major, then `Ĉ`, then
+//! `Ĝ`): one weight pass groups rows across the three, which separate blocks cannot
+//! (`crates/rbfnn/README.md`, *Measured speed*). The inputs are scaled into the
 //! centre box before evaluation (`docs/math.md` §4): `Z = [(q − q₀)/s_q, q̇/s_v, A/s_A,
 //! Ȧ/s_Ȧ, 1]`.
 
@@ -86,19 +89,20 @@ pub struct NnCompensation<const N: usize, const D: usize> {
     adapt: bool,
     offset: SVector<f64, N>,
     scale: [f64; 4],
-    blocks: [WeightBlock; 3],
+    /// The rows of `M̂`, `Ĉ`, `Ĝ`, stacked (see the module documentation).
+    weights: WeightBlock,
     /// `φ(Z)` of the last step.
     phi: BasisBuffer,
-    /// Per block, the signal `s_i` of each output (see [`LinkCompensation::evaluate`]).
-    signals: [Vec<f64>; 3],
-    /// Per block, the predictions `ŷ_i`.
-    predictions: [Vec<f64>; 3],
+    /// The signal `s_i` of each row (see [`LinkCompensation::evaluate`]).
+    signals: Vec<f64>,
+    /// The prediction `ŷ_i` of each row.
+    predictions: Vec<f64>,
 }
 
-/// Index of the blocks in `[M̂, Ĉ, Ĝ]`.
-const M: usize = 0;
-const C: usize = 1;
-const G: usize = 2;
+/// The stacked rows of `M̂` (`N²`), `Ĉ` (`N²`) and `Ĝ` (`N`) for `N` link coordinates.
+const fn rows(n: usize) -> [core::ops::Range<usize>; 3] {
+    [0..n * n, n * n..2 * n * n, 2 * n * n..2 * n * n + n]
+}
 
 impl<const N: usize, const D: usize> NnCompensation<N, D> {
     /// A network with zero weights (the paper's initial condition), validated.
@@ -157,14 +161,10 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
             adapt: cfg.adapt,
             offset: SVector::from_column_slice(&s.position_offset),
             scale,
-            blocks: [
-                WeightBlock::zeros(N * N, nodes),
-                WeightBlock::zeros(N * N, nodes),
-                WeightBlock::zeros(N, nodes),
-            ],
+            weights: WeightBlock::zeros(2 * N * N + N, nodes),
             phi: net.basis_buffer(),
-            signals: [vec![0.0; N * N], vec![0.0; N * N], vec![0.0; N]],
-            predictions: [vec![0.0; N * N], vec![0.0; N * N], vec![0.0; N]],
+            signals: vec![0.0; 2 * N * N + N],
+            predictions: vec![0.0; 2 * N * N + N],
             net,
         })
     }
@@ -174,24 +174,23 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
         &self.net
     }
 
-    /// The weight blocks `[M̂, Ĉ, Ĝ]`.
-    pub fn blocks(&self) -> &[WeightBlock; 3] {
-        &self.blocks
+    /// The weights: the rows of `M̂` (entry `(i, j)` at row `i·N + j`), then of `Ĉ`, then of
+    /// `Ĝ`, `2N² + N` in all.
+    pub fn weights(&self) -> &WeightBlock {
+        &self.weights
     }
 
-    /// Replaces the weight blocks (e.g. to replay a run with frozen final weights).
-    pub fn set_blocks(&mut self, blocks: [WeightBlock; 3]) -> Result<(), ControlError> {
-        let nodes = self.net.nodes();
-        let outputs = [N * N, N * N, N];
-        for (b, (block, out)) in blocks.iter().zip(outputs).enumerate() {
-            if block.nodes() != nodes || block.outputs() != out {
-                return Err(ControlError::config(
-                    format!("nn.weights[{b}]"),
-                    format!("must be {out} outputs × {nodes} nodes"),
-                ));
-            }
+    /// Replaces the weights (e.g. to replay a run with frozen final weights, or to start from
+    /// a fit), laid out as [`NnCompensation::weights`].
+    pub fn set_weights(&mut self, weights: WeightBlock) -> Result<(), ControlError> {
+        let (nodes, outputs) = (self.net.nodes(), 2 * N * N + N);
+        if weights.nodes() != nodes || weights.outputs() != outputs {
+            return Err(ControlError::config(
+                "nn.weights",
+                format!("must be {outputs} outputs (M, C, G stacked) × {nodes} nodes"),
+            ));
         }
-        self.blocks = blocks;
+        self.weights = weights;
         Ok(())
     }
 
@@ -217,8 +216,8 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
 impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D> {
     /// `h = M̂ Ȧ + Ĉ A + Ĝ` with the weights before the step; adaptation (17):
     /// `ẇ_M,ij = −Γ(φ s_i Ȧ_j + σ w_M,ij)`, `ẇ_C,ij = −Γ(φ s_i A_j + σ w_C,ij)`,
-    /// `ẇ_G,i = −Γ(φ s_i + σ w_G,i)`, all three blocks in one fused step of the network
-    /// ([`RbfNet::predict_adapt`]: the basis once, one pass over each block's weights).
+    /// `ẇ_G,i = −Γ(φ s_i + σ w_G,i)`, all in one fused step of the network
+    /// ([`RbfNet::predict_adapt`]: the basis once, one pass over the stacked weights).
     fn evaluate(
         &mut self,
         input: &CompensationInput<N>,
@@ -227,55 +226,37 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
         let z = self.network_input(input);
         // Entry (i, j) of M̂ multiplies Ȧ_j, of Ĉ multiplies A_j; Ĝ's entry i stands alone.
         let factors = [Some(&input.a_dot), Some(&input.a), None];
-        let [pm, pc, pg] = &mut self.predictions;
         match adapt {
             Some(ad) if self.adapt => {
-                for (signals, v) in self.signals.iter_mut().zip(factors) {
-                    for (k, s) in signals.iter_mut().enumerate() {
+                for (range, v) in rows(N).into_iter().zip(factors) {
+                    for (k, s) in self.signals[range].iter_mut().enumerate() {
                         *s = match v {
                             Some(v) => ad.signal[k / N] * v[k % N],
                             None => ad.signal[k],
                         };
                     }
                 }
-                let [bm, bc, bg] = &mut self.blocks;
-                let [sm, sc, sg] = &self.signals;
-                let law = &self.law;
                 self.net.predict_adapt(
                     &z,
                     ad.dt,
                     &mut self.phi,
-                    &mut [
-                        BlockStep {
-                            block: bm,
-                            law,
-                            signals: sm,
-                            out: pm,
-                        },
-                        BlockStep {
-                            block: bc,
-                            law,
-                            signals: sc,
-                            out: pc,
-                        },
-                        BlockStep {
-                            block: bg,
-                            law,
-                            signals: sg,
-                            out: pg,
-                        },
-                    ],
+                    &mut [BlockStep {
+                        block: &mut self.weights,
+                        law: &self.law,
+                        signals: &self.signals,
+                        out: &mut self.predictions,
+                    }],
                 )?;
             }
             _ => {
                 self.net.basis_into(&z, &mut self.phi)?;
-                for (block, out) in self.blocks.iter().zip([pm, pc, pg]) {
-                    block.predict_into(&self.phi, out)?;
-                }
+                self.weights
+                    .predict_into(&self.phi, &mut self.predictions)?;
             }
         }
         let mut h = SVector::<f64, N>::zeros();
-        for (predictions, v) in self.predictions.iter().zip(factors) {
+        for (range, v) in rows(N).into_iter().zip(factors) {
+            let predictions = &self.predictions[range];
             for i in 0..N {
                 h[i] += match v {
                     Some(v) => (0..N).map(|j| predictions[i * N + j] * v[j]).sum::<f64>(),
@@ -286,12 +267,15 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
         Ok(Estimate { h, inertia: None })
     }
 
+    /// `‖W_M‖_F, ‖W_C‖_F, ‖W_G‖_F`, each over its rows of the stacked block.
     fn weight_norms(&self) -> Option<[f64; 3]> {
-        Some([
-            self.blocks[M].norm(),
-            self.blocks[C].norm(),
-            self.blocks[G].norm(),
-        ])
+        Some(rows(N).map(|range| {
+            range
+                .flat_map(|i| self.weights.weights(i))
+                .map(|w| w * w)
+                .sum::<f64>()
+                .sqrt()
+        }))
     }
 
     fn frozen(&self) -> Option<Self> {

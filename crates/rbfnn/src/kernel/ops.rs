@@ -217,16 +217,19 @@ fn pad(x: &[f64]) -> [f64; MAX_LANES] {
 }
 
 /// Rows per pass of [`weight_pass`]: each vector of `φ` (and of the per-node inputs) is
-/// loaded once for this many weight rows.
-const ROWS: usize = 4;
+/// loaded once for this many weight rows. Five where there are 32 vector registers (AVX-512:
+/// 10 accumulators, 5 coefficients, 5 rows and `φ`), four elsewhere (AVX2 has 16).
+const fn rows_per_pass<S: Simd>() -> usize {
+    if S::LANES >= 8 { 5 } else { 4 }
+}
 
 /// The fused predict + adapt of a weight block: for every row `w_r` (each of `phi.len()`
 /// values), `emit(r, Σ_k w_rk φ_k)` with the weights on entry (summed as [`dot`] sums), and,
 /// vector by vector, `w_r ← update(w_r, φ, ins, c_r)` with `c_r = splat(row_coef(r))` and
 /// `ins` the matching vectors of the per-node inputs (each at least `phi.len()` long).
 ///
-/// One pass over the weights, reading each `w` vector once; rows go in groups of [`ROWS`]
-/// that share every load of `φ` and `ins`.
+/// One pass over the weights, reading each `w` vector once; rows go in groups of
+/// [`rows_per_pass`] that share every load of `φ` and `ins`.
 #[inline(always)]
 pub(crate) fn weight_pass<'w, S: Simd, const N: usize>(
     s: S,
@@ -252,11 +255,12 @@ pub(crate) fn weight_pass<'w, S: Simd, const N: usize>(
     let mut first = 0;
     while rows.len() > 0 {
         let coef = |j| row_coef(first + j);
-        let y: &[f64] = match rows.len() {
+        let y: &[f64] = match rows.len().min(rows_per_pass::<S>()) {
             1 => &group.run::<1>(&mut rows, coef),
             2 => &group.run::<2>(&mut rows, coef),
             3 => &group.run::<3>(&mut rows, coef),
-            _ => &group.run::<ROWS>(&mut rows, coef),
+            4 => &group.run::<4>(&mut rows, coef),
+            _ => &group.run::<5>(&mut rows, coef),
         };
         for (j, &y) in y.iter().enumerate() {
             emit(first + j, y);
