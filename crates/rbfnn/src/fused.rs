@@ -2,7 +2,7 @@
 
 use crate::adapt::{Step, check_dt};
 use crate::kernel::dispatch;
-use crate::weights::{COEFF_CHUNK, NodeChunk};
+use crate::weights::NodeChunk;
 use crate::{AdaptLaw, RbfError, RbfNet, WeightBlock, check_finite, check_len};
 
 /// One block's part of a fused step: its weights, law, per-output signals `s_i`, and where
@@ -22,8 +22,8 @@ pub struct BlockStep<'a> {
 impl<const D: usize> RbfNet<D> {
     /// The NN law's step, allocation-free: `φ = φ(z)` once into `phi` (length L), then for
     /// every block, `out_i = w_iᵀ φ` and one step of `ẇ_i = −Γ(φ s_i + σ w_i)` over `dt`,
-    /// each in a single pass over the weights (rows in groups of four sharing each load of
-    /// `φ`). Consecutive blocks that share a law (the same `&AdaptLaw`) share its step
+    /// each in a single pass over the weights (a block's rows in groups of five on AVX-512,
+    /// four elsewhere, sharing each load of `φ`). Consecutive blocks that share a law (the same `&AdaptLaw`) share its step
     /// coefficients, so `ExactDecay` costs its libm call once per step (scalar gain) or once
     /// per node and step (diagonal gain), not once per block.
     ///
@@ -66,14 +66,24 @@ impl<const D: usize> RbfNet<D> {
                         for step in run.iter_mut() {
                             step.out.fill(0.0);
                         }
-                        let mut chunk = NodeChunk::new();
-                        for start in (0..phi.len()).step_by(COEFF_CHUNK) {
-                            chunk.compute(law, gamma, dt, phi, start);
-                            for step in run.iter_mut() {
-                                step.block
-                                    .chunk_step(s, &chunk, phi, step.signals, Some(step.out));
-                            }
-                        }
+                        NodeChunk::for_each(
+                            law,
+                            gamma,
+                            dt,
+                            phi,
+                            #[inline(always)]
+                            |chunk| {
+                                for step in run.iter_mut() {
+                                    step.block.chunk_step(
+                                        s,
+                                        chunk,
+                                        phi,
+                                        step.signals,
+                                        Some(step.out),
+                                    );
+                                }
+                            },
+                        );
                     }
                     rule => {
                         for step in run.iter_mut() {

@@ -8,7 +8,7 @@ use crate::kernel::{Kernel, Simd, dispatch, ops};
 use crate::{RbfError, check_finite, check_len};
 
 /// Node chunk for per-node (diagonal-gain) coefficients, kept on the stack.
-pub(crate) const COEFF_CHUNK: usize = 64;
+const COEFF_CHUNK: usize = 64;
 
 /// The range of `|scale|` a scalar-gain step keeps (see [`WeightBlock`]); a step whose
 /// decay would take the scale outside it folds the scale into the stored vectors instead.
@@ -263,11 +263,14 @@ impl WeightBlock {
                 if let Some(out) = out.as_deref_mut() {
                     out.fill(0.0);
                 }
-                let mut chunk = NodeChunk::new();
-                for start in (0..self.nodes).step_by(COEFF_CHUNK) {
-                    chunk.compute(law, gamma, dt, phi, start);
-                    self.chunk_step(s, &chunk, phi, signals, out.as_deref_mut());
-                }
+                NodeChunk::for_each(
+                    law,
+                    gamma,
+                    dt,
+                    phi,
+                    #[inline(always)]
+                    |chunk| self.chunk_step(s, chunk, phi, signals, out.as_deref_mut()),
+                );
             }
         }
     }
@@ -379,24 +382,30 @@ pub(crate) struct NodeChunk {
 }
 
 impl NodeChunk {
-    pub(crate) fn new() -> Self {
-        Self {
-            start: 0,
-            end: 0,
-            decay: [0.0; COEFF_CHUNK],
-            g: [0.0; COEFF_CHUNK],
-        }
-    }
-
-    /// The chunk from node `start` (at most [`COEFF_CHUNK`] nodes, up to `phi.len()`).
-    pub(crate) fn compute(
-        &mut self,
+    /// Calls `apply` with the coefficients of each chunk of [`COEFF_CHUNK`] nodes of `phi`
+    /// in turn (the last may be shorter), for a diagonal gain `gamma` of `law` over `dt`.
+    #[inline(always)]
+    pub(crate) fn for_each(
         law: &AdaptLaw,
         gamma: &[f64],
         dt: f64,
         phi: &[f64],
-        start: usize,
+        mut apply: impl FnMut(&NodeChunk),
     ) {
+        let mut chunk = Self {
+            start: 0,
+            end: 0,
+            decay: [0.0; COEFF_CHUNK],
+            g: [0.0; COEFF_CHUNK],
+        };
+        for start in (0..phi.len()).step_by(COEFF_CHUNK) {
+            chunk.compute(law, gamma, dt, phi, start);
+            apply(&chunk);
+        }
+    }
+
+    /// The chunk from node `start` (at most [`COEFF_CHUNK`] nodes, up to `phi.len()`).
+    fn compute(&mut self, law: &AdaptLaw, gamma: &[f64], dt: f64, phi: &[f64], start: usize) {
         self.start = start;
         self.end = (start + COEFF_CHUNK).min(phi.len());
         for (j, k) in (self.start..self.end).enumerate() {
