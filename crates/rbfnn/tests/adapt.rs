@@ -20,7 +20,7 @@ fn gradient_adaptation_drives_a_realisable_error_to_zero() {
     let axis = rbfnn::GridAxis::new(-1.0, 1.0, 4);
     let net = RbfNet::new(Centres::grid([axis; 2]).unwrap(), Widths::Uniform(0.4)).unwrap();
     let nodes = net.nodes();
-    let target: Vec<f64> = (0..2 * nodes).map(|_| rng.uniform(-1.0, 1.0)).collect();
+    let target: Vec<f64> = rng.values(2 * nodes, -1.0, 1.0);
     let target = WeightBlock::from_weights(2, nodes, target).unwrap();
     // The centres (so every node is excited) and as many random points.
     let mut points: Vec<[f64; 2]> = (0..nodes).filter_map(|k| net.centres().point(k)).collect();
@@ -132,7 +132,7 @@ fn fused_step_equals_predict_then_adapt_on_every_kernel() {
     for kernel in Kernel::available() {
         for nodes in [256, 13] {
             let phi = &phi[..nodes];
-            let w: Vec<f64> = (0..3 * nodes).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            let w: Vec<f64> = rng.values(3 * nodes, -1.0, 1.0);
             let law = law(100.0, 0.02, Discretisation::ExactDecay);
             let mut fused = WeightBlock::from_weights(3, nodes, w.clone())
                 .unwrap()
@@ -156,8 +156,8 @@ fn fused_step_equals_predict_then_adapt_on_every_kernel() {
 fn diagonal_gain_with_equal_entries_equals_scalar_gain() {
     let mut rng = Rng(7);
     let nodes = 150; // more than one coefficient chunk, and a partial vector
-    let phi: Vec<f64> = (0..nodes).map(|_| rng.uniform(0.0, 1.0)).collect();
-    let w: Vec<f64> = (0..2 * nodes).map(|_| rng.uniform(-1.0, 1.0)).collect();
+    let phi: Vec<f64> = rng.values(nodes, 0.0, 1.0);
+    let w: Vec<f64> = rng.values(2 * nodes, -1.0, 1.0);
     for scheme in [Discretisation::Euler, Discretisation::ExactDecay] {
         let scalar = law(5.0, 0.1, scheme);
         let diagonal = AdaptLaw::new(Gain::Diagonal(vec![5.0; nodes]), 0.1, scheme).unwrap();
@@ -263,12 +263,10 @@ fn weight_pass_matches_the_textbook_step_for_every_shape_and_kernel() {
     let mut rng = Rng(11);
     let scalar = Kernel::new(Isa::Scalar).unwrap();
     for nodes in [1usize, 3, 7, 8, 9, 15, 16, 17, 24, 33, 64, 150, 256] {
-        let phi: Vec<f64> = (0..nodes).map(|_| rng.uniform(0.0, 1.0)).collect();
+        let phi: Vec<f64> = rng.values(nodes, 0.0, 1.0);
         for outputs in 1..=11 {
-            let w: Vec<f64> = (0..outputs * nodes)
-                .map(|_| rng.uniform(-1.0, 1.0))
-                .collect();
-            let signals: Vec<f64> = (0..outputs).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            let w: Vec<f64> = rng.values(outputs * nodes, -1.0, 1.0);
+            let signals: Vec<f64> = rng.values(outputs, -1.0, 1.0);
             let (gamma, sigma, dt) = (50.0, 0.3, 1e-3);
             let gains = [
                 Gain::Scalar(gamma),
@@ -360,16 +358,14 @@ fn fused_network_step_equals_block_steps_with_shared_and_distinct_laws() {
             let net = net.clone().with_kernel(kernel);
             let blocks: Vec<WeightBlock> = (0..laws.len())
                 .map(|i| {
-                    let w = (0..(i + 1) * nodes)
-                        .map(|_| rng.uniform(-1.0, 1.0))
-                        .collect();
+                    let w = rng.values((i + 1) * nodes, -1.0, 1.0);
                     WeightBlock::from_weights(i + 1, nodes, w)
                         .unwrap()
                         .with_kernel(kernel)
                 })
                 .collect();
             let signals: Vec<Vec<f64>> = (0..laws.len())
-                .map(|i| (0..=i).map(|_| rng.uniform(-1.0, 1.0)).collect())
+                .map(|i| rng.values(i + 1, -1.0, 1.0))
                 .collect();
             let z: [f64; 9] = rng.point(-1.0, 1.0);
             let mut phi = vec![0.0; nodes];
@@ -450,13 +446,11 @@ fn weights_stay_the_same_through_clone_and_serde() {
 fn a_long_run_follows_the_textbook_recursion_through_every_rescaling() {
     let (outputs, nodes) = (3, 37);
     let mut rng = Rng(11);
-    let w0: Vec<f64> = (0..outputs * nodes)
-        .map(|_| rng.uniform(-1.0, 1.0))
-        .collect();
+    let w0: Vec<f64> = rng.values(outputs * nodes, -1.0, 1.0);
     let inputs: Vec<(Vec<f64>, Vec<f64>)> = (0..64)
         .map(|_| {
-            let phi = (0..nodes).map(|_| rng.uniform(0.0, 1.0)).collect();
-            let s = (0..outputs).map(|_| rng.uniform(-2.0, 2.0)).collect();
+            let phi = rng.values(nodes, 0.0, 1.0);
+            let s = rng.values(outputs, -2.0, 2.0);
             (phi, s)
         })
         .collect();
@@ -516,11 +510,9 @@ fn a_long_run_follows_the_textbook_recursion_through_every_rescaling() {
 fn diagonal_steps_after_scalar_ones_follow_the_textbook_recursion() {
     let (outputs, nodes) = (2, 21);
     let mut rng = Rng(23);
-    let w0: Vec<f64> = (0..outputs * nodes)
-        .map(|_| rng.uniform(-1.0, 1.0))
-        .collect();
-    let phi: Vec<f64> = (0..nodes).map(|_| rng.uniform(0.0, 1.0)).collect();
-    let gains: Vec<f64> = (0..nodes).map(|_| rng.uniform(0.5, 4.0)).collect();
+    let w0: Vec<f64> = rng.values(outputs * nodes, -1.0, 1.0);
+    let phi: Vec<f64> = rng.values(nodes, 0.0, 1.0);
+    let gains: Vec<f64> = rng.values(nodes, 0.5, 4.0);
     let (sigma, dt) = (0.5, 0.01);
     let scalar = law(2.0, sigma, Discretisation::Euler);
     let diagonal =

@@ -17,7 +17,7 @@ fn nets(rng: &mut Rng) -> Vec<RbfNet<9>> {
         let widths = if i % 2 == 0 {
             Widths::Uniform(rng.uniform(0.3, 3.0))
         } else {
-            Widths::PerNode((0..l).map(|_| rng.uniform(0.05, 3.0)).collect())
+            Widths::PerNode(rng.values(l, 0.05, 3.0))
         };
         nets.push(RbfNet::new(centres, widths).unwrap());
     }

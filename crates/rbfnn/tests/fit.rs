@@ -26,7 +26,7 @@ fn noise_free_samples_of_a_network_give_back_its_weights() {
         Widths::Uniform(0.6),
     )
     .unwrap();
-    let truth: Vec<f64> = (0..2 * 30).map(|_| rng.uniform(-2.0, 2.0)).collect();
+    let truth: Vec<f64> = rng.values(2 * 30, -2.0, 2.0);
     let truth = WeightBlock::from_weights(2, 30, truth).unwrap();
     let mut phi = vec![0.0; 30];
     let (x, y) = samples::<3>(&mut rng, 400, |z| {

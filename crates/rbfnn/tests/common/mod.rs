@@ -21,6 +21,11 @@ impl Rng {
         lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
     }
 
+    /// `n` values uniform in `[lo, hi)`.
+    pub fn values(&mut self, n: usize, lo: f64, hi: f64) -> Vec<f64> {
+        (0..n).map(|_| self.uniform(lo, hi)).collect()
+    }
+
     pub fn point<const D: usize>(&mut self, lo: f64, hi: f64) -> [f64; D] {
         core::array::from_fn(|_| self.uniform(lo, hi))
     }
