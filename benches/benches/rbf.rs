@@ -84,6 +84,15 @@ const SIGNALS: [f64; 10] = [0.3, -0.2, 0.1, 0.05, 0.2, 0.1, -0.3, 0.4, 0.5, -0.5
 /// The control period.
 const DT: f64 = 1e-3;
 
+/// [`SIGNALS`] cut into consecutive pieces of `rows` values (one per block).
+fn signal_parts<const B: usize>(rows: [usize; B]) -> [&'static [f64]; B] {
+    let mut start = 0;
+    rows.map(|n| {
+        start += n;
+        &SIGNALS[start - n..start]
+    })
+}
+
 /// The fused step of `net` over blocks of `rows` rows (10 in all), one `BlockStep` each.
 fn bench_step<const B: usize>(
     group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
@@ -94,11 +103,7 @@ fn bench_step<const B: usize>(
 ) {
     let mut blocks = rows.map(|n| WeightBlock::zeros(n, L));
     let mut outs = rows.map(|n| vec![0.0; n]);
-    let mut start = 0;
-    let signals = rows.map(|n| {
-        start += n;
-        SIGNALS[start - n..start].to_vec()
-    });
+    let signals = signal_parts(rows);
     let mut phi = net.basis_buffer();
     let zs = inputs();
     let mut i = 0;
@@ -109,7 +114,7 @@ fn bench_step<const B: usize>(
                 .each_mut()
                 .into_iter()
                 .zip(outs.each_mut())
-                .zip(&signals);
+                .zip(signals);
             let mut steps: [BlockStep<'_>; B] = core::array::from_fn(|_| {
                 let ((block, out), signals) = parts.next().expect("one part per block");
                 BlockStep {
@@ -146,11 +151,7 @@ fn nn_step(c: &mut Criterion) {
     let mut blocks = OUTPUTS.map(|n| NaiveBlock {
         w: DMatrix::zeros(n, L),
     });
-    let mut start = 0;
-    let sig = OUTPUTS.map(|n| {
-        start += n;
-        DVector::from_column_slice(&SIGNALS[start - n..start])
-    });
+    let sig = signal_parts(OUTPUTS).map(DVector::from_column_slice);
     let zs: Vec<DVector<f64>> = inputs()
         .iter()
         .map(|z| DVector::from_column_slice(z))
