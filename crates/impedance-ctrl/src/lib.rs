@@ -15,6 +15,7 @@ mod config;
 mod contact_onset;
 mod controller;
 mod error;
+pub mod estimation;
 mod impedance;
 mod matrix_spec;
 mod signals;

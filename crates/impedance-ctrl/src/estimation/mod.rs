@@ -1,0 +1,24 @@
+//! The estimation stage: from raw samples (quantised positions, a noisy and biased force) to
+//! the signals the laws need, `x, ẋ, ϑ, ϑ̇, τ_f, τ̇_f`, and the time in contact
+//! (`docs/math.md` §6).
+//!
+//! Every estimator here is allocation-free and generic over the dimension `N`, and every
+//! update is a pure function `(&self, sample, dt) → (estimate, next)`: the caller commits the
+//! new state only when the whole step succeeded.
+
+mod contact;
+mod error;
+mod levant;
+mod observer;
+mod stage;
+mod tare;
+
+pub use contact::{ContactConfig, ContactDetector};
+pub use error::EstimationError;
+pub use levant::Levant;
+pub use observer::{AlphaBeta, AlphaBetaGamma, PolynomialObserver};
+pub use stage::{
+    ActuatorEstimate, Estimate, EstimationConfig, EstimationStage, ForceSource, RawActuator,
+    RawSample, VelocitySource,
+};
+pub use tare::BiasTare;

@@ -1,0 +1,343 @@
+//! The estimation stage: raw samples in, the laws' signals out (`docs/math.md` §6).
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use super::contact::{ContactConfig, ContactDetector};
+use super::error::{EstimationError, finite, period};
+use super::observer::{AlphaBeta, AlphaBetaGamma};
+use super::tare::BiasTare;
+use crate::ForceRate;
+
+/// Where the velocities `ẋ`, `ϑ̇` come from.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum VelocitySource {
+    /// The sample's measured velocities, passed through unchanged (and the positions too).
+    Measured,
+    /// Estimated from the positions by the α-β-γ observer, which also filters the positions
+    /// (`docs/math.md` §6.1; 100 rad/s suits the `lab` link encoders, 50 rad/s the `harsh`).
+    Observed {
+        /// `ω` of the link position's observer (rad/s).
+        bandwidth: f64,
+        /// `ω` of the actuator position's observer (rad/s); `None`: `bandwidth`. A finer
+        /// motor encoder allows more (200–400 rad/s at 1–10 µm).
+        #[serde(default)]
+        actuator_bandwidth: Option<f64>,
+    },
+}
+
+/// Where `τ_f` and `τ̇_f` come from.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ForceSource {
+    /// The (tared) force unfiltered, its rate from the first-order filtered derivative
+    /// [`ForceRate`] with time constant `τ_c` (s): the laws' behaviour without the stage.
+    Raw {
+        /// `τ_c` (s, > 0).
+        rate_time_constant: f64,
+    },
+    /// Force and rate from the α-β observer of this bandwidth (rad/s) (`docs/math.md` §6.1;
+    /// 25 rad/s suits the `lab` sensor, 10 rad/s the `harsh`).
+    Observed {
+        /// `ω` (rad/s).
+        bandwidth: f64,
+    },
+}
+
+/// The estimation stage's configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EstimationConfig {
+    /// Velocities measured or estimated.
+    pub velocities: VelocitySource,
+    /// Force raw or filtered.
+    pub force: ForceSource,
+    /// The bias tare's window at start (s), in free space ([`BiasTare`]); `None`: no tare.
+    #[serde(default)]
+    pub tare_window: Option<f64>,
+    /// Contact detection on the tared force ([`ContactDetector`]); `None`: none.
+    #[serde(default)]
+    pub contact: Option<ContactConfig>,
+}
+
+impl EstimationConfig {
+    /// The stage that changes nothing: measured velocities, the raw force, its rate from
+    /// [`ForceRate`] with `τ_c`, no tare and no contact detection. With it the laws behave
+    /// bit for bit as without the stage.
+    pub fn pass_through(rate_time_constant: f64) -> Self {
+        Self {
+            velocities: VelocitySource::Measured,
+            force: ForceSource::Raw { rate_time_constant },
+            tare_window: None,
+            contact: None,
+        }
+    }
+}
+
+/// The actuator part of a raw sample: `ϑ` and, if measured, `ϑ̇`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RawActuator<const N: usize> {
+    /// Actuator position `ϑ` as read (quantised).
+    pub position: SVector<f64, N>,
+    /// Measured `ϑ̇`, when the rig measures it.
+    pub velocity: Option<SVector<f64, N>>,
+}
+
+/// One raw sample: what the rig reads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RawSample<const N: usize> {
+    /// Link position `x` as read (e.g. the forward kinematics of quantised joint angles).
+    pub position: SVector<f64, N>,
+    /// Measured `ẋ`, when the rig measures it.
+    pub velocity: Option<SVector<f64, N>>,
+    /// The SEA's actuator, `None` for a rigid robot.
+    pub actuator: Option<RawActuator<N>>,
+    /// The force sensor's reading.
+    pub force: SVector<f64, N>,
+}
+
+/// The estimated actuator state `ϑ`, `ϑ̇`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActuatorEstimate<const N: usize> {
+    /// `ϑ`.
+    pub position: SVector<f64, N>,
+    /// `ϑ̇`.
+    pub velocity: SVector<f64, N>,
+}
+
+/// What the stage gives the laws at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate<const N: usize> {
+    /// `x`.
+    pub position: SVector<f64, N>,
+    /// `ẋ`.
+    pub velocity: SVector<f64, N>,
+    /// `ϑ`, `ϑ̇` (when the sample has an actuator).
+    pub actuator: Option<ActuatorEstimate<N>>,
+    /// `τ_f` (tared, filtered as configured).
+    pub force: SVector<f64, N>,
+    /// `τ̇_f`.
+    pub force_rate: SVector<f64, N>,
+    /// The time in contact ([`ContactDetector`]): `None` out of contact or without a
+    /// detector, `0` at onset. The contact-onset schedule takes it as its clock.
+    pub contact: Option<f64>,
+}
+
+/// How one position channel (link or actuator) is estimated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum PositionChannel<const N: usize> {
+    Measured,
+    Observed(AlphaBetaGamma<N>),
+}
+
+impl<const N: usize> PositionChannel<N> {
+    /// The link's and the actuator's channel for `source`.
+    fn pair(source: VelocitySource) -> Result<(Self, Self), EstimationError> {
+        let observed = |bandwidth: f64, field| {
+            AlphaBetaGamma::new(bandwidth)
+                .map(Self::Observed)
+                .map_err(|_| EstimationError::Config {
+                    field,
+                    rule: "must be finite and > 0",
+                })
+        };
+        Ok(match source {
+            VelocitySource::Measured => (Self::Measured, Self::Measured),
+            VelocitySource::Observed {
+                bandwidth,
+                actuator_bandwidth,
+            } => (
+                observed(bandwidth, "velocities.bandwidth")?,
+                observed(
+                    actuator_bandwidth.unwrap_or(bandwidth),
+                    "velocities.actuator_bandwidth",
+                )?,
+            ),
+        })
+    }
+
+    /// `(position, velocity)` and the channel after the sample.
+    fn update(
+        &self,
+        position: &SVector<f64, N>,
+        velocity: Option<&SVector<f64, N>>,
+        field: &'static str,
+        dt: f64,
+    ) -> Result<((SVector<f64, N>, SVector<f64, N>), Self), EstimationError> {
+        match self {
+            Self::Measured => {
+                let v = velocity.ok_or(EstimationError::MissingVelocity { field })?;
+                Ok(((*position, *v), *self))
+            }
+            Self::Observed(o) => {
+                let (x, next) = o.update(position, dt)?;
+                Ok(((x[0], x[1]), Self::Observed(next)))
+            }
+        }
+    }
+}
+
+/// How the force channel is estimated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum ForceChannel<const N: usize> {
+    Raw(ForceRate<N>),
+    Observed(AlphaBeta<N>),
+}
+
+impl<const N: usize> ForceChannel<N> {
+    fn new(source: ForceSource) -> Result<Self, EstimationError> {
+        Ok(match source {
+            ForceSource::Raw { rate_time_constant } => {
+                if !(rate_time_constant.is_finite() && rate_time_constant > 0.0) {
+                    return Err(EstimationError::Config {
+                        field: "force.rate_time_constant",
+                        rule: "must be finite and > 0 s",
+                    });
+                }
+                Self::Raw(ForceRate::new(rate_time_constant))
+            }
+            ForceSource::Observed { bandwidth } => Self::Observed(
+                AlphaBeta::new(bandwidth).map_err(|_| EstimationError::Config {
+                    field: "force.bandwidth",
+                    rule: "must be finite and > 0",
+                })?,
+            ),
+        })
+    }
+
+    /// `(τ_f, τ̇_f)` and the channel after the sample.
+    fn update(
+        &self,
+        f: &SVector<f64, N>,
+        dt: f64,
+    ) -> Result<((SVector<f64, N>, SVector<f64, N>), Self), EstimationError> {
+        match self {
+            Self::Raw(rate) => {
+                let (r, next) = rate.estimate(f, dt);
+                Ok(((*f, r), Self::Raw(next)))
+            }
+            Self::Observed(o) => {
+                let (x, next) = o.update(f, dt)?;
+                Ok(((x[0], x[1]), Self::Observed(next)))
+            }
+        }
+    }
+}
+
+/// The estimation stage: bias tare, force filter, position observers and contact detector,
+/// advanced together by [`EstimationStage::step`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimationStage<const N: usize> {
+    config: EstimationConfig,
+    link: PositionChannel<N>,
+    actuator: PositionChannel<N>,
+    force: ForceChannel<N>,
+    tare: Option<BiasTare<N>>,
+    contact: Option<ContactDetector<N>>,
+}
+
+impl<const N: usize> EstimationStage<N> {
+    /// The stage for `config`, not yet started; every value is checked.
+    pub fn new(config: EstimationConfig) -> Result<Self, EstimationError> {
+        let (link, actuator) = PositionChannel::pair(config.velocities)?;
+        Ok(Self {
+            config,
+            link,
+            actuator,
+            force: ForceChannel::new(config.force)?,
+            tare: config.tare_window.map(BiasTare::new).transpose()?,
+            contact: config.contact.map(ContactDetector::new).transpose()?,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &EstimationConfig {
+        &self.config
+    }
+
+    /// The force sensor's bias estimate so far (`None` without a tare or before the first
+    /// sample).
+    pub fn bias(&self) -> Option<SVector<f64, N>> {
+        self.tare.as_ref().and_then(BiasTare::bias)
+    }
+
+    /// Takes in the sample `s`, `dt` after the previous one, and returns the estimates. On
+    /// error (a non-finite input or `dt ≤ 0`, a velocity to pass through that the sample
+    /// lacks, an estimate that would not be finite) the stage is left untouched.
+    pub fn step(&mut self, s: &RawSample<N>, dt: f64) -> Result<Estimate<N>, EstimationError> {
+        period(dt)?;
+        finite(&s.position, "position")?;
+        if let Some(v) = &s.velocity {
+            finite(v, "velocity")?;
+        }
+        if let Some(a) = &s.actuator {
+            finite(&a.position, "actuator.position")?;
+            if let Some(v) = &a.velocity {
+                finite(v, "actuator.velocity")?;
+            }
+        }
+        finite(&s.force, "force")?;
+
+        let (force, tare) = match &self.tare {
+            Some(t) => {
+                let (f, next) = t.update(&s.force, dt)?;
+                (f, Some(next))
+            }
+            None => (s.force, None),
+        };
+        let (contact, detector) = match &self.contact {
+            Some(d) => {
+                let (clock, next) = d.update(&force, dt)?;
+                (clock, Some(next))
+            }
+            None => (None, None),
+        };
+        let ((force, force_rate), force_channel) = self.force.update(&force, dt)?;
+        let ((position, velocity), link) =
+            self.link
+                .update(&s.position, s.velocity.as_ref(), "velocity", dt)?;
+        let (actuator, actuator_channel) = match &s.actuator {
+            Some(a) => {
+                let ((position, velocity), next) = self.actuator.update(
+                    &a.position,
+                    a.velocity.as_ref(),
+                    "actuator.velocity",
+                    dt,
+                )?;
+                (Some(ActuatorEstimate { position, velocity }), next)
+            }
+            None => (None, self.actuator),
+        };
+        let estimate = Estimate {
+            position,
+            velocity,
+            actuator,
+            force,
+            force_rate,
+            contact,
+        };
+        let outputs = [
+            (&estimate.position, "position"),
+            (&estimate.velocity, "velocity"),
+            (&estimate.force, "force"),
+            (&estimate.force_rate, "force_rate"),
+        ];
+        for (v, field) in outputs {
+            if !v.iter().all(|x| x.is_finite()) {
+                return Err(EstimationError::NonFiniteOutput { field });
+            }
+        }
+        if let Some(a) = &estimate.actuator
+            && !(a.position.iter().chain(a.velocity.iter())).all(|x| x.is_finite())
+        {
+            return Err(EstimationError::NonFiniteOutput { field: "actuator" });
+        }
+        self.link = link;
+        self.actuator = actuator_channel;
+        self.force = force_channel;
+        self.tare = tare;
+        self.contact = detector;
+        Ok(estimate)
+    }
+}

@@ -1,0 +1,226 @@
+//! The estimation stage as a whole (`docs/math.md` §6): the pass-through mode reproduces the
+//! laws' inputs bit for bit, the bias tare, typed errors with the state untouched, and no NaN
+//! for finite inputs.
+
+use impedance_ctrl::ForceRate;
+use impedance_ctrl::estimation::{
+    EstimationConfig, EstimationError, EstimationStage, ForceSource, RawActuator, RawSample,
+    VelocitySource,
+};
+use nalgebra::Vector2;
+use proptest::prelude::*;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal, Uniform};
+
+const DT: f64 = 1e-3;
+
+fn sample(k: usize) -> RawSample<2> {
+    let t = k as f64 * DT;
+    RawSample {
+        position: Vector2::new(t.cos(), (0.2 * t).sin()),
+        velocity: Some(Vector2::new(-t.sin(), 0.2 * (0.2 * t).cos())),
+        actuator: Some(RawActuator {
+            position: Vector2::new(1.1 * t.cos(), 0.3),
+            velocity: Some(Vector2::new(-1.1 * t.sin(), 0.0)),
+        }),
+        force: Vector2::new(0.0, (3.0 * t).sin().max(0.0) * 7.0),
+    }
+}
+
+/// With measured velocities and the raw force the stage hands the laws exactly what they get
+/// without it: the sample's positions, velocities and force, and the rate of [`ForceRate`]
+/// with the same `τ_c`, bit for bit.
+#[test]
+fn pass_through_reproduces_the_inputs_bit_for_bit() {
+    let mut stage = EstimationStage::new(EstimationConfig::pass_through(0.2)).unwrap();
+    let mut rate = ForceRate::<2>::new(0.2);
+    for k in 0..3000 {
+        let s = sample(k);
+        let e = stage.step(&s, DT).unwrap();
+        let (r, next) = rate.estimate(&s.force, DT);
+        rate = next;
+        let a = s.actuator.unwrap();
+        assert_eq!(e.position, s.position);
+        assert_eq!(Some(e.velocity), s.velocity);
+        assert_eq!(e.actuator.map(|a| a.position), Some(a.position));
+        assert_eq!(e.actuator.map(|a| a.velocity), a.velocity);
+        assert_eq!(e.force, s.force);
+        assert_eq!(e.force_rate, r);
+        assert_eq!(e.contact, None);
+    }
+}
+
+/// The tare: over the window the output is the reading less the running mean; after it the
+/// bias is frozen at the mean of the first `K = T_w/dt` readings, within `4σ/√K` of the true
+/// bias, and subtracted from every later reading.
+#[test]
+fn tare_estimates_the_bias_in_free_space_and_subtracts_it() {
+    let (sigma, bias) = (0.1, Vector2::new(0.05, -0.2));
+    let config = EstimationConfig {
+        tare_window: Some(0.5),
+        ..EstimationConfig::pass_through(0.2)
+    };
+    let mut stage = EstimationStage::new(config).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let noise = Normal::new(0.0, sigma).unwrap();
+    let mut sum = Vector2::zeros();
+    for k in 0..2000 {
+        let reading = bias + Vector2::from_fn(|_, _| noise.sample(&mut rng));
+        let mut s = sample(k);
+        s.force = reading;
+        let e = stage.step(&s, DT).unwrap();
+        if k < 500 {
+            sum += reading;
+            let mean = sum / (k + 1) as f64;
+            assert!((e.force - (reading - mean)).amax() < 1e-15);
+        } else {
+            let frozen = sum / 500.0;
+            assert_eq!(stage.bias(), Some(frozen));
+            assert!((e.force - (reading - frozen)).amax() < 1e-15);
+        }
+    }
+    let error = (stage.bias().unwrap() - bias).amax();
+    assert!(error < 4.0 * sigma / 500f64.sqrt(), "{error}");
+}
+
+fn full_stage() -> EstimationStage<2> {
+    EstimationStage::new(EstimationConfig {
+        velocities: VelocitySource::Observed {
+            bandwidth: 100.0,
+            actuator_bandwidth: None,
+        },
+        force: ForceSource::Observed { bandwidth: 25.0 },
+        tare_window: Some(0.2),
+        contact: Some(impedance_ctrl::estimation::ContactConfig::above_noise(
+            0.1, 0.005, DT,
+        )),
+    })
+    .unwrap()
+}
+
+/// A non-finite input or period gets a typed error naming it, and the stage is untouched; a
+/// velocity to pass through that the sample lacks is named too.
+#[test]
+fn bad_inputs_get_typed_errors_and_leave_the_state_untouched() {
+    let mut stage = full_stage();
+    for k in 0..50 {
+        stage.step(&sample(k), DT).unwrap();
+    }
+    let before = stage;
+    let bad = |f: &dyn Fn(&mut RawSample<2>)| {
+        let mut s = sample(50);
+        f(&mut s);
+        s
+    };
+    let cases: [(RawSample<2>, f64, &str); 6] = [
+        (bad(&|s| s.position[0] = f64::NAN), DT, "position"),
+        (
+            bad(&|s| s.velocity = Some(Vector2::new(f64::INFINITY, 0.0))),
+            DT,
+            "velocity",
+        ),
+        (
+            bad(&|s| s.actuator.as_mut().unwrap().position[1] = f64::NAN),
+            DT,
+            "actuator.position",
+        ),
+        (bad(&|s| s.force[1] = f64::NEG_INFINITY), DT, "force"),
+        (sample(50), 0.0, "dt"),
+        (sample(50), f64::NAN, "dt"),
+    ];
+    for (s, dt, field) in cases {
+        assert_eq!(stage.step(&s, dt), Err(EstimationError::BadInput { field }));
+        assert_eq!(stage, before);
+    }
+    let mut measured = EstimationStage::new(EstimationConfig::pass_through(0.2)).unwrap();
+    let before = measured;
+    let mut s = sample(0);
+    s.actuator.as_mut().unwrap().velocity = None;
+    assert_eq!(
+        measured.step(&s, DT),
+        Err(EstimationError::MissingVelocity {
+            field: "actuator.velocity"
+        })
+    );
+    assert_eq!(measured, before);
+}
+
+/// Configuration values are checked with their field named.
+#[test]
+fn bad_configs_are_refused() {
+    let c = EstimationConfig::pass_through(0.2);
+    let refused = |c: EstimationConfig| match EstimationStage::<2>::new(c) {
+        Err(EstimationError::Config { field, .. }) => field,
+        other => panic!("accepted: {other:?}"),
+    };
+    assert_eq!(
+        refused(EstimationConfig::pass_through(0.0)),
+        "force.rate_time_constant"
+    );
+    let observed = |bandwidth| EstimationConfig {
+        velocities: VelocitySource::Observed {
+            bandwidth,
+            actuator_bandwidth: None,
+        },
+        ..c
+    };
+    assert_eq!(refused(observed(-1.0)), "velocities.bandwidth");
+    assert_eq!(
+        refused(EstimationConfig {
+            force: ForceSource::Observed {
+                bandwidth: f64::NAN
+            },
+            ..c
+        }),
+        "force.bandwidth"
+    );
+    assert_eq!(
+        refused(EstimationConfig {
+            tare_window: Some(-0.1),
+            ..c
+        }),
+        "tare.window"
+    );
+    let mut contact = impedance_ctrl::estimation::ContactConfig::above_noise(0.1, 0.005, DT);
+    contact.off = contact.on;
+    assert_eq!(
+        refused(EstimationConfig {
+            contact: Some(contact),
+            ..c
+        }),
+        "contact.on"
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// Finite inputs, however large or jumpy, never give a NaN: every step is finite or a
+    /// typed error.
+    #[test]
+    fn finite_inputs_never_give_nan(seed in 0u64..1_000_000, scale in 1e-3f64..1e6, dt in 1e-4f64..1e-2) {
+        let mut stage = full_stage();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let u = Uniform::new(-scale, scale).unwrap();
+        for _ in 0..200 {
+            let mut v = || Vector2::from_fn(|_, _| u.sample(&mut rng));
+            let s = RawSample {
+                position: v(),
+                velocity: None,
+                actuator: Some(RawActuator { position: v(), velocity: None }),
+                force: v(),
+            };
+            match stage.step(&s, dt) {
+                Ok(e) => {
+                    let a = e.actuator.unwrap();
+                    for x in [e.position, e.velocity, e.force, e.force_rate, a.position, a.velocity] {
+                        prop_assert!(x.iter().all(|x| x.is_finite()));
+                    }
+                    prop_assert!(e.contact.is_none_or(f64::is_finite));
+                }
+                Err(EstimationError::NonFiniteOutput { .. }) => {}
+                Err(other) => prop_assert!(false, "unexpected error {other}"),
+            }
+        }
+    }
+}
