@@ -171,10 +171,10 @@ fn velocity_frequency_response_matches_the_transfer_function() {
             settle + n,
         );
         let (mut s, mut co) = (0.0, 0.0);
-        for k in settle..settle + n {
+        for (k, xk) in x.iter().enumerate().skip(settle) {
             let phase = w * k as f64 * DT;
-            s += x[k][1] * phase.sin();
-            co += x[k][1] * phase.cos();
+            s += xk[1] * phase.sin();
+            co += xk[1] * phase.cos();
         }
         let measured = Complex::new(s, co) * (2.0 / n as f64);
         assert!(

@@ -14,6 +14,7 @@
 
 use nalgebra::SVector;
 
+use super::ValueAndRate;
 use super::error::{EstimationError, finite, period};
 
 /// `λ_1` of the first-order differentiator (Levant 2003).
@@ -51,7 +52,7 @@ impl<const N: usize> Levant<N> {
         &self,
         y: &SVector<f64, N>,
         dt: f64,
-    ) -> Result<((SVector<f64, N>, SVector<f64, N>), Self), EstimationError> {
+    ) -> Result<(ValueAndRate<N>, Self), EstimationError> {
         finite(y, "signal")?;
         period(dt)?;
         let (z0, z1) = match self.state {

@@ -22,3 +22,6 @@ pub use stage::{
     RawSample, VelocitySource,
 };
 pub use tare::BiasTare;
+
+/// A signal's estimate and its rate, `(y, ẏ)`.
+pub type ValueAndRate<const N: usize> = (nalgebra::SVector<f64, N>, nalgebra::SVector<f64, N>);

@@ -3,6 +3,7 @@
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
+use super::ValueAndRate;
 use super::contact::{ContactConfig, ContactDetector};
 use super::error::{EstimationError, finite, period};
 use super::observer::{AlphaBeta, AlphaBetaGamma};
@@ -164,7 +165,7 @@ impl<const N: usize> PositionChannel<N> {
         velocity: Option<&SVector<f64, N>>,
         field: &'static str,
         dt: f64,
-    ) -> Result<((SVector<f64, N>, SVector<f64, N>), Self), EstimationError> {
+    ) -> Result<(ValueAndRate<N>, Self), EstimationError> {
         match self {
             Self::Measured => {
                 let v = velocity.ok_or(EstimationError::MissingVelocity { field })?;
@@ -211,7 +212,7 @@ impl<const N: usize> ForceChannel<N> {
         &self,
         f: &SVector<f64, N>,
         dt: f64,
-    ) -> Result<((SVector<f64, N>, SVector<f64, N>), Self), EstimationError> {
+    ) -> Result<(ValueAndRate<N>, Self), EstimationError> {
         match self {
             Self::Raw(rate) => {
                 let (r, next) = rate.estimate(f, dt);
