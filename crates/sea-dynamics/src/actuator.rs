@@ -6,14 +6,19 @@
 //! acts on the link directly, which is [`crate::RigidPlant`].
 
 use nalgebra::{SMatrix, SVector};
+#[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
 use crate::ModelError;
 use crate::linalg::check_spd;
 
 /// Parameters of an SEA: actuator inertia `M_p` and spring stiffness `K_p`, both SPD.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "SeaParams<N>", into = "SeaParams<N>")]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "SeaParams<N>", into = "SeaParams<N>")
+)]
 pub struct Sea<const N: usize> {
     inertia: SMatrix<f64, N, N>,
     stiffness: SMatrix<f64, N, N>,
@@ -21,8 +26,9 @@ pub struct Sea<const N: usize> {
 }
 
 /// The serialised form of [`Sea`]: the two matrices, validated on the way in.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct SeaParams<const N: usize> {
     /// Actuator inertia `M_p`.
     pub inertia: SMatrix<f64, N, N>,

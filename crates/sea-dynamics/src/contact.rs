@@ -4,6 +4,7 @@
 //! the environment pushes back on the robot with `−τ_f`.
 
 use nalgebra::SVector;
+#[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
 use crate::ModelError;
@@ -38,7 +39,8 @@ pub trait Environment<const N: usize> {
 }
 
 /// Free space: never any contact.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct FreeSpace;
 
 impl<const N: usize> Environment<N> for FreeSpace {
@@ -55,15 +57,20 @@ impl<const N: usize> Environment<N> for FreeSpace {
 ///
 /// With penetration `δ = n·x − d`, the force is `τ_f = n · max(0, k δ + c δ̇)` while `δ > 0`,
 /// else 0. The `max` keeps the damper from ever pulling the robot into the wall.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "WallParams<N>", into = "WallParams<N>")]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "WallParams<N>", into = "WallParams<N>")
+)]
 pub struct Wall<const N: usize> {
     params: WallParams<N>,
 }
 
 /// Parameters of a [`Wall`], as written in a config file.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct WallParams<const N: usize> {
     /// Outward normal of the solid side (normalised at construction).
     pub normal: SVector<f64, N>,
@@ -72,7 +79,7 @@ pub struct WallParams<const N: usize> {
     /// Stiffness `k` (N/m), > 0.
     pub stiffness: f64,
     /// Damping `c` (N s/m), ≥ 0.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub damping: f64,
 }
 

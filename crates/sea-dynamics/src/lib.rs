@@ -18,6 +18,30 @@
 //! let terms = task.dynamics(&x, &Vector2::zeros()).unwrap();
 //! assert!(terms.inertia.cholesky().is_some());
 //! ```
+//!
+//! # Features
+//!
+//! | feature | default | what it gives |
+//! |---|---|---|
+//! | `std` | yes | std's `f64` functions; implies `alloc` |
+//! | `alloc` | with `std` | [`urdf`], the one item that allocates (a `String`) |
+//! | `libm` | no | the `f64` functions from the `libm` crate when `std` is off: the crate is then `#![no_std]` |
+//! | `libm-force` | no | `libm`'s functions even with `std`, so that a std build gives the `no_std` build's numbers bit for bit |
+//! | `serde` | no | `Serialize`/`Deserialize` for the parameter types, validated on loading |
+//!
+//! Without std, depend on it with `default-features = false, features = ["libm"]` (add
+//! `"alloc"` for the URDF export, `"serde"` for configuration files). Every model, plant and
+//! trait is then available, and nothing but [`urdf`] allocates.
+
+#![cfg_attr(not(feature = "std"), no_std)]
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!(
+    "sea-dynamics needs its `std` feature (the default) or, without std, its `libm` feature"
+);
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
 
 mod actuator;
 mod contact;
@@ -25,10 +49,12 @@ mod dynamics;
 mod error;
 mod kinematics;
 mod linalg;
+mod math;
 mod plant;
 mod state;
 mod task_space;
 mod two_link;
+#[cfg(feature = "alloc")]
 pub mod urdf;
 
 pub use actuator::{Sea, SeaParams};

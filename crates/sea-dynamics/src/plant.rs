@@ -9,8 +9,11 @@
 //! | [`JointSeaPlant`] | `M q̈ + C q̇ + G + Jᵀ τ_f = K_p(ϑ − q)` | `M_p ϑ̈ + K_p(ϑ − q) = u` | motor torques |
 //! | [`RigidPlant`] | `M q̈ + C q̇ + G + Jᵀ τ_f = u` | — | joint torques |
 //!
-//! The paper plant is the paper's (1) read in task space (`docs/math.md` §1): with `x = f(q)`
-//! and `J` invertible, its link side is exactly `M_x ẍ + C_x ẋ + G_x + τ_f = K_p(ϑ − x)`.
+//! The paper plant is the paper's (1) read in task space ([`docs/math.md` §1][math]): with
+//! `x = f(q)` and `J` invertible, its link side is exactly
+//! `M_x ẍ + C_x ẋ + G_x + τ_f = K_p(ϑ − x)`.
+//!
+//! [math]: https://docs.rs/impedance-ctrl/latest/impedance_ctrl/math/index.html#1-the-plant
 
 use nalgebra::SVector;
 

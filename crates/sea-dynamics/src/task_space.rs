@@ -7,7 +7,9 @@
 //! M_x = J⁻ᵀ M J⁻¹,   C_x = J⁻ᵀ (C − M J⁻¹ J̇) J⁻¹,   G_x = J⁻ᵀ G,
 //! ```
 //!
-//! and `Ṁ_x − 2 C_x` stays skew-symmetric (`docs/math.md` §1).
+//! and `Ṁ_x − 2 C_x` stays skew-symmetric ([`docs/math.md` §1][math]).
+//!
+//! [math]: https://docs.rs/impedance-ctrl/latest/impedance_ctrl/math/index.html#1-the-plant
 
 use nalgebra::{SMatrix, SVector};
 

@@ -5,14 +5,17 @@
 //! and gravity acts along −y. The end effector is the distal tip of link 2.
 
 use nalgebra::{Matrix2, Vector2};
+#[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
 use crate::error::{non_negative, positive};
+use crate::math;
 use crate::{DynamicsTerms, InverseKinematics, Kinematics, LinkDynamics, ModelError};
 
 /// How the mass of each link is distributed along it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum MassDistribution {
     /// Uniform slender rods: centre of mass at `l/2`, inertia `m l² / 12` about it.
     #[default]
@@ -22,8 +25,9 @@ pub enum MassDistribution {
 }
 
 /// Physical parameters of [`PlanarTwoLink`], in SI units.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct TwoLinkParams {
     /// Mass of link 1 `m1` (kg).
     pub m1: f64,
@@ -36,13 +40,15 @@ pub struct TwoLinkParams {
     /// Gravitational acceleration (m/s², along −y); 0 for a horizontal arm.
     pub gravity: f64,
     /// How the masses are distributed along the links.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub mass_distribution: MassDistribution,
 }
 
 impl TwoLinkParams {
     /// The paper's arm (Appendix C): m1 = 2.0 kg, m2 = 0.85 kg, l1 = 1.40 m, l2 = 1.24 m,
-    /// g = 9.81 m/s², uniform rods (the supplement does not say; see `docs/math.md`).
+    /// g = 9.81 m/s², uniform rods (the supplement does not say; see [`docs/math.md` §1][math]).
+    ///
+    /// [math]: https://docs.rs/impedance-ctrl/latest/impedance_ctrl/math/index.html#1-the-plant
     pub const PAPER: Self = Self {
         m1: 2.0,
         m2: 0.85,
@@ -58,8 +64,9 @@ impl TwoLinkParams {
 const REACH_SLACK_ULPS: f64 = 8.0;
 
 /// Elbow branch of the two-link inverse kinematics, named by the sign of `q2`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum Elbow {
     /// `q2 ∈ [0, π]`: link 2 turns counter-clockwise from link 1.
     Positive,
@@ -160,9 +167,9 @@ impl LinkDynamics<2> for PlanarTwoLink {
         crate::linalg::check_finite_vec("q", q)?;
         crate::linalg::check_finite_vec("qd", qd)?;
         let (a, b, d) = self.inertia_coefficients();
-        let (s2, c2) = q[1].sin_cos();
-        let c1 = q[0].cos();
-        let c12 = (q[0] + q[1]).cos();
+        let (s2, c2) = math::sin_cos(q[1]);
+        let c1 = math::cos(q[0]);
+        let c12 = math::cos(q[0] + q[1]);
         let h = b * s2;
         let [p, s] = self.links;
         let g = self.params.gravity;
@@ -181,7 +188,7 @@ impl LinkDynamics<2> for PlanarTwoLink {
     fn potential_energy(&self, q: &Vector2<f64>) -> Result<f64, ModelError> {
         crate::linalg::check_finite_vec("q", q)?;
         let [p, s] = self.links;
-        let (s1, s12) = (q[0].sin(), (q[0] + q[1]).sin());
+        let (s1, s12) = (math::sin(q[0]), math::sin(q[0] + q[1]));
         Ok(self.params.gravity
             * (p.mass * p.com * s1 + s.mass * (self.params.l1 * s1 + s.com * s12)))
     }
@@ -191,16 +198,16 @@ impl Kinematics<2> for PlanarTwoLink {
     /// `x = [l1 c1 + l2 c12, l1 s1 + l2 s12]`.
     fn forward(&self, q: &Vector2<f64>) -> Vector2<f64> {
         let (l1, l2) = (self.params.l1, self.params.l2);
-        let (s1, c1) = q[0].sin_cos();
-        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        let (s1, c1) = math::sin_cos(q[0]);
+        let (s12, c12) = math::sin_cos(q[0] + q[1]);
         Vector2::new(l1 * c1 + l2 * c12, l1 * s1 + l2 * s12)
     }
 
     /// `J = [[−l1 s1 − l2 s12, −l2 s12], [l1 c1 + l2 c12, l2 c12]]`, `det J = l1 l2 sin q2`.
     fn jacobian(&self, q: &Vector2<f64>) -> Matrix2<f64> {
         let (l1, l2) = (self.params.l1, self.params.l2);
-        let (s1, c1) = q[0].sin_cos();
-        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        let (s1, c1) = math::sin_cos(q[0]);
+        let (s12, c12) = math::sin_cos(q[0] + q[1]);
         Matrix2::new(-l1 * s1 - l2 * s12, -l2 * s12, l1 * c1 + l2 * c12, l2 * c12)
     }
 
@@ -208,8 +215,8 @@ impl Kinematics<2> for PlanarTwoLink {
     /// `ω = q̇1 + q̇2`.
     fn jacobian_dot(&self, q: &Vector2<f64>, qd: &Vector2<f64>) -> Matrix2<f64> {
         let (l1, l2) = (self.params.l1, self.params.l2);
-        let (s1, c1) = q[0].sin_cos();
-        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        let (s1, c1) = math::sin_cos(q[0]);
+        let (s12, c12) = math::sin_cos(q[0] + q[1]);
         let w = qd[0] + qd[1];
         Matrix2::new(
             -l1 * c1 * qd[0] - l2 * c12 * w,
@@ -243,15 +250,15 @@ impl InverseKinematics<2> for PlanarTwoLink {
         }
         let c2 = ((r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
         let q2 = match branch {
-            Elbow::Positive => c2.acos(),
-            Elbow::Negative => -c2.acos(),
+            Elbow::Positive => math::acos(c2),
+            Elbow::Negative => -math::acos(c2),
         };
-        let q1 = x[1].atan2(x[0]) - (l2 * q2.sin()).atan2(l1 + l2 * q2.cos());
+        let q1 = math::atan2(x[1], x[0]) - math::atan2(l2 * math::sin(q2), l1 + l2 * math::cos(q2));
         Ok(Vector2::new(q1, q2))
     }
 
     fn branch_of(&self, q: &Vector2<f64>) -> Elbow {
-        if q[1].sin() >= 0.0 {
+        if math::sin(q[1]) >= 0.0 {
             Elbow::Positive
         } else {
             Elbow::Negative

@@ -1,12 +1,14 @@
-//! The URDF export: well-formed XML, the tree and origins the crate documents, inertials equal
-//! to the model's `LinkInertial` values, and — read back by a small planar-chain evaluator
-//! written here — the same `M`, `G` and tip position as the crate, with gravity (0, −g, 0).
+//! The URDF export, read by `urdf-rs`: the tree and origins the crate documents, masses,
+//! lengths and positive-definite inertias consistent with the visual geometry, the crate's
+//! planar `M`, `C`, `G` (the test suite's own Lagrangian on the parsed numbers) and — read back
+//! by a small planar-chain evaluator written here — the same `M`, `G` and tip position as the
+//! crate, with gravity (0, −g, 0).
 
 mod common;
 
 use std::collections::HashMap;
 
-use nalgebra::{DMatrix, Matrix2, Vector2};
+use nalgebra::{Matrix2, RowVector2, Vector2};
 use sea_dynamics::urdf::to_urdf;
 use sea_dynamics::{Kinematics, LinkDynamics, MassDistribution, PlanarTwoLink, TwoLinkParams};
 
@@ -32,19 +34,7 @@ fn arms() -> Vec<PlanarTwoLink> {
     out
 }
 
-fn numbers(s: &str) -> Vec<f64> {
-    s.split_whitespace().map(|t| t.parse().unwrap()).collect()
-}
-
-fn attr<'a>(node: roxmltree::Node<'a, '_>, child: &str, name: &str) -> &'a str {
-    node.children()
-        .find(|n| n.has_tag_name(child))
-        .unwrap_or_else(|| panic!("<{child}> missing in <{}>", node.tag_name().name()))
-        .attribute(name)
-        .unwrap_or_else(|| panic!("{child}@{name} missing"))
-}
-
-/// A link's `<inertial>` (all zero for a link without one).
+/// A link's `<inertial>` (all zero for a link without one) and its visual cylinder.
 struct Inertial {
     mass: f64,
     /// Origin `xyz` of the inertial frame: the centre of mass in the link frame.
@@ -53,6 +43,8 @@ struct Inertial {
     diag: [f64; 3],
     /// `ixy, ixz, iyz`.
     off: [f64; 3],
+    /// `(radius, length)` of the visual cylinder, if the link has one.
+    cylinder: Option<(f64, f64)>,
 }
 
 /// A `<joint>`, keyed by its child link.
@@ -66,61 +58,63 @@ struct Joint {
 
 /// What the test reads back from the document.
 struct Parsed {
+    name: String,
     inertials: HashMap<String, Inertial>,
     joints: HashMap<String, Joint>,
 }
 
+/// The document read by `urdf-rs`, a URDF parser written independently of this crate.
 fn parse(xml: &str) -> Parsed {
-    let doc = roxmltree::Document::parse(xml).expect("well-formed XML");
-    let robot = doc.root_element();
-    assert!(robot.has_tag_name("robot"));
+    let robot = urdf_rs::read_from_string(xml).expect("a URDF document");
     let mut inertials = HashMap::new();
     let mut joints = HashMap::new();
-    for link in robot.children().filter(|n| n.has_tag_name("link")) {
-        let name = link.attribute("name").unwrap().to_owned();
-        if let Some(inertial) = link.children().find(|n| n.has_tag_name("inertial")) {
-            assert_eq!(numbers(attr(inertial, "origin", "rpy")), [0.0, 0.0, 0.0]);
-            let inertia = inertial
-                .children()
-                .find(|n| n.has_tag_name("inertia"))
-                .unwrap();
-            let get = |a: &str| inertia.attribute(a).unwrap().parse::<f64>().unwrap();
-            inertials.insert(
-                name,
-                Inertial {
-                    mass: attr(inertial, "mass", "value").parse().unwrap(),
-                    com: numbers(attr(inertial, "origin", "xyz")),
-                    diag: [get("ixx"), get("iyy"), get("izz")],
-                    off: [get("ixy"), get("ixz"), get("iyz")],
-                },
-            );
-        } else {
-            let none = Inertial {
-                mass: 0.0,
-                com: vec![0.0; 3],
-                diag: [0.0; 3],
-                off: [0.0; 3],
-            };
-            inertials.insert(name, none);
-        }
-    }
-    for joint in robot.children().filter(|n| n.has_tag_name("joint")) {
-        let kind = joint.attribute("type").unwrap().to_owned();
-        assert_eq!(numbers(attr(joint, "origin", "rpy")), [0.0, 0.0, 0.0]);
-        if kind != "fixed" {
-            assert_eq!(numbers(attr(joint, "axis", "xyz")), [0.0, 0.0, 1.0]);
-        }
-        joints.insert(
-            attr(joint, "child", "link").to_owned(),
-            Joint {
-                name: joint.attribute("name").unwrap().to_owned(),
-                kind,
-                parent: attr(joint, "parent", "link").to_owned(),
-                xyz: numbers(attr(joint, "origin", "xyz")),
+    for link in &robot.links {
+        let i = &link.inertial;
+        assert_eq!(
+            i.origin.rpy.0, [0.0; 3],
+            "inertial frame aligned with the link"
+        );
+        let cylinder = link.visual.iter().find_map(|v| match v.geometry {
+            urdf_rs::Geometry::Cylinder { radius, length } => Some((radius, length)),
+            _ => None,
+        });
+        inertials.insert(
+            link.name.clone(),
+            Inertial {
+                mass: i.mass.value,
+                com: i.origin.xyz.0.to_vec(),
+                diag: [i.inertia.ixx, i.inertia.iyy, i.inertia.izz],
+                off: [i.inertia.ixy, i.inertia.ixz, i.inertia.iyz],
+                cylinder,
             },
         );
     }
-    Parsed { inertials, joints }
+    for joint in &robot.joints {
+        assert_eq!(joint.origin.rpy.0, [0.0; 3]);
+        let kind = match joint.joint_type {
+            urdf_rs::JointType::Continuous => "continuous",
+            urdf_rs::JointType::Revolute => "revolute",
+            urdf_rs::JointType::Fixed => "fixed",
+            ref other => panic!("unexpected joint type {other:?}"),
+        };
+        if kind != "fixed" {
+            assert_eq!(joint.axis.xyz.0, [0.0, 0.0, 1.0]);
+        }
+        joints.insert(
+            joint.child.link.clone(),
+            Joint {
+                name: joint.name.clone(),
+                kind: kind.to_owned(),
+                parent: joint.parent.link.clone(),
+                xyz: joint.origin.xyz.0.to_vec(),
+            },
+        );
+    }
+    Parsed {
+        name: robot.name,
+        inertials,
+        joints,
+    }
 }
 
 impl Parsed {
@@ -169,8 +163,8 @@ impl Parsed {
                     th,
                 )
             };
-            let mut jv = DMatrix::zeros(2, 2);
-            let mut jw = DMatrix::zeros(1, 2);
+            let mut jv = Matrix2::zeros();
+            let mut jw = RowVector2::zeros();
             for i in 0..2 {
                 let e = if i == 0 { Vector2::x() } else { Vector2::y() };
                 let (pp, tp) = com_at(&(q + h * e));
@@ -178,8 +172,7 @@ impl Parsed {
                 jv.set_column(i, &((pp - pm) / (2.0 * h)));
                 jw[(0, i)] = (tp - tm) / (2.0 * h);
             }
-            let contrib = *mass * jv.transpose() * &jv + diag[2] * jw.transpose() * &jw;
-            m += Matrix2::from_iterator(contrib.iter().copied());
+            m += *mass * jv.transpose() * jv + diag[2] * jw.transpose() * jw;
             grav += *mass * g * Vector2::new(jv[(1, 0)], jv[(1, 1)]);
         }
         (m, grav)
@@ -187,12 +180,10 @@ impl Parsed {
 }
 
 #[test]
-fn document_is_well_formed_with_the_documented_tree() {
+fn document_has_the_documented_tree() {
     for arm in arms() {
-        let xml = to_urdf(&arm, "two_link");
-        let parsed = parse(&xml);
-        let doc = roxmltree::Document::parse(&xml).unwrap();
-        assert_eq!(doc.root_element().attribute("name"), Some("two_link"));
+        let parsed = parse(&to_urdf(&arm, "two_link"));
+        assert_eq!(parsed.name, "two_link");
         let mut links: Vec<_> = parsed.inertials.keys().cloned().collect();
         links.sort();
         assert_eq!(links, ["base_link", "end_effector", "link1", "link2"]);
@@ -219,10 +210,16 @@ fn document_is_well_formed_with_the_documented_tree() {
     }
 }
 
-/// The numbers in the document are the model's own (exactly: Rust prints the shortest string
-/// that parses back to the same f64), and they are what the mass distribution prescribes.
+/// MuJoCo's `mjMINVAL`: it refuses a moving body whose mass or principal moment is smaller.
+const MJ_MINVAL: f64 = 1e-15;
+
+/// Masses and centres of mass are the model's (exactly: Rust prints the shortest string that
+/// parses back to the same f64); each visual cylinder is the link (its length) with a 0.02 m
+/// radius; the inertia tensors are diagonal, positive-definite and physically valid, with the
+/// values the module documents: a uniform rod's `ixx` the visual cylinder's `m r² / 2` and
+/// `iyy = izz = m l² / 12`; a point mass a sphere of radius 1 µm, `2/5 m ρ²` about every axis.
 #[test]
-fn inertials_match_the_model() {
+fn masses_lengths_and_inertias() {
     for arm in arms() {
         let parsed = parse(&to_urdf(&arm, "two_link"));
         let p = arm.params();
@@ -236,27 +233,95 @@ fn inertials_match_the_model() {
                 com,
                 diag,
                 off,
+                cylinder,
             } = &parsed.inertials[name];
+            assert_eq!(*m, mass);
             assert_eq!(*m, model.mass);
             assert_eq!(com, &[model.com, 0.0, 0.0]);
-            assert_eq!(
-                diag,
-                &[0.0, model.inertia, model.inertia],
-                "slender rod along x"
-            );
+            let (radius, visual_length) = cylinder.expect("a visual cylinder");
+            assert_eq!((radius, visual_length), (0.02, length));
             assert_eq!(off, &[0.0; 3]);
-            let (com_expected, izz_expected) = match p.mass_distribution {
-                MassDistribution::UniformRods => (length / 2.0, mass * length * length / 12.0),
-                MassDistribution::DistalPointMasses => (length, 0.0),
+            let expected = match p.mass_distribution {
+                MassDistribution::UniformRods => {
+                    assert!((com[0] - length / 2.0).abs() < 1e-15);
+                    let rod = mass * length * length / 12.0;
+                    [mass * radius * radius / 2.0, rod, rod]
+                }
+                MassDistribution::DistalPointMasses => {
+                    assert_eq!(com[0], length);
+                    [0.4 * mass * 1e-12; 3]
+                }
             };
-            assert_eq!(*m, mass);
-            assert!((com[0] - com_expected).abs() < 1e-15);
-            assert!((diag[2] - izz_expected).abs() < 1e-15 * (1.0 + izz_expected));
+            for (got, want) in diag.iter().zip(expected) {
+                assert!(
+                    (got - want).abs() <= 1e-15 * want,
+                    "{name}: {diag:?} vs {expected:?}"
+                );
+            }
+            assert!(diag.iter().all(|&d| d > MJ_MINVAL), "{name}: {diag:?}");
+            let [a, b, c] = *diag;
+            assert!(a <= b + c && b <= a + c && c <= a + b, "{name}: {diag:?}");
         }
     }
 }
 
-/// Loading the URDF with gravity (0, −g, 0) gives the crate's `M`, `G` and tip position.
+/// The planar dynamics of the export are the crate's: `M`, `C` and `G` about z, computed from
+/// the URDF's masses, centres of mass, `izz` and joint offsets by the test suite's own
+/// Lagrangian (`common::Reference`, kinetic energy of the link centres of mass), match the
+/// crate's `M`, `C`, `G`. For point masses, `M` is larger by the spheres' constant
+/// `2/5 m ρ²` terms and nothing else: `M_urdf − M` is the same at every `q`, so `Ṁ`, hence `C`,
+/// is unchanged; `U`, hence `G`, is unchanged exactly.
+#[test]
+fn planar_dynamics_are_the_models() {
+    let qs: Vec<Vector2<f64>> = (0..40)
+        .map(|k| {
+            let t = f64::from(k);
+            Vector2::new(0.37 * t - 6.0, 5.0 - 0.29 * t)
+        })
+        .collect();
+    for arm in arms() {
+        let parsed = parse(&to_urdf(&arm, "two_link"));
+        let p = arm.params();
+        let link = |n: &str| &parsed.inertials[n];
+        let reference = common::Reference {
+            m: [link("link1").mass, link("link2").mass],
+            l: [
+                parsed.joints["link2"].xyz[0],
+                parsed.joints["end_effector"].xyz[0],
+            ],
+            lc: [link("link1").com[0], link("link2").com[0]],
+            inertia: [link("link1").diag[2], link("link2").diag[2]],
+            g: p.gravity,
+        };
+        let sphere_bound = match p.mass_distribution {
+            MassDistribution::UniformRods => 0.0,
+            MassDistribution::DistalPointMasses => 0.4 * (p.m1 + p.m2) * 1e-12,
+        };
+        let offset = |q: &Vector2<f64>| {
+            reference.inertia(q) - arm.dynamics(q, &Vector2::zeros()).unwrap().inertia
+        };
+        let first = offset(&qs[0]);
+        for q in &qs {
+            let t = arm.dynamics(q, &Vector2::zeros()).unwrap();
+            let rounding = 1e-14 * (1.0 + t.inertia.amax());
+            let d = offset(q);
+            assert!(d.amax() <= sphere_bound + rounding, "M offset {d}");
+            assert!(
+                (d - first).amax() <= rounding,
+                "M offset varies with q: {d} vs {first}"
+            );
+            let du = reference.potential_energy(q) - arm.potential_energy(q).unwrap();
+            assert!(du.abs() <= 1e-14 * (1.0 + p.gravity * (p.m1 + p.m2) * (p.l1 + p.l2)));
+        }
+        if sphere_bound > 0.0 {
+            // The spheres are there (MuJoCo needs them), and they are all that differs.
+            assert!(first.amax() > 0.5 * 0.4 * p.m2 * 1e-12, "{first}");
+        }
+    }
+}
+
+/// Loading the URDF with gravity (0, −g, 0) gives the crate's `M`, `G` and tip position, by a
+/// chain evaluator that differentiates the parsed link poses.
 #[test]
 fn reloaded_chain_gives_the_same_dynamics() {
     let qs = [
@@ -290,7 +355,6 @@ fn reloaded_chain_gives_the_same_dynamics() {
 #[test]
 fn robot_name_is_escaped() {
     let name = r#"arm <1> & "two" 'links'"#;
-    let xml = to_urdf(&PlanarTwoLink::paper(), name);
-    let doc = roxmltree::Document::parse(&xml).expect("well-formed XML");
-    assert_eq!(doc.root_element().attribute("name"), Some(name));
+    let parsed = parse(&to_urdf(&PlanarTwoLink::paper(), name));
+    assert_eq!(parsed.name, name);
 }
