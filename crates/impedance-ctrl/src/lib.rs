@@ -3,8 +3,8 @@
 //! neural-network law ((16)–(18)), and a consistent backstepping variant of each, with the
 //! rigid-robot counterpart of every law for comparison.
 //!
-//! The maths, with the supplement's inconsistencies and how they are resolved, is in
-//! `docs/math.md` of the repository. One type, [`ImpedanceController`], implements every law;
+//! The maths, with the supplement's inconsistencies and how they are resolved, is in [`math`]
+//! (`docs/math.md` of the repository). One type, [`ImpedanceController`], implements every law;
 //! it is generic over the link compensation `h = M Ȧ + C A + G`: from a model
 //! ([`ModelCompensation`], any [`sea_dynamics::LinkDynamics`]) or learnt
 //! ([`NnCompensation`]).
@@ -43,3 +43,6 @@ pub use start_blend::StartBlend;
 #[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
+
+#[doc = include_str!("../docs/math.md")]
+pub mod math {}

@@ -17,8 +17,10 @@ pub use plotters::style::RGBColor;
 use crate::output::{publish, write_atomic};
 use crate::trace::TraceRow;
 
-/// DejaVu Sans (Bitstream Vera licence, `assets/DejaVuSans-LICENSE.txt`).
-static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+/// DejaVu Sans (Bitstream Vera licence, `assets/DejaVuSans-LICENSE.txt`), subset to Latin-1,
+/// Greek, combining marks, punctuation, arrows and mathematical operators by
+/// `tools/subset_font.sh` (100 KB instead of 760 KB; other characters draw as a box).
+static FONT: &[u8] = include_bytes!("../assets/DejaVuSans-subset.ttf");
 /// Pixel width of a figure, and height per panel.
 const WIDTH: u32 = 1000;
 const PANEL_HEIGHT: u32 = 300;
@@ -243,4 +245,32 @@ fn padded((lo, hi): (f64, f64), top: f64) -> Range<f64> {
     let (lo, hi) = if lo > hi { (0.0, 1.0) } else { (lo, hi) };
     let span = (hi - lo).max(1e-6);
     lo - 0.05 * span..hi + top * span
+}
+
+#[cfg(test)]
+mod font_tests {
+    use ab_glyph::{Font, FontRef};
+
+    /// The subset font has a glyph for every character its ranges promise (the figures' text
+    /// uses Latin letters, digits, Greek, `·`, `×`, `²`, `…`, `−`, `‖`, dots above), and none
+    /// outside them.
+    #[test]
+    fn subset_font_covers_its_ranges() {
+        let font = FontRef::try_from_slice(super::FONT).expect("a valid TrueType font");
+        let promised = (' '..='~')
+            .chain('À'..='ÿ')
+            .chain('Α'..='Ω')
+            .filter(|&c| c != '\u{3a2}') // no capital final sigma in Unicode
+            .chain('α'..='ω')
+            .chain("ϑφ·×²³µ°±…−‖≤≥≈∞∂∇√∑∫→←\u{307}\u{308}ₓ⁻¹".chars());
+        for c in promised {
+            assert_ne!(
+                font.glyph_id(c).0,
+                0,
+                "no glyph for {c:?} (U+{:04X})",
+                c as u32
+            );
+        }
+        assert_eq!(font.glyph_id('中').0, 0, "a character outside the subset");
+    }
 }
