@@ -9,12 +9,12 @@
 //! `fhan`), tracking `u` and its backward-difference rate: a near-fastest motion to `u` with
 //! `|p̈| ≤ r` and no overshoot, critically damped at `ω_n` near the target; optionally it
 //! also feeds forward a fraction `κ` of the input's backward-difference acceleration, which
-//! removes its small-signal lag (`docs/math.md` §3.5).
+//! removes its small-signal lag ([`docs/math.md`](crate::math) §3.5).
 //!
 //! At step `k` the law uses `ϑ_d = p_k`, `ϑ̇_d = ṗ_k` and, for `ϑ̈_d`, the *interval-mean*
 //! acceleration `(ṗ_{k+1} − ṗ_k) / dt` over the coming hold interval, which is causal because
 //! `ṗ_{k+1}` follows from the current input. Feeding forward the instantaneous `p̈_k` instead
-//! destabilises fast filters at 1 kHz (`docs/math.md` §3).
+//! destabilises fast filters at 1 kHz ([`docs/math.md`](crate::math) §3).
 
 use nalgebra::{Matrix2, SVector, Vector2};
 
@@ -132,7 +132,7 @@ impl<const N: usize> CommandFilter<N> {
     /// checked by the caller): the time-optimal tracker `fhan` of the input `u` and its rate
     /// `(u_k − u_{k−1})/dt`, whose small-signal part is critically damped at `ω_n` (`ζ` is not
     /// used). It bounds the actuator effort `M_p ϑ̈_d` the filter asks for without the
-    /// overshoot that clipping a linear filter's acceleration causes (`docs/math.md` §3.5).
+    /// overshoot that clipping a linear filter's acceleration causes ([`docs/math.md`](crate::math) §3.5).
     pub fn with_acceleration_limit(mut self, r: f64) -> Self {
         self.acceleration_limit = Some(r);
         self
@@ -144,7 +144,7 @@ impl<const N: usize> CommandFilter<N> {
     /// With `κ = 1` the error `p − u` obeys, inside the linear zone, the critically damped
     /// `ë = −ω_n² e − 2ω_n ė` exactly (up to the differences), so the filter follows any
     /// smooth input without the phase lag that the feedback-only tracker has at frequencies
-    /// near `ω_n` (`docs/math.md` §3.5).
+    /// near `ω_n` ([`docs/math.md`](crate::math) §3.5).
     pub fn with_acceleration_feedforward(mut self, kappa: f64) -> Self {
         self.acceleration_feedforward = kappa;
         self

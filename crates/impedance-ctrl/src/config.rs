@@ -9,7 +9,7 @@ use crate::contact_onset::ContactOnset;
 use crate::impedance::ImpedanceTarget;
 use crate::matrix_spec::{MatrixSpec, non_negative, positive};
 
-/// Which reading of the paper's laws to implement (`docs/math.md` §3).
+/// Which reading of the paper's laws to implement ([`docs/math.md`](crate::math) §3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Form {
@@ -166,7 +166,7 @@ pub struct ControllerConfig {
     pub start_blend: Option<f64>,
     /// Feed the measured force back (the impedance law as designed). `false` gives a
     /// controller that does not expect contact: `τ_f` is taken as 0 in every term, a plain
-    /// position law, for the first-impact comparison (`docs/math.md` §5).
+    /// position law, for the first-impact comparison ([`docs/math.md`](crate::math) §5).
     #[serde(default = "default_true")]
     pub force_feedback: bool,
     /// Stiffness of the stiffest wall the robot is expected to meet (N/m): when given, the
@@ -175,7 +175,7 @@ pub struct ControllerConfig {
     pub expected_wall_stiffness: Option<f64>,
     /// For SEAs acting in joint coordinates (measurements with a [`crate::Transmission`]): a
     /// bound `b ≥ ‖J⁻ᵀ K_p‖₂` over the workspace. The consistent law's condition then reads
-    /// `β_ϑ P > ½ b² λ_min(K_1)⁻¹ I` and is checked so (`docs/math.md` §3.2). `None` (the
+    /// `β_ϑ P > ½ b² λ_min(K_1)⁻¹ I` and is checked so ([`docs/math.md`](crate::math) §3.2). `None` (the
     /// default): the condition of the task-level SEA, `J = I`, `β_ϑ P > ½ K_p K_1⁻¹ K_p`,
     /// which says nothing about a joint-space SEA.
     #[serde(default)]
@@ -373,7 +373,7 @@ impl ControllerConfig {
         })
     }
 
-    /// The consistent SEA law's coupling condition for the link gain `k1` (`docs/math.md`
+    /// The consistent SEA law's coupling condition for the link gain `k1` ([`docs/math.md`](crate::math)
     /// §3.2): `β_ϑ P − ½ K_p K_1⁻¹ K_p ≻ 0` (task-level SEA, `J = I`), or with
     /// [`Self::coupling_gain_bound`] `b`, `β_ϑ P − ½ b² λ_min(K_1)⁻¹ I ≻ 0`. A failure is
     /// reported on `field`.

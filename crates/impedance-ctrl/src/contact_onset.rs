@@ -12,11 +12,11 @@
 //! ```
 //!
 //! with `t_o` the onset (the first sample with `‖τ_f‖ > f_th` after one without). `K_1,o = D_d`
-//! cancels the force term of `ϑ_d` at onset. The Lyapunov bound of `docs/math.md` §3.2 holds
+//! cancels the force term of `ϑ_d` at onset. The Lyapunov bound of [`docs/math.md`](crate::math) §3.2 holds
 //! for every `K_1(t)` on the segment between `K_1,o` and `K_1` when it holds at both ends (the
 //! matrix inverse is operator-convex, `λ_min` concave), which
 //! [`crate::ControllerConfig::validate`] checks; `V` itself does not contain `K_1`, so a
-//! time-varying gain adds no term to `V̇` (`docs/math.md` §3.5).
+//! time-varying gain adds no term to `V̇` ([`docs/math.md`](crate::math) §3.5).
 
 use nalgebra::{SMatrix, SVector};
 

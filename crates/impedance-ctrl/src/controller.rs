@@ -10,8 +10,8 @@
 //! with `h = M Ȧ + C A + G` from the compensation (model or NN), `c = I` (A15 as printed) or
 //! `K_1` (derived), `r_s = −K_q ψ(s)` the robust term, and `ϑ_d, ϑ̇_d, ϑ̈_d` from the command
 //! filter. NN weights adapt on `η` in the literal SEA law and on `z` otherwise
-//! (`docs/math.md` §3–§4). With a contact-onset schedule ([`crate::ContactOnset`]) the
-//! consistent laws use `K_1(t)` in place of `K_1` (`docs/math.md` §3.5).
+//! ([`docs/math.md`](crate::math) §3–§4). With a contact-onset schedule ([`crate::ContactOnset`]) the
+//! consistent laws use `K_1(t)` in place of `K_1` ([`docs/math.md`](crate::math) §3.5).
 //!
 //! `q_a` is where the SEA's spring meets the link in actuator coordinates and `Jᵀ` maps task
 //! forces to actuator forces ([`Measurement::sea_link_position`],
@@ -181,7 +181,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     }
 
     /// Refuses a joint transmission for the literal SEA law (A9 is defined in task
-    /// coordinates only, `docs/math.md` §3.1).
+    /// coordinates only, [`docs/math.md`](crate::math) §3.1).
     fn check_coordinates(&self, m: &Measurement<N>) -> Result<(), ControlError> {
         let literal_sea = self.params.sea.is_some() && self.params.form == Form::Literal;
         if literal_sea && m.transmission().is_some() {
@@ -416,7 +416,7 @@ pub struct ActuatorErrors<const N: usize> {
 }
 
 /// Virtual control of the consistent law in actuator coordinates, `ϑ_d = q_a + K_p⁻¹ u_a`
-/// (`docs/math.md` §3.2). `q_a` is where the spring meets the link and `u_a` the actuator-side
+/// ([`docs/math.md`](crate::math) §3.2). `q_a` is where the spring meets the link and `u_a` the actuator-side
 /// force the link should receive: `u_a = Jᵀ u_x` with `u_x = h + τ_f − K_1 z` (plus the robust
 /// term), exactly the command of the rigid law. For the paper's task-level SEA `q_a = x` and
 /// `u_a = u_x`; for one SEA per joint `q_a = q_j` and `J` the arm's Jacobian
@@ -430,7 +430,7 @@ pub fn consistent_virtual_control<const N: usize>(
     q_a + sea.stiffness_inv * u_a
 }
 
-/// Command of the consistent SEA law in actuator coordinates (`docs/math.md` §3.2):
+/// Command of the consistent SEA law in actuator coordinates ([`docs/math.md`](crate::math) §3.2):
 /// `τ = K_p(ϑ − q_a) + M_p(ϑ̈_d − β ϑ̃̇) − K_2 η − P ϑ̃` with `η = ϑ̃̇ + β ϑ̃`, which gives
 /// `M_p η̇ = −K_2 η − P ϑ̃` on the actuator `M_p ϑ̈ + K_p(ϑ − q_a) = τ`; `q_a` is the link
 /// position in actuator coordinates (`x` for the task-level SEA, `q_j` for joint SEAs).

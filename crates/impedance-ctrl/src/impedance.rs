@@ -2,7 +2,7 @@
 //!
 //! `z = ė + T e − τ_rl` with `T = D_d⁻¹ K_d` and `τ_rl = −D_d⁻¹ τ_f` gives
 //! `D_d z = D_d ė + K_d e + τ_f`: driving `z` to zero realises the target impedance
-//! (`docs/math.md` §2).
+//! ([`docs/math.md`](crate::math) §2).
 
 use nalgebra::{SMatrix, SVector};
 
@@ -48,7 +48,7 @@ impl<const N: usize> ImpedanceTarget<N> {
 
     /// The pole of the contact direction, `(K_d + k_w) / D_d` (rad/s), for a wall of stiffness
     /// `k_w` along a principal direction of isotropic gains: the speed at which the closed loop
-    /// must settle the penetration (`docs/math.md` §3).
+    /// must settle the penetration ([`docs/math.md`](crate::math) §3).
     pub fn contact_pole(&self, wall_stiffness: f64) -> f64 {
         let kd = self.stiffness.diagonal().max();
         let dd = self.damping.diagonal().min();

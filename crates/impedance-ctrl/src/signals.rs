@@ -4,7 +4,7 @@ use nalgebra::{SMatrix, SVector};
 
 /// The actuator state of an SEA-driven robot: `ϑ`, `ϑ̇`, and where the SEAs act.
 ///
-/// Two kinds of SEA are served (`docs/math.md` §1):
+/// Two kinds of SEA are served ([`docs/math.md`](crate::math) §1):
 ///
 /// - `transmission: None`: the paper's task-level SEA, `M_p ϑ̈ + K_p(ϑ − x) = τ` with `ϑ` a
 ///   point in the law's (task) coordinates, joined by the spring to the measured position `x`
@@ -26,7 +26,7 @@ pub struct ActuatorState<const N: usize> {
 /// The link as an SEA acting in joint coordinates sees it: the joint angles and the Jacobian.
 ///
 /// With `ẋ = J q̇_j`, a task force `f` at the end effector is statically equivalent to the joint
-/// torques `Jᵀ f`: the consistent law asks the springs for `Jᵀ u_x` (`docs/math.md` §3.2).
+/// torques `Jᵀ f`: the consistent law asks the springs for `Jᵀ u_x` ([`docs/math.md`](crate::math) §3.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transmission<const N: usize> {
     /// The link position in actuator coordinates: the joint angles `q_j` (rad).
@@ -80,7 +80,7 @@ pub struct Reference<const N: usize> {
     pub qdd: SVector<f64, N>,
 }
 
-/// Internal signals of the last step, readable without allocation (`docs/math.md` §2).
+/// Internal signals of the last step, readable without allocation ([`docs/math.md`](crate::math) §2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Diagnostics<const N: usize> {
     /// Tracking error `e = q − q_d` against the reference the law tracks (during a soft start,

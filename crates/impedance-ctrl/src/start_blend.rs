@@ -6,7 +6,7 @@
 //! tracks `q_r = q_d + s(t/T_b) (e₀ + ė₀ t)` with `e₀ = q(0) − q_d(0)`, `ė₀ = q̇(0) − q̇_d(0)`
 //! and the septic `s(τ) = 1 − 35τ⁴ + 84τ⁵ − 70τ⁶ + 20τ⁷` (`s(0) = 1`, `s(1) = 0`, first to
 //! third derivatives zero at both ends): `q_r(0) = q(0)`, `q̇_r(0) = q̇(0)`, so `z(0) = 0`, and
-//! `q_r = q_d` from `T_b` on (`docs/math.md` §3.5). The third derivative matters because the
+//! `q_r = q_d` from `T_b` on ([`docs/math.md`](crate::math) §3.5). The third derivative matters because the
 //! virtual control contains `q̈_r` (through `Ȧ`): with a continuous jerk its rate is
 //! continuous, and a command filter that feeds forward its input's acceleration sees no
 //! impulse when the blend ends.

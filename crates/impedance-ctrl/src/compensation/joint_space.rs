@@ -1,5 +1,5 @@
 //! A compensation in the arm's joint coordinates for a law in task coordinates
-//! (`docs/math.md` §4, *Coordinates of the network*).
+//! ([`docs/math.md`](crate::math) §4, *Coordinates of the network*).
 //!
 //! The task-space terms `M_x = J⁻ᵀ M J⁻¹` and `G_x = J⁻ᵀ G` grow without bound near a
 //! singularity and vary fast around it, while the joint-space `M(q)`, `C(q, q̇)`, `G(q)` of a
@@ -19,7 +19,7 @@ use crate::ControlError;
 /// `(q, q̇, q̇_r, q̈_r)`: `q` by inverse kinematics on the view's branch, `q̇ = J⁻¹ ẋ`,
 /// `q̇_r = J⁻¹ A`, `q̈_r = J⁻¹(Ȧ − J̇ q̇_r)`; and it returns `h = J⁻ᵀ h_q` with
 /// `h_q = M q̈_r + C q̇_r + G` the joint-space estimate. For the true joint-space terms this is
-/// exactly `M_x Ȧ + C_x A + G_x` (`docs/math.md` §1 *Check*). An adaptation signal `s` is
+/// exactly `M_x Ȧ + C_x A + G_x` ([`docs/math.md`](crate::math) §1 *Check*). An adaptation signal `s` is
 /// passed on as `J⁻¹ s`: the Lyapunov cross term `zᵀ(ĥ − h) = (J⁻¹ z)ᵀ(ĥ_q − h_q)` is then
 /// cancelled as in task space. A learning `L` (an [`super::NnCompensation`]) scales the joint
 /// signals (rad, rad/s, rad/s²) with its own input scaling.

@@ -6,7 +6,7 @@
 //! their `2N² + N` rows are stacked in one [`WeightBlock`] (`M̂` row-major, then `Ĉ`, then
 //! `Ĝ`): one weight pass groups rows across the three, which separate blocks cannot
 //! (`crates/rbfnn/README.md`, *Measured speed*). The inputs are scaled into the
-//! centre box before evaluation (`docs/math.md` §4): `Z = [(q − q₀)/s_q, q̇/s_v, A/s_A,
+//! centre box before evaluation ([`docs/math.md`](crate::math) §4): `Z = [(q − q₀)/s_q, q̇/s_v, A/s_A,
 //! Ȧ/s_Ȧ, 1]`.
 
 use nalgebra::SVector;
@@ -65,7 +65,7 @@ pub struct NnConfig {
     pub coordinates: NnCoordinates,
 }
 
-/// Where the network's `M̂, Ĉ, Ĝ` live (`docs/math.md` §4, *Coordinates of the network*).
+/// Where the network's `M̂, Ĉ, Ĝ` live ([`docs/math.md`](crate::math) §4, *Coordinates of the network*).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum NnCoordinates {

@@ -2,7 +2,7 @@
 //! paper's task-level SEA, without SEA, or with one SEA per joint; named
 //! `<law>-<form>-<sea|rigid|joint-sea>`, e.g. `model-consistent-sea`. The eight paper variants
 //! come first; the joint-SEA plant runs the consistent form only (the literal A9 is defined
-//! for the task-level SEA alone, `docs/math.md` §3.1).
+//! for the task-level SEA alone, [`docs/math.md`](impedance_ctrl::math) §3.1).
 
 use std::fmt;
 
