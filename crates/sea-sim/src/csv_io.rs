@@ -38,11 +38,11 @@ pub enum CsvError {
         source: csv::Error,
     },
     /// The header is not exactly the expected one.
-    #[error("line 1: header must be exactly `{expected}`, found `{found}`")]
+    #[error("line 1: header must be exactly `{expected}`, found `{}`", crate::limits::excerpt(found))]
     Header {
         /// The header required.
         expected: String,
-        /// The header found.
+        /// The header found (cut in the message when long).
         found: String,
     },
     /// A row has the wrong number of fields.
@@ -56,7 +56,7 @@ pub enum CsvError {
         found: usize,
     },
     /// A field is not a number.
-    #[error("line {line}, column {column} (`{name}`): `{text}` is not a number")]
+    #[error("line {line}, column {column} (`{name}`): `{}` is not a number", crate::limits::excerpt(text))]
     NotANumber {
         /// The row's line.
         line: u64,
@@ -64,7 +64,7 @@ pub enum CsvError {
         column: usize,
         /// The column's name.
         name: String,
-        /// The field's text.
+        /// The field's text (cut in the message when long).
         text: String,
     },
     /// A field is NaN or infinite.

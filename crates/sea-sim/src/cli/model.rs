@@ -139,7 +139,55 @@ fn array<const N: usize>(v: &SVector<f64, N>) -> [f64; N] {
     std::array::from_fn(|i| v[i])
 }
 
+/// The largest joint angle `model eval` accepts (rad): beyond it the spacing of `f64`s
+/// exceeds 1e-10 rad and sines and cosines of the angle lose their meaning.
+const MAX_ANGLE: f64 = 1e6;
+
+impl Evaluation {
+    /// The first entry that is not finite, by name.
+    fn first_non_finite(&self) -> Option<&'static str> {
+        let flat = |m: &[[f64; N]; N]| m.iter().flatten().copied().collect::<Vec<_>>();
+        [
+            ("M", flat(&self.m)),
+            ("C", flat(&self.c)),
+            ("G", self.g.to_vec()),
+            ("x", self.x.to_vec()),
+            ("J", flat(&self.j)),
+            ("Jdot_qd", self.jdot_qd.to_vec()),
+            ("Mx", flat(&self.mx)),
+            ("Cx", flat(&self.cx)),
+            ("Gx", self.gx.to_vec()),
+        ]
+        .into_iter()
+        .find(|(_, v)| v.iter().any(|x| !x.is_finite()))
+        .map(|(name, _)| name)
+    }
+}
+
 fn evaluate(arm: PlanarTwoLink, q: Vector2<f64>, qd: Vector2<f64>) -> Result<Evaluation, CliError> {
+    if let Some(a) = q.iter().find(|a| a.abs() > MAX_ANGLE) {
+        return Err(CliError::Usage(format!(
+            "--q: {a:e} rad is too large an angle to evaluate (neighbouring f64 values are {:.1e} \
+             rad apart there); give angles within ±{MAX_ANGLE:e} rad, e.g. reduced modulo 2π",
+            a.abs() * f64::EPSILON
+        )));
+    }
+    let evaluation = evaluate_terms(arm, q, qd)?;
+    match evaluation.first_non_finite() {
+        Some(name) => Err(CliError::Usage(format!(
+            "--qd: the dynamics overflow at q = [{:e}, {:e}] rad, qd = [{:e}, {:e}] rad/s \
+             (`{name}` is not finite); give smaller rates",
+            q[0], q[1], qd[0], qd[1]
+        ))),
+        None => Ok(evaluation),
+    }
+}
+
+fn evaluate_terms(
+    arm: PlanarTwoLink,
+    q: Vector2<f64>,
+    qd: Vector2<f64>,
+) -> Result<Evaluation, CliError> {
     let joint = arm.dynamics(&q, &qd)?;
     let task = TaskSpace::new(arm, arm.branch_of(&q)).at_joint(&q, &qd)?;
     Ok(Evaluation {

@@ -6,22 +6,25 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use rayon::prelude::*;
-use sea_sim::output::write_atomic;
+use sea_sim::output::{OutputDir, write_atomic};
 use sea_sim::plot::Figure;
 use sea_sim::scenario::{
     Actuation, Law, PlantMismatch, Scenario, ScenarioSummary, Variant, VariantRun,
 };
 
-use super::{CliError, progress_bar};
+use super::{CliError, Status, progress_bar};
 
 /// Arguments of `sea-sim run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Scenario file (TOML); the embedded paper scenario when omitted.
     config: Option<PathBuf>,
-    /// Output folder (created if missing).
+    /// Output folder: created, or replaced whole when it holds an earlier sea-sim output.
     #[arg(long)]
     out: PathBuf,
+    /// Replace `--out` even when it holds files no sea-sim run wrote (they are deleted).
+    #[arg(long)]
+    force: bool,
     /// Run only this variant (repeatable); all ten by default.
     #[arg(long = "variant", value_name = "NAME")]
     variants: Vec<String>,
@@ -53,13 +56,14 @@ pub(super) fn select(names: &[String]) -> Result<Vec<Variant>, CliError> {
         .collect()
 }
 
-pub fn run(args: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
+pub fn run(args: RunArgs, out: &mut dyn Write) -> Result<Status, CliError> {
     let mut scenario = load(args.config.as_deref())?;
     if let Some(d) = args.duration {
         scenario.set_duration(d)?;
     }
     let variants = select(&args.variants)?;
-    std::fs::create_dir_all(&args.out).map_err(|e| CliError::path(&args.out, e))?;
+    let inputs: Vec<&Path> = args.config.as_deref().into_iter().collect();
+    let dir = OutputDir::prepare(&args.out, args.force, &inputs)?;
     let steps = scenario.loop_config().steps;
     let bar = progress_bar((steps * variants.len()) as u64, "simulating");
     let tick = |n: usize| bar.inc(n as u64);
@@ -68,26 +72,28 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .map(|&v| scenario.run_variant(v, &PlantMismatch::NOMINAL, &tick))
         .collect::<Result<Vec<_>, _>>()?;
     bar.finish_and_clear();
+    // Errors name the output folder, never the staging folder the files go to first.
+    let failed = |e| CliError::path(dir.target(), sea_sim::output::plain(e));
     for r in &runs {
-        let path = args.out.join(format!("{}.csv", r.variant));
-        write_atomic(&path, |w| r.trace.write_csv(w)).map_err(|e| CliError::path(&path, e))?;
+        let path = dir.path().join(format!("{}.csv", r.variant));
+        write_atomic(&path, |w| r.trace.write_csv(w)).map_err(failed)?;
     }
     let summary = ScenarioSummary {
         scenario: scenario.config.name.clone(),
         variants: runs.iter().map(|r| r.summary.clone()).collect(),
     };
-    let path = args.out.join("summary.json");
     let json = serde_json::to_string_pretty(&summary)?;
-    write_atomic(&path, |w| writeln!(w, "{json}")).map_err(|e| CliError::path(&path, e))?;
+    write_atomic(&dir.path().join("summary.json"), |w| writeln!(w, "{json}")).map_err(failed)?;
     for law in [Law::Model, Law::Nn] {
-        write_figure(&runs, law, &args.out)?;
+        write_figure(&runs, law, dir.path()).map_err(failed)?;
     }
+    dir.commit()?;
     print_table(&summary, out)?;
-    Ok(())
+    Ok(Status::of(&summary.variants))
 }
 
 /// Figure 1 for `law` (consistent form), when both its SEA and rigid variants ran.
-fn write_figure(runs: &[VariantRun], law: Law, dir: &Path) -> Result<(), CliError> {
+fn write_figure(runs: &[VariantRun], law: Law, dir: &Path) -> std::io::Result<()> {
     let find = |actuation| {
         runs.iter().find(|r| {
             r.variant
@@ -108,9 +114,7 @@ fn write_figure(runs: &[VariantRun], law: Law, dir: &Path) -> Result<(), CliErro
         rigid: rigid.trace.rows(),
     };
     let stem = format!("figure1-{name}");
-    figure
-        .write(dir, &stem)
-        .map_err(|e| CliError::path(&dir.join(stem), e))
+    figure.write(dir, &stem)
 }
 
 /// The summary as a fixed-width table.
@@ -120,7 +124,7 @@ fn print_table(s: &ScenarioSummary, out: &mut dyn Write) -> Result<(), CliError>
     };
     writeln!(
         out,
-        "{:<26} {:>7} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10} {:>9} {:>8}",
+        "{:<26} {:>17} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10} {:>9} {:>8}",
         "variant",
         "bounded",
         "free rms",
@@ -134,16 +138,16 @@ fn print_table(s: &ScenarioSummary, out: &mut dyn Write) -> Result<(), CliError>
     )?;
     writeln!(
         out,
-        "{:<26} {:>7} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10} {:>9} {:>8}",
+        "{:<26} {:>17} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10} {:>9} {:>8}",
         "", "", "mm", "mm", "mm", "%", "N", "", "", "s"
     )?;
     for v in &s.variants {
         let m = &v.metrics;
         writeln!(
             out,
-            "{:<26} {:>7} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10.1} {:>9} {:>8.3}",
+            "{:<26} {:>17} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10.1} {:>9} {:>8.3}",
             v.name,
-            if v.bounded { "yes" } else { "NO" },
+            verdict(v),
             opt(m.tracking_rms_free_m, 1e3),
             opt(m.tracking_max_free_m, 1e3),
             opt(m.tracking_rms_contact_m, 1e3),
@@ -157,5 +161,23 @@ fn print_table(s: &ScenarioSummary, out: &mut dyn Write) -> Result<(), CliError>
             writeln!(out, "  {}: {e}", v.name)?;
         }
     }
+    if s.variants.iter().any(|v| v.expected_failure) {
+        writeln!(
+            out,
+            "(expected: the scenario runs this variant to show how it fails; its failure does \
+             not fail the command)"
+        )?;
+    }
     Ok(())
+}
+
+/// The table's verdict of one run: `yes`, `NO`, or `no (expected)` / `yes (expected no)` for a
+/// variant the scenario expects to fail.
+fn verdict(v: &sea_sim::scenario::VariantSummary) -> &'static str {
+    match (v.failed(), v.expected_failure) {
+        (false, false) => "yes",
+        (true, false) => "NO",
+        (true, true) => "no (expected)",
+        (false, true) => "yes (expected no)",
+    }
 }

@@ -9,7 +9,10 @@ use sea_dynamics::{
     Environment, FreeSpace, JointSeaPlant, Kinematics, PaperPlant, PlanarTwoLink, Plant,
     RigidPlant, RigidState, Sea, SeaState, Wall,
 };
-use sea_sim::csv_io::{TraceColumns, read_commands, write_trace};
+use sea_sim::csv_io::{CsvError, TraceColumns, read_commands, write_trace_to};
+use sea_sim::limits;
+use sea_sim::output::{AtomicFile, check_output_file};
+use sea_sim::preflight::{RK4_STABLE_STEP, fastest_rate};
 use sea_sim::integrate::Rk4;
 use sea_sim::open_loop::{Solver, simulate};
 
@@ -66,12 +69,17 @@ pub struct SimulateArgs {
     /// Free space instead of the paper's wall at y = 0.4 m (500 N/m).
     #[arg(long)]
     no_wall: bool,
-    /// Longest RK4 substep (s).
+    /// Longest RK4 substep (s); refused when too long for the plant's fastest mode at the
+    /// start.
     #[arg(long, default_value_t = 1e-4)]
     dt: f64,
-    /// Output trace, CSV `t,q1,q2,qd1,qd2` (+ `theta1,theta2,thetad1,thetad2` for SEA plants).
+    /// Output trace, CSV `t,q1,q2,qd1,qd2` (+ `theta1,theta2,thetad1,thetad2` for SEA plants);
+    /// replaced atomically, never the torques file.
     #[arg(long, value_name = "FILE.csv")]
     out: PathBuf,
+    /// The most RK4 substeps (the command span over `--dt`) to accept.
+    #[arg(long, value_name = "N", default_value_t = limits::MAX_OPEN_LOOP_SUBSTEPS)]
+    max_substeps: u64,
 }
 
 /// Which plant to integrate.
@@ -138,10 +146,45 @@ where
     P: Plant<2>,
     P::State: TraceColumns,
 {
-    let history = read_commands::<2>(&args.torques)
-        .map_err(|e| CliError::Usage(format!("{}: {e}", args.torques.display())))?;
+    check_output_file(&args.out, &[&args.torques], "trace.csv")?;
     let rk4 = Rk4::new(args.dt).map_err(|e| CliError::Usage(format!("--dt: {e}")))?;
+    let history = read_commands::<2>(&args.torques).map_err(|e| match e {
+        // The I/O error names the file already.
+        CsvError::Io { .. } => CliError::Usage(format!("--torques: {e}")),
+        e => CliError::Usage(format!("{}: {e}", args.torques.display())),
+    })?;
+    let span = history.last_time() - history.start();
+    let substeps: f64 = history
+        .segments(history.last_time())
+        .map(|(from, to, _)| limits::substeps_over(to - from, args.dt))
+        .sum();
+    limits::check(
+        "RK4 substeps",
+        || format!("{span} s of commands / --dt {} s", args.dt),
+        substeps,
+        args.max_substeps,
+        || "give a longer --dt or a shorter command file, or raise --max-substeps".to_owned(),
+    )
+    .map_err(|source| CliError::Limit {
+        flag: "--dt",
+        source,
+    })?;
+    let u0 = &history.rows()[0].u;
+    match fastest_rate(plant, y0, u0) {
+        Some(rate) if args.dt * rate > RK4_STABLE_STEP => {
+            return Err(CliError::Usage(format!(
+                "--dt: {} s is too long for this plant: its fastest mode at the start has rate \
+                 {rate:.3} 1/s, and RK4 is stable only for dt <= {RK4_STABLE_STEP} / rate = {:.3e} s",
+                args.dt,
+                RK4_STABLE_STEP / rate
+            )));
+        }
+        _ => {}
+    }
+    // Created before the run, so that an unwritable folder is known before any work.
+    let file = AtomicFile::create(&args.out).map_err(|e| CliError::path(&args.out, e))?;
     let run = simulate(plant, y0, &history, &Solver::Rk4(rk4), None)
         .map_err(|e| CliError::Usage(format!("simulation failed: {e}")))?;
-    write_trace(&args.out, &run.samples).map_err(|e| CliError::Usage(e.to_string()))
+    file.write(|w| write_trace_to(w, &run.samples).map_err(std::io::Error::from))
+        .map_err(|e| CliError::path(&args.out, e))
 }

@@ -6,11 +6,12 @@ use std::path::PathBuf;
 
 use clap::Args;
 use rayon::prelude::*;
-use sea_sim::output::write_atomic;
+use sea_sim::limits;
+use sea_sim::output::{AtomicFile, check_output_file};
 use sea_sim::scenario::{PARAMETERS, PlantMismatch, Scenario, ScenarioError, set_parameter};
 
 use super::run::{load, select};
-use super::{CliError, progress_bar};
+use super::{CliError, Status, progress_bar};
 
 /// Arguments of `sea-sim sweep`.
 #[derive(Debug, Args)]
@@ -34,9 +35,12 @@ pub struct SweepArgs {
     /// Simulated time (s), instead of the scenario's.
     #[arg(long, value_name = "S")]
     duration: Option<f64>,
-    /// Output CSV.
+    /// Output CSV (replaced atomically; never one of the inputs).
     #[arg(long, value_name = "FILE.csv")]
     out: PathBuf,
+    /// The most runs (grid points × Monte-Carlo draws × variants) to accept.
+    #[arg(long, value_name = "N", default_value_t = limits::MAX_RUNS)]
+    max_runs: u64,
 }
 
 fn parameter_help() -> String {
@@ -80,7 +84,39 @@ fn grid(params: &[(String, Vec<f64>)]) -> Vec<Vec<f64>> {
     })
 }
 
-pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
+/// Checks that the sweep's runs (grid points × draws × variants) are within `max_runs`,
+/// before any of them is listed.
+fn check_runs(
+    params: &[(String, Vec<f64>)],
+    monte_carlo: u64,
+    variants: usize,
+    max_runs: u64,
+) -> Result<(), CliError> {
+    let points: f64 = params.iter().map(|(_, v)| v.len() as f64).product();
+    let draws = monte_carlo.max(1) as f64;
+    limits::check(
+        "runs",
+        || {
+            format!(
+                "{points} grid point{} × {draws} draw{} × {variants} variant{}",
+                if points == 1.0 { "" } else { "s" },
+                if draws == 1.0 { "" } else { "s" },
+                if variants == 1 { "" } else { "s" }
+            )
+        },
+        points * draws * variants as f64,
+        max_runs,
+        || "sweep fewer values, draws or variants, or raise --max-runs if you mean it".to_owned(),
+    )
+    .map_err(|source| CliError::Limit {
+        flag: "--monte-carlo/--param/--variant",
+        source,
+    })
+}
+
+pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
+    let inputs: Vec<&std::path::Path> = args.config.as_deref().into_iter().collect();
+    check_output_file(&args.out, &inputs, "sweep.csv")?;
     let mut base = load(args.config.as_deref())?;
     if let Some(d) = args.duration {
         base.set_duration(d)?;
@@ -91,6 +127,9 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .iter()
         .map(|p| parse_param(p))
         .collect::<Result<Vec<_>, _>>()?;
+    check_runs(&params, args.monte_carlo, variants.len(), args.max_runs)?;
+    // Created now, so that an unwritable folder is known before the runs.
+    let file = AtomicFile::create(&args.out).map_err(|e| CliError::path(&args.out, e))?;
     let scenarios = grid(&params)
         .into_iter()
         .map(|point| {
@@ -145,7 +184,7 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
         }));
         records.push(record);
     }
-    write_atomic(&args.out, |w| {
+    file.write(|w| {
         let mut csv = csv::Writer::from_writer(w);
         csv.write_record(&header)?;
         for r in &records {
@@ -160,5 +199,5 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
         records.len(),
         args.out.display()
     )?;
-    Ok(())
+    Ok(Status::of(rows.iter().map(|(_, _, _, s)| s)))
 }

@@ -13,6 +13,7 @@ use sea_dynamics::{Elbow, TwoLinkParams, Wall};
 use serde::{Deserialize, Serialize};
 
 use crate::closed_loop::{IntegratorConfig, NoiseConfig};
+use crate::limits::Limits;
 use crate::metrics::MetricsConfig;
 use crate::reference::HarmonicTrajectory;
 
@@ -48,6 +49,9 @@ pub struct ScenarioConfig {
     /// Per-variant overrides.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub overrides: BTreeMap<String, VariantOverride>,
+    /// Size limits of the runs (`crate::limits`; the defaults when absent).
+    #[serde(default, skip_serializing_if = "Limits::is_default")]
+    pub limits: Limits,
 }
 
 /// One SEA per joint (`sea_dynamics::JointSeaPlant`): motor inertias and spring stiffnesses in
@@ -89,6 +93,10 @@ pub struct VariantOverride {
     /// Merged into `[nn]`.
     #[serde(default)]
     pub nn: Option<toml::Table>,
+    /// The variant is run to show how it fails: its failure does not fail the command
+    /// (`sea-sim run` exits 0), and the table says it was expected.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub expected_failure: bool,
 }
 
 /// Merges `patch` into `base` key by key (tables recursively, other values replaced).

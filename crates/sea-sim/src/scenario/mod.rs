@@ -151,6 +151,10 @@ pub struct VariantSummary {
     pub sea: bool,
     /// Ran to the end without error, the error within `metrics.bounded_error`.
     pub bounded: bool,
+    /// The scenario runs this variant to show how it fails (`expected_failure` in its
+    /// `[overrides.<variant>]` table): a failure is reported but does not fail the command.
+    #[serde(default)]
+    pub expected_failure: bool,
     /// Why it stopped early, if it did.
     pub error: Option<String>,
     /// The metrics (computed from every control sample).
@@ -163,6 +167,20 @@ pub struct VariantSummary {
     pub rhs_evals: u64,
     /// Wall-clock time of the run (s); the one non-deterministic number.
     pub wall_time_s: f64,
+}
+
+impl VariantSummary {
+    /// Whether the run failed (stopped early, diverged or left its error bound): the one
+    /// place that decides it, for the exit status of `sea-sim run` and `sea-sim sweep` and for
+    /// their reports.
+    pub fn failed(&self) -> bool {
+        !self.bounded
+    }
+
+    /// Whether the run failed although the scenario did not expect it to.
+    pub fn failed_unexpectedly(&self) -> bool {
+        self.failed() && !self.expected_failure
+    }
 }
 
 /// `summary.json`: the scenario's name and one summary per variant run.
@@ -255,6 +273,7 @@ impl Scenario {
         if sim.trace_every == 0 {
             return Err(self.invalid("simulation.trace_every", "must be >= 1"));
         }
+        crate::preflight::check(c).map_err(|p| self.invalid(p.key, p.problem))?;
         self.loop_config()
             .validate()
             .map_err(|e| self.invalid("simulation", e))?;
@@ -292,7 +311,7 @@ impl Scenario {
             ctrl.validate::<2>()
                 .map_err(|e| self.control_error(v, "controller", e))?;
             if v.law == Law::Nn {
-                NnCompensation::<2, 9>::new(&nn).map_err(|e| self.control_error(v, "", e))?;
+                NnCompensation::<2, 9>::new(&nn).map_err(|e| self.control_error(v, "nn", e))?;
             }
         }
         Ok(())
@@ -306,7 +325,10 @@ impl Scenario {
         e: impedance_ctrl::ControlError,
     ) -> ScenarioError {
         let key = match &e {
-            impedance_ctrl::ControlError::Config { field, .. } if table.is_empty() => field.clone(),
+            // Network errors name their field with its table already (`nn.width`).
+            impedance_ctrl::ControlError::Config { field, .. } if field.starts_with(table) => {
+                field.clone()
+            }
             impedance_ctrl::ControlError::Config { field, .. } => format!("{table}.{field}"),
             _ => table.to_owned(),
         };
@@ -376,6 +398,14 @@ impl Scenario {
         Ok((ctrl, nn))
     }
 
+    /// Whether the scenario runs variant `v` to show how it fails (`expected_failure`).
+    pub fn expects_failure(&self, v: Variant) -> bool {
+        self.config
+            .overrides
+            .get(&v.to_string())
+            .is_some_and(|o| o.expected_failure)
+    }
+
     /// The closed-loop timing of the scenario.
     pub fn loop_config(&self) -> LoopConfig {
         let sim = &self.config.simulation;
@@ -394,7 +424,16 @@ impl Scenario {
             return Err(self.invalid("--duration", "must be finite and >= 0"));
         }
         self.config.simulation.duration = duration;
-        Ok(())
+        self.check().map_err(|e| match e {
+            ScenarioError::Invalid { origin, key, problem } if key == "simulation.duration" => {
+                ScenarioError::Invalid {
+                    origin,
+                    key: "--duration".to_owned(),
+                    problem,
+                }
+            }
+            e => e,
+        })
     }
 
     /// Runs variant `v` on the plant with `mismatch`, reporting progress in control samples.
@@ -508,7 +547,7 @@ impl Setup<'_> {
         kinematics: TaskSpace<PlanarTwoLink, 2>,
     ) -> Result<VariantRun, ScenarioError> {
         let network = NnCompensation::<2, 9>::new(nn)
-            .map_err(|e| self.scenario.control_error(self.variant, "", e))?;
+            .map_err(|e| self.scenario.control_error(self.variant, "nn", e))?;
         Ok(match nn.coordinates {
             NnCoordinates::Law => self.run(plant, network),
             NnCoordinates::Joint => self.run(plant, JointSpace::new(kinematics, network)),
@@ -606,6 +645,7 @@ impl Setup<'_> {
                 form: v.form_name().to_owned(),
                 sea: v.sea(),
                 bounded,
+                expected_failure: self.scenario.expects_failure(v),
                 error,
                 metrics: metrics.finish(),
                 frozen_replay_tracking_rms_free_m,
