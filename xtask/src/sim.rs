@@ -118,10 +118,12 @@ impl SeaSim {
     }
 }
 
-/// Runs `cmd`, turning a non-zero exit into an error with its stderr.
+/// Runs `cmd`, turning a failed exit into an error with its stderr. Exit status 3 (every
+/// output written, some runs failed) is not an error here: the claims read the failures from
+/// the outputs.
 fn run_quietly(cmd: &mut Command) -> Result<(), Error> {
     let output = cmd.output()?;
-    if output.status.success() {
+    if output.status.success() || output.status.code() == Some(3) {
         Ok(())
     } else {
         Err(format!(

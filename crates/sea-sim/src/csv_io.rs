@@ -38,7 +38,10 @@ pub enum CsvError {
         source: csv::Error,
     },
     /// The header is not exactly the expected one.
-    #[error("line 1: header must be exactly `{expected}`, found `{}`", crate::limits::excerpt(found))]
+    #[error(
+        "line 1: header must be exactly `{expected}`, found `{}`",
+        crate::limits::excerpt(found)
+    )]
     Header {
         /// The header required.
         expected: String,
@@ -56,7 +59,10 @@ pub enum CsvError {
         found: usize,
     },
     /// A field is not a number.
-    #[error("line {line}, column {column} (`{name}`): `{}` is not a number", crate::limits::excerpt(text))]
+    #[error(
+        "line {line}, column {column} (`{name}`): `{}` is not a number",
+        crate::limits::excerpt(text)
+    )]
     NotANumber {
         /// The row's line.
         line: u64,

@@ -57,7 +57,7 @@ pub const EXCERPT_CHARS: usize = 80;
 
 /// A size over its limit: the quantity, what it comes from, its value and the limit.
 #[derive(Debug, Clone, PartialEq, Error)]
-#[error("{quantity} ({from}) is {}, over the limit of {}; {remedy}", count(*.value), count(*.limit as f64))]
+#[error("{quantity} ({from}) is {}, over the limit of {}; {remedy}", number(*.value), number(*.limit as f64))]
 pub struct LimitError {
     /// What is counted, e.g. "control samples".
     pub quantity: &'static str,
@@ -71,12 +71,16 @@ pub struct LimitError {
     pub remedy: String,
 }
 
-/// `value` as an integer when it is a small whole number, else in scientific notation.
-fn count(value: f64) -> String {
-    if value < 1e7 && value.fract() == 0.0 {
+/// `value` for a message: as written when of an ordinary size (`0.5`, `40`, `10000000`),
+/// else in scientific notation (`1e-300`, `1.000e12`).
+pub fn number(value: f64) -> String {
+    let a = value.abs();
+    if a == 0.0 || (1e-4..=1e7).contains(&a) {
         format!("{value}")
-    } else {
+    } else if value.fract() == 0.0 {
         format!("{value:.3e}")
+    } else {
+        format!("{value:e}")
     }
 }
 
@@ -140,6 +144,14 @@ mod tests {
         );
         assert!(check("x", String::new, f64::NAN, 1, String::new).is_err());
         assert!(check("x", String::new, 10.0, 10, String::new).is_ok());
+    }
+
+    #[test]
+    fn numbers_in_messages_stay_short() {
+        assert_eq!(number(0.5), "0.5");
+        assert_eq!(number(1e7), "10000000");
+        assert_eq!(number(1e9), "1.000e9");
+        assert_eq!(number(1e-300), "1e-300");
     }
 
     #[test]

@@ -428,7 +428,8 @@ impl OutputDir {
         let absolute = std::path::absolute(target).map_err(|e| OutputError::io(target, e))?;
         let cwd = std::env::current_dir().map_err(|e| OutputError::io(target, e))?;
         let resolved = fs::canonicalize(target).unwrap_or_else(|_| absolute.clone());
-        let Some(name) = name.filter(|_| !cwd.starts_with(&resolved) && !cwd.starts_with(&absolute))
+        let Some(name) =
+            name.filter(|_| !cwd.starts_with(&resolved) && !cwd.starts_with(&absolute))
         else {
             return Err(OutputError::Unreplaceable {
                 path: target.to_owned(),
@@ -494,7 +495,13 @@ impl OutputDir {
         let staging = self.staging.take().expect("committed once");
         let mut names = Vec::new();
         for entry in fs::read_dir(staging.path()).map_err(io)? {
-            names.push(entry.map_err(io)?.file_name().to_string_lossy().into_owned());
+            names.push(
+                entry
+                    .map_err(io)?
+                    .file_name()
+                    .to_string_lossy()
+                    .into_owned(),
+            );
         }
         names.sort();
         write_atomic(&staging.path().join(MANIFEST), |w| {
@@ -596,7 +603,10 @@ mod tests {
         let second = OutputDir::prepare(&target, false, &[]).unwrap();
         fs::write(second.path().join("summary.json"), "2").unwrap();
         drop(second);
-        assert_eq!(fs::read_to_string(target.join("summary.json")).unwrap(), "1");
+        assert_eq!(
+            fs::read_to_string(target.join("summary.json")).unwrap(),
+            "1"
+        );
         assert_eq!(names(dir.path()), ["out"]);
         // A third that succeeds with fewer files replaces it whole.
         let third = OutputDir::prepare(&target, false, &[]).unwrap();

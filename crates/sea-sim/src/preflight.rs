@@ -119,12 +119,15 @@ fn sizes(c: &ScenarioConfig) -> Result<f64, Problem> {
     let timing = || {
         format!(
             "simulation.duration {} s × simulation.control_rate {} Hz",
-            sim.duration, sim.control_rate
+            limits::number(sim.duration),
+            limits::number(sim.control_rate)
         )
     };
     let raise = |key: &str| format!("shorten the run, or raise `limits.{key}` if you mean it");
-    limits::check("control samples", timing, steps, samples, || raise("samples"))
-        .map_err(at("simulation.duration"))?;
+    limits::check("control samples", timing, steps, samples, || {
+        raise("samples")
+    })
+    .map_err(at("simulation.duration"))?;
     let rows = (steps / sim.trace_every as f64).ceil();
     limits::check(
         "trace rows",

@@ -37,12 +37,21 @@ fn run_writes_trace_summary_and_table() {
     assert_eq!(v["bounded"], true);
     assert!(v["final_weight_norm"].is_null());
     assert!(v["max_command"].is_f64());
-    // Only one half of Figure 1's pair ran: no figure, and no stray temporary files.
-    let names: Vec<_> = std::fs::read_dir(dir.path())
+    // Only one half of Figure 1's pair ran: no figure, and no stray temporary files; the
+    // manifest lists what the run wrote.
+    let mut names: Vec<_> = std::fs::read_dir(dir.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
-    assert_eq!(names.len(), 2, "{names:?}");
+    names.sort();
+    assert_eq!(
+        names,
+        [".sea-sim-output", "model-consistent-rigid.csv", "summary.json"]
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join(".sea-sim-output")).unwrap(),
+        "model-consistent-rigid.csv\nsummary.json\n"
+    );
 }
 
 #[test]

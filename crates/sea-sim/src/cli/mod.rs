@@ -81,7 +81,9 @@ pub enum Status {
 
 impl Status {
     /// The status of a command whose runs' summaries are `summaries`.
-    pub fn of<'a>(summaries: impl IntoIterator<Item = &'a sea_sim::scenario::VariantSummary>) -> Self {
+    pub fn of<'a>(
+        summaries: impl IntoIterator<Item = &'a sea_sim::scenario::VariantSummary>,
+    ) -> Self {
         let (mut failed, mut runs) = (0, 0);
         for s in summaries {
             runs += 1;
@@ -171,7 +173,9 @@ fn remove_temporaries_on_signal() {
         std::process::exit(i32::from(exit::INTERRUPTED));
     };
     if let Err(e) = ctrlc::set_handler(handler) {
-        eprintln!("warning: cannot catch interrupts ({e}); an interrupted run may leave temporary files");
+        eprintln!(
+            "warning: cannot catch interrupts ({e}); an interrupted run may leave temporary files"
+        );
     }
 }
 

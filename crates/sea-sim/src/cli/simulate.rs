@@ -10,11 +10,11 @@ use sea_dynamics::{
     RigidPlant, RigidState, Sea, SeaState, Wall,
 };
 use sea_sim::csv_io::{CsvError, TraceColumns, read_commands, write_trace_to};
+use sea_sim::integrate::Rk4;
 use sea_sim::limits;
+use sea_sim::open_loop::{Solver, simulate};
 use sea_sim::output::{AtomicFile, check_output_file};
 use sea_sim::preflight::{RK4_STABLE_STEP, fastest_rate};
-use sea_sim::integrate::Rk4;
-use sea_sim::open_loop::{Solver, simulate};
 
 use super::CliError;
 
@@ -160,7 +160,13 @@ where
         .sum();
     limits::check(
         "RK4 substeps",
-        || format!("{span} s of commands / --dt {} s", args.dt),
+        || {
+            format!(
+                "{} s of commands / --dt {} s",
+                limits::number(span),
+                limits::number(args.dt)
+            )
+        },
         substeps,
         args.max_substeps,
         || "give a longer --dt or a shorter command file, or raise --max-substeps".to_owned(),
@@ -175,7 +181,7 @@ where
             return Err(CliError::Usage(format!(
                 "--dt: {} s is too long for this plant: its fastest mode at the start has rate \
                  {rate:.3} 1/s, and RK4 is stable only for dt <= {RK4_STABLE_STEP} / rate = {:.3e} s",
-                args.dt,
+                limits::number(args.dt),
                 RK4_STABLE_STEP / rate
             )));
         }

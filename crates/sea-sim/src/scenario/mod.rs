@@ -230,7 +230,7 @@ impl Scenario {
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, ScenarioError> {
         let config = toml::from_str(text).map_err(|e: toml::de::Error| ScenarioError::Parse {
             origin: origin.to_owned(),
-            message: e.to_string().trim_end().replace('\n', " "),
+            message: parse_message(&e, text),
         })?;
         Self::new(config, origin)
     }
@@ -425,13 +425,15 @@ impl Scenario {
         }
         self.config.simulation.duration = duration;
         self.check().map_err(|e| match e {
-            ScenarioError::Invalid { origin, key, problem } if key == "simulation.duration" => {
-                ScenarioError::Invalid {
-                    origin,
-                    key: "--duration".to_owned(),
-                    problem,
-                }
-            }
+            ScenarioError::Invalid {
+                origin,
+                key,
+                problem,
+            } if key == "simulation.duration" => ScenarioError::Invalid {
+                origin,
+                key: "--duration".to_owned(),
+                problem,
+            },
             e => e,
         })
     }
@@ -488,6 +490,23 @@ impl Scenario {
                 setup.run_network(&setup.joint_sea_plant()?, &nn, kinematics)?
             }
         })
+    }
+}
+
+/// The TOML reader's message on one line; a missing key is not placed at the table's first
+/// character (for the top level, line 1, column 1) but named with its table's line.
+fn parse_message(e: &toml::de::Error, text: &str) -> String {
+    match e.span() {
+        Some(span) if e.message().starts_with("missing field") => {
+            let line = text[..span.start.min(text.len())].lines().count().max(1);
+            let place = if span.start == 0 {
+                "at the top level".to_owned()
+            } else {
+                format!("in the table at line {line}")
+            };
+            format!("{} {place}", e.message().trim_end())
+        }
+        _ => e.to_string().trim_end().replace('\n', " "),
     }
 }
 

@@ -9,3 +9,13 @@ pub fn sea_sim(args: &[&str]) -> Output {
         .output()
         .expect("the binary runs")
 }
+
+/// Runs the built `sea-sim` program with `args` in the folder `dir`.
+#[allow(dead_code)]
+pub fn sea_sim_in(dir: &std::path::Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sea-sim"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
