@@ -446,6 +446,9 @@ impl OutputDir {
             }
         }
         let parent = parent_of(target).to_owned();
+        if parent.exists() && !parent.is_dir() {
+            return Err(OutputError::NotAFolder { path: parent });
+        }
         fs::create_dir_all(&parent).map_err(|e| OutputError::io(target, e))?;
         let lock = Lock::acquire(target, parent.join(format!(".{name}.sea-sim.lock")))?;
         if meta.is_ok() && !force {

@@ -46,7 +46,11 @@ fn run_writes_trace_summary_and_table() {
     names.sort();
     assert_eq!(
         names,
-        [".sea-sim-output", "model-consistent-rigid.csv", "summary.json"]
+        [
+            ".sea-sim-output",
+            "model-consistent-rigid.csv",
+            "summary.json"
+        ]
     );
     assert_eq!(
         std::fs::read_to_string(dir.path().join(".sea-sim-output")).unwrap(),

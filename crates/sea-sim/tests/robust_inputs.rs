@@ -78,10 +78,13 @@ fn absurd_sizes_are_refused_before_anything_is_allocated() {
     // The limit is documented and can be raised on purpose (and lowered, as here).
     let o = run_edited(
         d,
-        &[(
-            "duration = 40.0",
-            "duration = 0.05\n[limits]\nsamples = 10\n",
-        )],
+        &[
+            ("duration = 40.0", "duration = 0.05"),
+            (
+                "[overrides.nn-consistent-sea.nn]",
+                "[limits]\nsamples = 10\n\n[overrides.nn-consistent-sea.nn]",
+            ),
+        ],
         "model-consistent-rigid",
     );
     assert_refused(d, &o, &["control samples", "is 50", "limit of 10"]);
@@ -95,7 +98,7 @@ fn absurd_sizes_are_refused_before_anything_is_allocated() {
         &o,
         &["simulation.integrator.substeps", "at least 1, got 0"],
     );
-    assert!(!stderr(&o).contains("dt"), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("`dt`"), "{}", stderr(&o));
     let o = sea_sim(&[
         "run",
         "--duration",

@@ -223,7 +223,7 @@ fn an_unwritable_place_is_refused_before_simulating() {
     assert!(started.elapsed().as_secs() < 20);
     let err = stderr(&o);
     assert!(
-        err.contains("a-file/sub") && !err.contains(".sea-sim-"),
+        err.contains("a-file` is a file") && !err.contains(".sea-sim-"),
         "{err}"
     );
 }

@@ -496,18 +496,17 @@ impl Scenario {
 /// The TOML reader's message on one line; a missing key is not placed at the table's first
 /// character (for the top level, line 1, column 1) but named with its table's line.
 fn parse_message(e: &toml::de::Error, text: &str) -> String {
-    match e.span() {
-        Some(span) if e.message().starts_with("missing field") => {
-            let line = text[..span.start.min(text.len())].lines().count().max(1);
-            let place = if span.start == 0 {
-                "at the top level".to_owned()
-            } else {
-                format!("in the table at line {line}")
-            };
-            format!("{} {place}", e.message().trim_end())
-        }
-        _ => e.to_string().trim_end().replace('\n', " "),
+    if !e.message().starts_with("missing field") {
+        return e.to_string().trim_end().replace('\n', " ");
     }
+    let place = match e.span() {
+        Some(span) if span.start > 0 => {
+            let line = text[..span.start.min(text.len())].lines().count().max(1);
+            format!("in the table at line {line}")
+        }
+        _ => "at the top level".to_owned(),
+    };
+    format!("{} {place}", e.message().trim_end())
 }
 
 /// Serialises `base`, merges `patch` into it and reads it back.
