@@ -92,8 +92,7 @@ pub fn check(
     limit: u64,
     remedy: impl FnOnce() -> String,
 ) -> Result<(), LimitError> {
-    // `!(a <= b)` also refuses NaN.
-    if !(value <= limit as f64) {
+    if value.is_nan() || value > limit as f64 {
         return Err(LimitError {
             quantity,
             from: from(),
