@@ -11,5 +11,5 @@ if ! "$venv/bin/python" -c "import mujoco, pinocchio" 2>/dev/null; then
     timeout 900 "$venv/bin/pip" install --disable-pip-version-check --quiet --only-binary=:all: \
         --timeout 60 --retries 5 "mujoco>=3.2" "pin>=3.3" numpy
 fi
-cargo build --quiet --release -p sea-sim --bin sea-sim
-"$venv/bin/python" tools/urdf_check.py "$target/release/sea-sim"
+cargo build --quiet -p sea-sim --bin sea-sim
+"$venv/bin/python" tools/urdf_check.py "$target/debug/sea-sim"
