@@ -1,13 +1,16 @@
-//! Controller configuration as written in TOML, and its validated form.
+//! The controller table of a scenario (one table that every variant shares, each setting its
+//! `form` and `actuator`) and the settings it is made of.
 
 use nalgebra::SMatrix;
-use sea_dynamics::Sea;
 use serde::{Deserialize, Serialize};
 
-use crate::ControlError;
 use crate::contact_onset::ContactOnset;
-use crate::impedance::ImpedanceTarget;
+use crate::law::{
+    ConsistentRigidConfig, ConsistentSeaConfig, ConsistentSeaGains, Law, LawConfig,
+    LiteralRigidConfig, LiteralSeaConfig, LiteralSeaGains, RigidGains, SeaConfig,
+};
 use crate::matrix_spec::{MatrixSpec, non_negative, positive};
+use crate::{ControlError, default_true};
 
 /// Which reading of the paper's laws to implement (`docs/math.md` §3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -34,6 +37,7 @@ pub enum ZTerm {
 /// The target impedance `D_d ė + K_d e = −τ_f`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct ImpedanceConfig {
     /// Desired stiffness `K_d` (N/m); the paper: 20.
     pub stiffness: MatrixSpec,
@@ -44,6 +48,7 @@ pub struct ImpedanceConfig {
 /// Feedback gains.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct GainsConfig {
     /// Link gain `K_1`; the paper: 30.
     pub k1: MatrixSpec,
@@ -76,6 +81,7 @@ pub enum ActuatorConfig {
 /// ([`crate::CommandFilter::with_acceleration_limit`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct FilterConfig {
     /// Natural frequency `ω_n` (rad/s).
     pub omega: f64,
@@ -97,6 +103,7 @@ pub struct FilterConfig {
 /// gain over `recovery` seconds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct ContactOnsetConfig {
     /// `K_1,o`, the link gain at onset (SPD).
     pub k1: MatrixSpec,
@@ -128,6 +135,7 @@ pub enum RobustShape {
 /// The robust term `−K_q ψ(s)` of the NN law (B5), with `K_q ≥ ‖B‖` in the proof.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct RobustConfig {
     /// Gain `K_q ≥ 0`.
     pub gain: f64,
@@ -138,6 +146,7 @@ pub struct RobustConfig {
 /// Everything a law needs besides its link compensation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct ControllerConfig {
     /// Consistent or literal.
     pub form: Form,
@@ -186,232 +195,154 @@ pub struct ControllerConfig {
     pub contact_onset: Option<ContactOnsetConfig>,
 }
 
-fn default_true() -> bool {
-    true
-}
-
-/// The SEA as the law knows it: `M_p`, `K_p` and `K_p⁻¹`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SeaModel<const N: usize> {
-    /// The actuator parameters.
-    pub sea: Sea<N>,
-    /// `K_p⁻¹`.
-    pub stiffness_inv: SMatrix<f64, N, N>,
-}
-
-/// A validated [`ControllerConfig`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControllerParams<const N: usize> {
-    /// Consistent or literal.
-    pub form: Form,
-    /// The literal `z` coefficient (`I` or `K_1`), as a matrix.
-    pub literal_z_gain: SMatrix<f64, N, N>,
-    /// The target impedance.
-    pub target: ImpedanceTarget<N>,
-    /// `K_1`.
-    pub k1: SMatrix<f64, N, N>,
-    /// `K_2`.
-    pub k2: SMatrix<f64, N, N>,
-    /// `β_ϑ`.
-    pub beta: f64,
-    /// `P`.
-    pub p: SMatrix<f64, N, N>,
-    /// The SEA; `None` for a rigid actuator.
-    pub sea: Option<SeaModel<N>>,
-    /// Command filter settings.
-    pub filter: FilterConfig,
-    /// Force-rate filter time constant.
-    pub force_rate_time_constant: f64,
-    /// Robust term.
-    pub robust: Option<RobustConfig>,
-    /// Output limit.
-    pub output_limit: Option<f64>,
-    /// Whether the measured force is fed back.
-    pub force_feedback: bool,
-    /// Soft-start duration (s).
-    pub start_blend: Option<f64>,
-    /// The contact-onset schedule of `K_1` (applied by the consistent laws).
-    pub contact_onset: Option<ContactOnset<N>>,
+impl Default for ControllerConfig {
+    /// The paper scenario's controller table (Appendix C and the validated open settings of
+    /// `docs/validation.md`): the consistent form on the paper's SEA, `K_d = 20`, `D_d = 4`,
+    /// `K_1 = 30`, `K_2 = 40`, `β_ϑ = 10`, `P = 10`, `M_p = 1`, `K_p = 60`, a critically damped
+    /// command filter at 500 rad/s, `τ_c = 0.2 s`, a 1.5 s soft start, and a 500 N/m wall
+    /// expected.
+    fn default() -> Self {
+        Self {
+            form: Form::Consistent,
+            literal_z_term: ZTerm::Printed,
+            impedance: ImpedanceConfig::default(),
+            gains: GainsConfig::default(),
+            actuator: ActuatorConfig::Sea {
+                inertia: 1.0.into(),
+                stiffness: 60.0.into(),
+            },
+            command_filter: FilterConfig::default(),
+            force_rate_time_constant: 0.2,
+            robust: None,
+            output_limit: None,
+            start_blend: Some(1.5),
+            force_feedback: true,
+            expected_wall_stiffness: Some(500.0),
+            coupling_gain_bound: None,
+            contact_onset: None,
+        }
+    }
 }
 
 impl ControllerConfig {
-    /// Validates the config for `N` link coordinates. Each failure names the field and rule.
-    pub fn validate<const N: usize>(&self) -> Result<ControllerParams<N>, ControlError> {
-        let stiffness = self.impedance.stiffness.spd::<N>("impedance.stiffness")?;
-        let damping = self.impedance.damping.spd::<N>("impedance.damping")?;
-        let target = ImpedanceTarget::new(stiffness, damping)
-            .ok_or_else(|| ControlError::config("impedance.damping", "must be invertible"))?;
-        let k1 = self.gains.k1.spd::<N>("gains.k1")?;
-        let k2 = self.gains.k2.spd::<N>("gains.k2")?;
-        let beta = positive("gains.beta", self.gains.beta)?;
-        let p = self.gains.p.spd::<N>("gains.p")?;
-        let sea = match &self.actuator {
-            ActuatorConfig::Rigid => None,
-            ActuatorConfig::Sea { inertia, stiffness } => {
-                let sea = Sea::new(
-                    inertia.spd::<N>("actuator.inertia")?,
-                    stiffness.spd::<N>("actuator.stiffness")?,
-                )
-                .map_err(|e| ControlError::config("actuator", e.to_string()))?;
-                let stiffness_inv = sea.stiffness().try_inverse().ok_or_else(|| {
-                    ControlError::config("actuator.stiffness", "must be invertible")
-                })?;
-                Some(SeaModel { sea, stiffness_inv })
+    /// The law this table describes for its `form` and `actuator`: the settings that apply to
+    /// that law, the others left out. A scenario shares one table among its variants (each
+    /// sets `form` and `actuator`), so a setting of one law (the consistent laws' `p` or
+    /// contact-onset schedule, the SEA laws' filter) may sit beside a law it does not
+    /// concern; a [`LawConfig`] written directly rejects it.
+    pub fn law(&self) -> LawConfig {
+        let c = self.clone();
+        match (c.form, c.actuator.clone()) {
+            (Form::Consistent, ActuatorConfig::Sea { inertia, stiffness }) => {
+                LawConfig::ConsistentSea(c.consistent_sea(SeaConfig { inertia, stiffness }))
             }
-        };
-        let contact_onset = self
-            .contact_onset
-            .as_ref()
-            .map(|c| -> Result<_, ControlError> {
-                Ok(ContactOnset {
-                    k1: c.k1.spd::<N>("contact_onset.k1")?,
-                    recovery: positive("contact_onset.recovery", c.recovery)?,
-                    force_threshold: non_negative(
-                        "contact_onset.force_threshold",
-                        c.force_threshold,
-                    )?,
-                })
-            })
-            .transpose()?;
-        if let (Some(s), Form::Consistent) = (&sea, self.form) {
-            // Both ends of the schedule: the bound then holds along it (`contact_onset`).
-            self.check_coupling(s, &k1, beta, &p, "gains.p")?;
-            if let Some(c) = &contact_onset {
-                self.check_coupling(s, &c.k1, beta, &p, "contact_onset.k1")?;
+            (Form::Literal, ActuatorConfig::Sea { inertia, stiffness }) => {
+                LawConfig::LiteralSea(c.literal_sea(SeaConfig { inertia, stiffness }))
             }
-        }
-        let filter = FilterConfig {
-            omega: positive("command_filter.omega", self.command_filter.omega)?,
-            zeta: positive("command_filter.zeta", self.command_filter.zeta)?,
-            acceleration_limit: self
-                .command_filter
-                .acceleration_limit
-                .map(|a| positive("command_filter.acceleration_limit", a))
-                .transpose()?,
-            acceleration_feedforward: self.command_filter.acceleration_feedforward,
-        };
-        let kappa = filter.acceleration_feedforward;
-        if !(0.0..=1.0).contains(&kappa) {
-            return Err(ControlError::config(
-                "command_filter.acceleration_feedforward",
-                format!("must be in [0, 1], got {kappa}"),
-            ));
-        }
-        if kappa != 0.0 && filter.acceleration_limit.is_none() {
-            return Err(ControlError::config(
-                "command_filter.acceleration_feedforward",
-                "needs acceleration_limit (only the time-optimal filter feeds forward)",
-            ));
-        }
-        if filter.acceleration_limit.is_some() && filter.zeta != 1.0 {
-            return Err(ControlError::config(
-                "command_filter.zeta",
-                format!(
-                    "must be 1 with an acceleration limit (the time-optimal filter is critically damped), got {}",
-                    filter.zeta
-                ),
-            ));
-        }
-        // The linear filter must outrun the contact pole (docs/math.md §3.4). The time-optimal
-        // filter follows its input's rate, so this bound does not apply to it; its stability
-        // in contact is what the wall-stiffness sweep of `cargo xtask validate` measures.
-        if let (Some(kw), Some(_), None) = (
-            self.expected_wall_stiffness,
-            &sea,
-            filter.acceleration_limit,
-        ) {
-            let pole = target.contact_pole(positive("expected_wall_stiffness", kw)?);
-            if filter.omega < pole {
-                return Err(ControlError::config(
-                    "command_filter.omega",
-                    format!(
-                        "must be at least the contact pole (K_d + k_w)/D_d = {pole:.1} rad/s, got {}",
-                        filter.omega
-                    ),
-                ));
+            (Form::Consistent, ActuatorConfig::Rigid) => {
+                LawConfig::ConsistentRigid(c.consistent_rigid())
             }
+            (Form::Literal, ActuatorConfig::Rigid) => LawConfig::LiteralRigid(c.literal_rigid()),
         }
-        let robust = match self.robust {
-            None => None,
-            Some(r) => {
-                non_negative("robust.gain", r.gain)?;
-                if let RobustShape::Saturation { width } | RobustShape::Tanh { width } = r.shape {
-                    positive("robust.shape.width", width)?;
-                }
-                Some(r)
-            }
-        };
-        let output_limit = self
-            .output_limit
-            .map(|l| positive("output_limit", l))
-            .transpose()?;
-        Ok(ControllerParams {
-            form: self.form,
-            literal_z_gain: match self.literal_z_term {
-                ZTerm::Printed => SMatrix::identity(),
-                ZTerm::Derived => k1,
-            },
-            target,
-            k1,
-            k2,
-            beta,
-            p,
-            sea,
-            filter,
-            force_rate_time_constant: positive(
-                "force_rate_time_constant",
-                self.force_rate_time_constant,
-            )?,
-            robust,
-            output_limit,
-            force_feedback: self.force_feedback,
-            start_blend: self
-                .start_blend
-                .map(|d| positive("start_blend", d))
-                .transpose()?,
-            contact_onset,
-        })
     }
 
-    /// The consistent SEA law's coupling condition for the link gain `k1` (`docs/math.md`
-    /// §3.2): `β_ϑ P − ½ K_p K_1⁻¹ K_p ≻ 0` (task-level SEA, `J = I`), or with
-    /// [`Self::coupling_gain_bound`] `b`, `β_ϑ P − ½ b² λ_min(K_1)⁻¹ I ≻ 0`. A failure is
-    /// reported on `field`.
-    fn check_coupling<const N: usize>(
-        &self,
-        s: &SeaModel<N>,
-        k1: &SMatrix<f64, N, N>,
-        beta: f64,
-        p: &SMatrix<f64, N, N>,
-        field: &str,
-    ) -> Result<(), ControlError> {
-        let (cross, rule) = match self.coupling_gain_bound {
-            None => {
-                let kp = s.sea.stiffness();
-                let k1_inv = k1.try_inverse().expect("SPD is invertible");
-                (
-                    kp * k1_inv * kp * 0.5,
-                    "β_ϑ P − ½ K_p K_1⁻¹ K_p must be positive-definite",
-                )
-            }
-            Some(b) => {
-                let b = positive("coupling_gain_bound", b)?;
-                // Construction time: a dynamic copy for the eigen-solver (any N).
-                let k1_min = nalgebra::DMatrix::from_column_slice(N, N, k1.as_slice())
-                    .symmetric_eigenvalues()
-                    .min();
-                (
-                    SMatrix::identity() * (0.5 * b * b / k1_min),
-                    "β_ϑ P − ½ b² λ_min(K_1)⁻¹ I (b = coupling_gain_bound) must be positive-definite",
-                )
-            }
-        };
-        let m = p * beta - cross;
-        let sym = (m + m.transpose()) * 0.5;
-        if sym.cholesky().is_none() {
-            return Err(ControlError::config(field, rule));
+    /// The consistent SEA law's settings of this table, on `actuator`.
+    pub(crate) fn consistent_sea(self, actuator: SeaConfig) -> ConsistentSeaConfig {
+        ConsistentSeaConfig {
+            impedance: self.impedance,
+            gains: ConsistentSeaGains {
+                k1: self.gains.k1,
+                k2: self.gains.k2,
+                beta: self.gains.beta,
+                p: self.gains.p,
+            },
+            actuator,
+            command_filter: self.command_filter,
+            force_rate_time_constant: self.force_rate_time_constant,
+            robust: self.robust,
+            output_limit: self.output_limit,
+            start_blend: self.start_blend,
+            force_feedback: self.force_feedback,
+            expected_wall_stiffness: self.expected_wall_stiffness,
+            coupling_gain_bound: self.coupling_gain_bound,
+            contact_onset: self.contact_onset,
         }
-        Ok(())
+    }
+
+    /// The literal SEA law's settings of this table, on `actuator`.
+    pub(crate) fn literal_sea(self, actuator: SeaConfig) -> LiteralSeaConfig {
+        LiteralSeaConfig {
+            impedance: self.impedance,
+            gains: LiteralSeaGains {
+                k1: self.gains.k1,
+                k2: self.gains.k2,
+                beta: self.gains.beta,
+            },
+            actuator,
+            command_filter: self.command_filter,
+            literal_z_term: self.literal_z_term,
+            force_rate_time_constant: self.force_rate_time_constant,
+            robust: self.robust,
+            output_limit: self.output_limit,
+            start_blend: self.start_blend,
+            force_feedback: self.force_feedback,
+            expected_wall_stiffness: self.expected_wall_stiffness,
+        }
+    }
+
+    /// The consistent rigid law's settings of this table.
+    pub(crate) fn consistent_rigid(self) -> ConsistentRigidConfig {
+        ConsistentRigidConfig {
+            impedance: self.impedance,
+            gains: RigidGains { k1: self.gains.k1 },
+            force_rate_time_constant: self.force_rate_time_constant,
+            robust: self.robust,
+            output_limit: self.output_limit,
+            start_blend: self.start_blend,
+            force_feedback: self.force_feedback,
+            contact_onset: self.contact_onset,
+        }
+    }
+
+    /// The literal rigid law's settings of this table.
+    pub(crate) fn literal_rigid(self) -> LiteralRigidConfig {
+        LiteralRigidConfig {
+            impedance: self.impedance,
+            gains: RigidGains { k1: self.gains.k1 },
+            literal_z_term: self.literal_z_term,
+            force_rate_time_constant: self.force_rate_time_constant,
+            robust: self.robust,
+            output_limit: self.output_limit,
+            start_blend: self.start_blend,
+            force_feedback: self.force_feedback,
+        }
+    }
+
+    /// Validates the law of this table ([`ControllerConfig::law`]) for `N` link coordinates.
+    /// Each failure names the field and rule.
+    pub fn validate<const N: usize>(&self) -> Result<Law<N>, ControlError> {
+        self.law().validate()
+    }
+}
+
+impl ZTerm {
+    /// The coefficient of `z` in A15: `I` or `K_1`.
+    pub(crate) fn gain<const N: usize>(self, k1: &SMatrix<f64, N, N>) -> SMatrix<f64, N, N> {
+        match self {
+            ZTerm::Printed => SMatrix::identity(),
+            ZTerm::Derived => *k1,
+        }
+    }
+}
+
+impl ContactOnsetConfig {
+    /// The validated schedule: `K_1,o` SPD, `T_r > 0`, `f_th ≥ 0`.
+    pub fn validate<const N: usize>(&self) -> Result<ContactOnset<N>, ControlError> {
+        Ok(ContactOnset {
+            k1: self.k1.spd::<N>("contact_onset.k1")?,
+            recovery: positive("contact_onset.recovery", self.recovery)?,
+            force_threshold: non_negative("contact_onset.force_threshold", self.force_threshold)?,
+        })
     }
 }
 
@@ -434,5 +365,89 @@ impl RobustConfig {
                     RobustShape::Tanh { width } => (v / width).tanh(),
                 }
         })
+    }
+}
+
+impl Default for ImpedanceConfig {
+    /// `K_d = 20 N/m` (Appendix C), `D_d = 4 N s/m` (ours: the free-space error pole
+    /// `T = K_d/D_d` at 5 1/s, `docs/math.md` §2).
+    fn default() -> Self {
+        Self {
+            stiffness: 20.0.into(),
+            damping: 4.0.into(),
+        }
+    }
+}
+
+impl Default for GainsConfig {
+    /// `K_1 = 30`, `K_2 = 40` (Appendix C), `β_ϑ = 10`, `P = 10` (ours:
+    /// `β_ϑ P = 100 > K_p²/(2 K_1) = 60`).
+    fn default() -> Self {
+        Self {
+            k1: 30.0.into(),
+            k2: 40.0.into(),
+            beta: 10.0,
+            p: 10.0.into(),
+        }
+    }
+}
+
+impl Default for FilterConfig {
+    /// The linear filter, critically damped at 500 rad/s (above the contact pole of a
+    /// 500 N/m wall, 130 rad/s; `docs/math.md` §3.4).
+    fn default() -> Self {
+        Self {
+            omega: 500.0,
+            zeta: 1.0,
+            acceleration_limit: None,
+            acceleration_feedforward: 0.0,
+        }
+    }
+}
+
+impl ContactOnsetConfig {
+    /// A schedule dropping `K_1` to `k1` at onset and recovering over `recovery` s, with
+    /// contact counted from any non-zero force (`force_threshold = 0`).
+    pub fn new(k1: impl Into<MatrixSpec>, recovery: f64) -> Self {
+        Self {
+            k1: k1.into(),
+            recovery,
+            force_threshold: 0.0,
+        }
+    }
+
+    /// The same with contact counted from `‖τ_f‖ > threshold`.
+    pub fn with_force_threshold(mut self, threshold: f64) -> Self {
+        self.force_threshold = threshold;
+        self
+    }
+}
+
+impl RobustConfig {
+    /// The robust term `−gain ψ(s)` of shape `shape`.
+    pub fn new(gain: f64, shape: RobustShape) -> Self {
+        Self { gain, shape }
+    }
+}
+
+impl FilterConfig {
+    /// The linear filter at `omega` (rad/s) with damping ratio `zeta`.
+    pub fn linear(omega: f64, zeta: f64) -> Self {
+        Self {
+            omega,
+            zeta,
+            ..Self::default()
+        }
+    }
+
+    /// The time-optimal tracker at `omega` with `|ϑ̈_d| ≤ limit` and feedforward fraction
+    /// `feedforward` (`ζ = 1`).
+    pub fn time_optimal(omega: f64, limit: f64, feedforward: f64) -> Self {
+        Self {
+            omega,
+            zeta: 1.0,
+            acceleration_limit: Some(limit),
+            acceleration_feedforward: feedforward,
+        }
     }
 }

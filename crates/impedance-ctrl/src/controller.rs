@@ -1,101 +1,109 @@
-//! The impedance controller: one type for every law, generic over its link compensation.
+//! The impedance controller: one type for every law ([`crate::Law`]), generic over its link
+//! compensation.
 //!
-//! | actuator | form | virtual control `ϑ_d` (raw) | command `τ` |
-//! |---|---|---|---|
-//! | SEA | consistent | `q_a + K_p⁻¹ Jᵀ(h + τ_f − K_1 z + r_z)` | `K_p(ϑ − q_a) + M_p(ϑ̈_d − β ϑ̃̇) − K_2 η − P ϑ̃` |
-//! | SEA | literal (A9, A15) | `K_p⁻¹(−K_1 z + τ_f + h) + q_d + e(0) − β ∫(e − ϑ̃)` | `−K_2 η + M_p(ϑ̈_d − β ϑ̃̇) − c z + τ_f + h + r_η` |
-//! | rigid | consistent | — | `h + τ_f − K_1 z + r_z` |
-//! | rigid | literal | — | `h + τ_f − c z + r_z` |
+//! A step is one pipeline, each stage a function of its inputs:
 //!
-//! with `h = M Ȧ + C A + G` from the compensation (model or NN), `c = I` (A15 as printed) or
-//! `K_1` (derived), `r_s = −K_q ψ(s)` the robust term, and `ϑ_d, ϑ̇_d, ϑ̈_d` from the command
-//! filter. NN weights adapt on `η` in the literal SEA law and on `z` otherwise
-//! (`docs/math.md` §3–§4). With a contact-onset schedule ([`crate::ContactOnset`]) the
-//! consistent laws use `K_1(t)` in place of `K_1` (`docs/math.md` §3.5).
+//! 1. **check**: the measurement, reference and `dt` are finite and fit the law;
+//! 2. **estimate**: (the place of an estimation stage that turns raw samples into the
+//!    measurement; today the measurement is taken as given);
+//! 3. **signals**: the reference the law tracks (soft start), the link signals `e, ė, A, Ȧ, z`
+//!    and this sample's link gain;
+//! 4. **compensation**: `h = M Ȧ + C A + G` from the model or the network, changing nothing;
+//! 5. **law**: the command, the adaptation signal and the state after the step
+//!    ([`crate::law`]);
+//! 6. **commit**: the output check and limit, then the network's adaptation and the new
+//!    state, applied only when everything before has succeeded.
 //!
-//! `q_a` is where the SEA's spring meets the link in actuator coordinates and `Jᵀ` maps task
-//! forces to actuator forces ([`Measurement::sea_link_position`],
-//! [`Measurement::sea_actuator_force`]): `q_a = q`, `Jᵀ = I` for the paper's task-level SEA;
-//! `q_a = q_j`, the joint Jacobian's `Jᵀ` for one SEA per joint (a
-//! [`crate::Transmission`]). The literal law is defined for the task-level SEA only.
+//! An error in any stage leaves the controller (network weights included) exactly as it was.
 
 use nalgebra::{SMatrix, SVector};
 
 use crate::ControlError;
-use crate::command_filter::CommandFilter;
-use crate::compensation::{Adaptation, CompensationInput, LinkCompensation};
-use crate::config::{ControllerParams, Form, SeaModel};
+use crate::compensation::{Adaptation, LinkCompensation, frozen};
 use crate::impedance::ForceRate;
+use crate::law::{ActuatorLoop, Law, LawStep, LinkSignals, Signals};
 use crate::signals::{Diagnostics, Measurement, Reference, finite};
 use crate::start_blend::StartBlend;
 
-/// The controller's evolving state, replaced as a whole at the end of a successful step.
+/// The controller's evolving state, replaced as a whole when a step commits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct LoopState<const N: usize> {
     force_rate: ForceRate<N>,
-    filter: CommandFilter<N>,
-    /// `e(0)`, captured at the first step (A9).
-    e0: Option<SVector<f64, N>>,
-    /// `∫(e − ϑ̃) dt` of A9.
-    integral_e: SVector<f64, N>,
-    /// `∫(z − η) dt` of the literal Lyapunov function A1.
-    integral_z: SVector<f64, N>,
     /// The soft start, if configured.
     blend: Option<StartBlend<N>>,
     /// Time in contact since the onset ([`crate::ContactOnset::clock`]); `None` out of contact
     /// or without a schedule.
     contact_clock: Option<f64>,
+    /// The SEA laws' state (untouched by the rigid laws).
+    actuator: ActuatorLoop<N>,
 }
 
 /// An impedance controller with link compensation `L` on `N` coordinates.
 #[derive(Debug, Clone)]
-pub struct ImpedanceController<L, const N: usize> {
-    params: ControllerParams<N>,
+pub struct ImpedanceController<L: LinkCompensation<N>, const N: usize> {
+    law: Law<N>,
     compensation: L,
+    scratch: L::Scratch,
     state: LoopState<N>,
     diagnostics: Diagnostics<N>,
+    record_weight_norms: bool,
 }
 
-/// Everything one step computes before it is committed.
-struct StepResult<const N: usize> {
-    command: SVector<f64, N>,
-    state: LoopState<N>,
-    diagnostics: Diagnostics<N>,
+/// The signals stage's output that outlives the law's view of the measurement.
+struct Stage<const N: usize> {
+    m: Measurement<N>,
+    r: Reference<N>,
+    link: LinkSignals<N>,
+    k1: SMatrix<f64, N, N>,
+    contact_clock: Option<f64>,
+    blend: Option<StartBlend<N>>,
+}
+
+impl<const N: usize> Stage<N> {
+    fn signals(&self, dt: f64) -> Signals<'_, N> {
+        Signals {
+            m: &self.m,
+            r: &self.r,
+            link: self.link,
+            k1: self.k1,
+            dt,
+        }
+    }
 }
 
 impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
-    /// A controller from validated parameters and a compensation.
-    pub fn new(params: ControllerParams<N>, compensation: L) -> Self {
+    /// A controller running `law` with `compensation`.
+    pub fn new(law: Law<N>, compensation: L) -> Self {
+        let link = law.link();
         Self {
             state: LoopState {
-                force_rate: ForceRate::new(params.force_rate_time_constant),
-                filter: {
-                    let f = CommandFilter::new(params.filter.omega, params.filter.zeta);
-                    match params.filter.acceleration_limit {
-                        Some(a) => f
-                            .with_acceleration_limit(a)
-                            .with_acceleration_feedforward(params.filter.acceleration_feedforward),
-                        None => f,
-                    }
-                },
-                e0: None,
-                integral_e: SVector::zeros(),
-                integral_z: SVector::zeros(),
-                blend: params.start_blend.map(StartBlend::new),
+                force_rate: ForceRate::new(link.force_rate_time_constant),
+                blend: link.start_blend.map(StartBlend::new),
                 contact_clock: None,
+                actuator: ActuatorLoop::default(),
             },
-            params,
+            scratch: compensation.scratch(),
+            law,
             compensation,
             diagnostics: Diagnostics::default(),
+            record_weight_norms: false,
         }
     }
 
-    /// The validated parameters.
-    pub fn params(&self) -> &ControllerParams<N> {
-        &self.params
+    /// Also records the weight norms of a learning compensation in every step's
+    /// [`Diagnostics::weight_norms`] (off by default: one pass over the weights per step).
+    pub fn record_weight_norms(mut self, on: bool) -> Self {
+        self.record_weight_norms = on;
+        self
     }
 
-    /// The link compensation (e.g. to read or save NN weights).
+    /// The validated law.
+    pub fn law(&self) -> &Law<N> {
+        &self.law
+    }
+
+    /// The link compensation (e.g. to read or save NN weights, or
+    /// [`crate::Learning::weight_norms`] through [`LinkCompensation::learning`]).
     pub fn compensation(&self) -> &L {
         &self.compensation
     }
@@ -105,6 +113,15 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         &mut self.compensation
     }
 
+    /// A copy of the compensation with adaptation off, for a learning compensation (to
+    /// replay a run with the learnt weights frozen); `None` for a fixed model.
+    pub fn frozen_compensation(&self) -> Option<L>
+    where
+        L: Clone,
+    {
+        frozen(&self.compensation)
+    }
+
     /// Signals of the last successful step.
     pub fn diagnostics(&self) -> &Diagnostics<N> {
         &self.diagnostics
@@ -112,348 +129,146 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
 
     /// Where the SEA's actuator should start so that `ϑ̃(0) = 0`: the virtual control `ϑ_d(0)`
     /// at the first sample, in actuator coordinates. Of `m.actuator` only the transmission is
-    /// read (`ϑ`, `ϑ̇` are not; `None` means the task-level SEA). `None` for a rigid actuator.
-    /// Changes no state.
+    /// read (`ϑ`, `ϑ̇` are not; `None` means the task-level SEA). `None` for a rigid law.
+    /// Changes nothing (it evaluates the compensation into scratch of its own, allocated
+    /// here: call it before the loop).
     pub fn initial_actuator_position(
-        &mut self,
+        &self,
         m: &Measurement<N>,
         r: &Reference<N>,
         dt: f64,
     ) -> Result<Option<SVector<f64, N>>, ControlError> {
-        let Some(sea) = self.params.sea else {
+        if self.law.sea().is_none() {
             return Ok(None);
-        };
+        }
         check_inputs(m, r, dt)?;
-        self.check_coordinates(m)?;
-        let m = &self.law_view(m);
-        let (r, _) = self.shaped_reference(m, r, dt);
-        let link = self.link_signals(m, &r, dt);
-        let estimate = self.compensation.evaluate(&link.input, None)?;
-        // At t = 0 both forms agree: A9 gives K_p⁻¹(…) + q_d + e(0) = q + K_p⁻¹(…), with
-        // the link gain of the first step.
-        let (k1, _) = self.link_gain(m, dt);
-        Ok(Some(consistent_virtual_control(
-            &sea,
-            &m.sea_link_position(),
-            &m.sea_actuator_force(&(estimate.h + m.force - k1 * link.z)),
-        )))
+        // ϑ, ϑ̇ are not read here: only the literal law's refusal of a transmission applies.
+        match self.law.check(m) {
+            Err(ControlError::MissingActuatorState) | Ok(()) => {}
+            Err(e) => return Err(e),
+        }
+        let stage = self.signals(m, r, dt);
+        let estimate = self
+            .compensation
+            .estimate(&stage.link.input, &mut self.compensation.scratch())?;
+        Ok(self
+            .law
+            .initial_actuator_position(&stage.signals(dt), &estimate.h))
     }
 
     /// One control step: measurement and reference at `t_k`, sample time `dt` → command `τ`
-    /// to hold over `[t_k, t_k + dt)`. Allocates nothing. On error the state is untouched
-    /// (except NN weights when the output turns out non-finite after adaptation).
+    /// to hold over `[t_k, t_k + dt)`. Allocates nothing. On error nothing has changed.
     pub fn step(
         &mut self,
         m: &Measurement<N>,
         r: &Reference<N>,
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError> {
+        // check
         check_inputs(m, r, dt)?;
-        self.check_coordinates(m)?;
-        let law_m = self.law_view(m);
-        let (r, blend) = self.shaped_reference(&law_m, r, dt);
-        let mut result = match self.params.sea {
-            Some(sea) => self.sea_step(&sea, &law_m, &r, dt)?,
-            None => self.rigid_step(&law_m, &r, dt)?,
-        };
-        let d = &mut result.diagnostics;
-        d.impedance_residual = self.params.target.residual(&d.e, &d.e_dot, &m.force);
-        result.state.blend = blend;
-        self.state = result.state;
-        self.diagnostics = result.diagnostics;
-        Ok(result.command)
+        self.check_law(m)?;
+        // estimate: an estimation stage (raw samples → `m`) goes here.
+        // signals
+        let stage = self.signals(m, r, dt);
+        // compensation
+        let estimate = self
+            .compensation
+            .estimate(&stage.link.input, &mut self.scratch)?;
+        // law
+        let signals = stage.signals(dt);
+        let step = self.law.step(&signals, &estimate, &self.state.actuator)?;
+        // commit
+        self.commit(m, &stage, step, dt)
     }
 
-    /// The reference the law tracks (soft start, if configured) and the blend after the step.
-    fn shaped_reference(
-        &self,
-        m: &Measurement<N>,
-        r: &Reference<N>,
-        dt: f64,
-    ) -> (Reference<N>, Option<StartBlend<N>>) {
-        match self.state.blend {
-            Some(b) => {
-                let (shaped, next) = b.shape(m, r, dt);
-                (shaped, Some(next))
-            }
-            None => (*r, None),
-        }
+    /// The law's measurement checks ([`Law::check`]).
+    fn check_law(&self, m: &Measurement<N>) -> Result<(), ControlError> {
+        self.law.check(m)
     }
 
-    /// Refuses a joint transmission for the literal SEA law (A9 is defined in task
-    /// coordinates only, `docs/math.md` §3.1).
-    fn check_coordinates(&self, m: &Measurement<N>) -> Result<(), ControlError> {
-        let literal_sea = self.params.sea.is_some() && self.params.form == Form::Literal;
-        if literal_sea && m.transmission().is_some() {
-            return Err(ControlError::LiteralNeedsTaskLevelSea);
-        }
-        Ok(())
-    }
-
-    /// The measurement as the law sees it: without the force when force feedback is off.
-    fn law_view(&self, m: &Measurement<N>) -> Measurement<N> {
-        if self.params.force_feedback {
+    /// The signals stage: the measurement as the law sees it (without the force when force
+    /// feedback is off), the reference it tracks (soft start, if configured), the link
+    /// signals and this sample's link gain.
+    fn signals(&self, m: &Measurement<N>, r: &Reference<N>, dt: f64) -> Stage<N> {
+        let link = self.law.link();
+        let m = if link.force_feedback {
             *m
         } else {
             Measurement {
                 force: SVector::zeros(),
                 ..*m
             }
-        }
-    }
-
-    /// The link-side signals `e, ė, A, Ȧ, z` and the next force-rate state.
-    fn link_signals(&self, m: &Measurement<N>, r: &Reference<N>, dt: f64) -> LinkSignals<N> {
-        let target = &self.params.target;
-        let e = m.q - r.q;
-        let e_dot = m.qd - r.qd;
-        let (rate, force_rate) = self.state.force_rate.estimate(&m.force, dt);
-        let a = r.qd - target.t * e + target.tau_rl(&m.force);
-        let a_dot = r.qdd - target.t * e_dot + target.tau_rl(&rate);
-        LinkSignals {
-            e,
-            e_dot,
-            z: m.qd - a,
-            input: CompensationInput {
-                q: m.q,
-                qd: m.qd,
-                a,
-                a_dot,
-            },
-            force_rate,
-        }
-    }
-
-    /// The link gain of this step and the contact clock after it: `K_1`, or for the
-    /// consistent laws with a contact-onset schedule, `K_1(t)` ([`crate::ContactOnset`]).
-    fn link_gain(&self, m: &Measurement<N>, dt: f64) -> (SMatrix<f64, N, N>, Option<f64>) {
-        let p = &self.params;
-        match (&p.contact_onset, p.form) {
-            (Some(onset), Form::Consistent) => {
-                let clock = onset.clock(&m.force, self.state.contact_clock, dt);
-                (onset.gain(&p.k1, clock), clock)
+        };
+        let (r, blend) = match self.state.blend {
+            Some(b) => {
+                let (shaped, next) = b.shape(&m, r, dt);
+                (shaped, Some(next))
             }
-            _ => (p.k1, None),
+            None => (*r, None),
+        };
+        let signals = link.signals(&m, &r, &self.state.force_rate, dt);
+        let (k1, contact_clock) = self.law.link_gain(&m.force, self.state.contact_clock, dt);
+        Stage {
+            m,
+            r,
+            link: signals,
+            k1,
+            contact_clock,
+            blend,
         }
     }
 
-    fn robust(&self, s: &SVector<f64, N>) -> SVector<f64, N> {
-        self.params
-            .robust
-            .map_or_else(SVector::zeros, |r| r.term(s))
-    }
-
-    fn sea_step(
-        &mut self,
-        sea: &SeaModel<N>,
-        m: &Measurement<N>,
-        r: &Reference<N>,
-        dt: f64,
-    ) -> Result<StepResult<N>, ControlError> {
-        let act = m.actuator.ok_or(ControlError::MissingActuatorState)?;
-        let p = self.params;
-        let link = self.link_signals(m, r, dt);
-        let (kp, mp) = (sea.sea.stiffness(), sea.sea.inertia());
-        let mut state = self.state;
-        state.force_rate = link.force_rate;
-        let e0 = *state.e0.get_or_insert(link.e);
-        if state.filter.current().is_none() {
-            let start = self
-                .initial_actuator_position(m, r, dt)?
-                .expect("an SEA law has an actuator");
-            state.filter = state.filter.started_at(&start);
-        }
-        let (theta_d, theta_d_dot) = state.filter.current().expect("started above");
-        let theta_tilde = act.theta - theta_d;
-        let theta_tilde_dot = act.theta_dot - theta_d_dot;
-        let eta = theta_tilde_dot + theta_tilde * p.beta;
-        let signal = match p.form {
-            Form::Consistent => link.z,
-            Form::Literal => eta,
-        };
-        let estimate = self
-            .compensation
-            .evaluate(&link.input, Some(&Adaptation { signal, dt }))?;
-        let link_position = m.sea_link_position();
-        let (k1, contact_clock) = self.link_gain(m, dt);
-        state.contact_clock = contact_clock;
-        let raw = match p.form {
-            Form::Consistent => consistent_virtual_control(
-                sea,
-                &link_position,
-                &m.sea_actuator_force(&(estimate.h + m.force - k1 * link.z + self.robust(&link.z))),
-            ),
-            Form::Literal => {
-                sea.stiffness_inv * (estimate.h + m.force - p.k1 * link.z) + r.q + e0
-                    - state.integral_e * p.beta
-            }
-        };
-        let (out, filter) = state.filter.advance(&raw, dt);
-        state.filter = filter;
-        let command = match p.form {
-            Form::Consistent => consistent_sea_command(
-                &p,
-                sea,
-                &ActuatorErrors {
-                    theta: act.theta,
-                    theta_tilde,
-                    theta_tilde_dot,
-                    theta_d_ddot: out.acceleration,
-                },
-                &link_position,
-            ),
-            Form::Literal => {
-                mp * (out.acceleration - theta_tilde_dot * p.beta)
-                    - p.k2 * eta
-                    - p.literal_z_gain * link.z
-                    + m.force
-                    + estimate.h
-                    + self.robust(&eta)
-            }
-        };
-        let lyapunov = estimate.inertia.map(|inertia| {
-            let link_energy = 0.5 * link.z.dot(&(inertia * link.z));
-            let actuator_energy = 0.5 * eta.dot(&(mp * eta));
-            link_energy
-                + actuator_energy
-                + match p.form {
-                    Form::Consistent => 0.5 * theta_tilde.dot(&(p.p * theta_tilde)),
-                    Form::Literal => 0.5 * state.integral_z.dot(&(kp * state.integral_z)),
-                }
-        });
-        state.integral_e += (link.e - theta_tilde) * dt;
-        state.integral_z += (link.z - eta) * dt;
-        let diagnostics = Diagnostics {
-            eta,
-            theta_d,
-            theta_d_raw: raw,
-            theta_tilde,
-            lyapunov,
-            ..self.base_diagnostics(&link)
-        };
-        self.finish(command, state, diagnostics)
-    }
-
-    fn rigid_step(
+    /// The commit stage: the output check and limit, then (only if those pass) the
+    /// adaptation, which fails without changing the weights, then the new state. `m` is the
+    /// measurement as given (the impedance residual uses the measured force).
+    fn commit(
         &mut self,
         m: &Measurement<N>,
-        r: &Reference<N>,
+        stage: &Stage<N>,
+        step: LawStep<N>,
         dt: f64,
-    ) -> Result<StepResult<N>, ControlError> {
-        let p = self.params;
-        let link = self.link_signals(m, r, dt);
-        let estimate = self
-            .compensation
-            .evaluate(&link.input, Some(&Adaptation { signal: link.z, dt }))?;
-        let (k1, contact_clock) = self.link_gain(m, dt);
-        let z_gain = match p.form {
-            Form::Consistent => k1,
-            Form::Literal => p.literal_z_gain,
-        };
-        let command = estimate.h + m.force - z_gain * link.z + self.robust(&link.z);
-        let mut state = self.state;
-        state.force_rate = link.force_rate;
-        state.contact_clock = contact_clock;
-        let diagnostics = Diagnostics {
-            lyapunov: estimate
-                .inertia
-                .map(|inertia| 0.5 * link.z.dot(&(inertia * link.z))),
-            ..self.base_diagnostics(&link)
-        };
-        self.finish(command, state, diagnostics)
-    }
-
-    /// Diagnostics common to every law (the impedance residual is set by `step`, with the
-    /// measured force).
-    fn base_diagnostics(&self, link: &LinkSignals<N>) -> Diagnostics<N> {
-        Diagnostics {
-            e: link.e,
-            e_dot: link.e_dot,
-            z: link.z,
-            weight_norms: self.compensation.weight_norms(),
-            ..Diagnostics::default()
-        }
-    }
-
-    /// Applies the output limit and checks the command.
-    fn finish(
-        &self,
-        command: SVector<f64, N>,
-        state: LoopState<N>,
-        mut diagnostics: Diagnostics<N>,
-    ) -> Result<StepResult<N>, ControlError> {
-        if !finite(&command) {
+    ) -> Result<SVector<f64, N>, ControlError> {
+        let link = self.law.link();
+        if !finite(&step.command) {
             return Err(ControlError::NonFiniteOutput);
         }
-        diagnostics.command_unsaturated = command;
-        let command = match self.params.output_limit {
+        let (command, saturated) = match link.output_limit {
             Some(limit) => {
-                let clipped = command.map(|v| v.clamp(-limit, limit));
-                diagnostics.saturated = clipped != command;
-                clipped
+                let clipped = step.command.map(|v| v.clamp(-limit, limit));
+                (clipped, clipped != step.command)
             }
-            None => command,
+            None => (step.command, false),
         };
-        Ok(StepResult {
-            command,
-            state,
-            diagnostics,
-        })
+        self.compensation.adapt(
+            &Adaptation {
+                signal: step.adaptation,
+                dt,
+            },
+            &mut self.scratch,
+        )?;
+        let d = &stage.link;
+        self.diagnostics = Diagnostics {
+            e: d.e,
+            e_dot: d.e_dot,
+            z: d.z,
+            impedance_residual: link.target.residual(&d.e, &d.e_dot, &m.force),
+            weight_norms: self
+                .compensation
+                .learning()
+                .filter(|_| self.record_weight_norms)
+                .map(|l| l.weight_norms()),
+            command_unsaturated: step.command,
+            saturated,
+            ..step.diagnostics
+        };
+        self.state = LoopState {
+            force_rate: d.force_rate,
+            blend: stage.blend,
+            contact_clock: stage.contact_clock,
+            actuator: step.actuator,
+        };
+        Ok(command)
     }
-}
-
-/// The actuator-side signals of the SEA laws at one sample.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ActuatorErrors<const N: usize> {
-    /// Measured actuator coordinates `ϑ`.
-    pub theta: SVector<f64, N>,
-    /// `ϑ̃ = ϑ − ϑ_d`.
-    pub theta_tilde: SVector<f64, N>,
-    /// `ϑ̃̇ = ϑ̇ − ϑ̇_d`.
-    pub theta_tilde_dot: SVector<f64, N>,
-    /// `ϑ̈_d`.
-    pub theta_d_ddot: SVector<f64, N>,
-}
-
-/// Virtual control of the consistent law in actuator coordinates, `ϑ_d = q_a + K_p⁻¹ u_a`
-/// (`docs/math.md` §3.2). `q_a` is where the spring meets the link and `u_a` the actuator-side
-/// force the link should receive: `u_a = Jᵀ u_x` with `u_x = h + τ_f − K_1 z` (plus the robust
-/// term), exactly the command of the rigid law. For the paper's task-level SEA `q_a = x` and
-/// `u_a = u_x`; for one SEA per joint `q_a = q_j` and `J` the arm's Jacobian
-/// ([`Measurement::sea_link_position`], [`Measurement::sea_actuator_force`]). With `ϑ = ϑ_d`
-/// the springs deliver `K_p(ϑ_d − q_a) = u_a`: the SEA law reduces to the rigid law.
-pub fn consistent_virtual_control<const N: usize>(
-    sea: &SeaModel<N>,
-    q_a: &SVector<f64, N>,
-    u_a: &SVector<f64, N>,
-) -> SVector<f64, N> {
-    q_a + sea.stiffness_inv * u_a
-}
-
-/// Command of the consistent SEA law in actuator coordinates (`docs/math.md` §3.2):
-/// `τ = K_p(ϑ − q_a) + M_p(ϑ̈_d − β ϑ̃̇) − K_2 η − P ϑ̃` with `η = ϑ̃̇ + β ϑ̃`, which gives
-/// `M_p η̇ = −K_2 η − P ϑ̃` on the actuator `M_p ϑ̈ + K_p(ϑ − q_a) = τ`; `q_a` is the link
-/// position in actuator coordinates (`x` for the task-level SEA, `q_j` for joint SEAs).
-pub fn consistent_sea_command<const N: usize>(
-    p: &ControllerParams<N>,
-    sea: &SeaModel<N>,
-    a: &ActuatorErrors<N>,
-    q_a: &SVector<f64, N>,
-) -> SVector<f64, N> {
-    let eta = a.theta_tilde_dot + a.theta_tilde * p.beta;
-    sea.sea.stiffness() * (a.theta - q_a)
-        + sea.sea.inertia() * (a.theta_d_ddot - a.theta_tilde_dot * p.beta)
-        - p.k2 * eta
-        - p.p * a.theta_tilde
-}
-
-/// Link-side signals of one step.
-struct LinkSignals<const N: usize> {
-    e: SVector<f64, N>,
-    e_dot: SVector<f64, N>,
-    z: SVector<f64, N>,
-    input: CompensationInput<N>,
-    force_rate: ForceRate<N>,
 }
 
 /// Rejects non-finite measurements and references and a non-positive or non-finite `dt`.
@@ -463,8 +278,8 @@ fn check_inputs<const N: usize>(
     dt: f64,
 ) -> Result<(), ControlError> {
     let checks = [
-        (finite(&m.q), "measurement.q"),
-        (finite(&m.qd), "measurement.qd"),
+        (finite(&m.x), "measurement.x"),
+        (finite(&m.x_dot), "measurement.x_dot"),
         (finite(&m.force), "measurement.force"),
         (
             m.actuator

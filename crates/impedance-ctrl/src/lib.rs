@@ -4,10 +4,40 @@
 //! rigid-robot counterpart of every law for comparison.
 //!
 //! The maths, with the supplement's inconsistencies and how they are resolved, is in
-//! `docs/math.md` of the repository. One type, [`ImpedanceController`], implements every law;
-//! it is generic over the link compensation `h = M Ȧ + C A + G`: from a model
-//! ([`ModelCompensation`], any [`sea_dynamics::LinkDynamics`]) or learnt
-//! ([`NnCompensation`]).
+//! `docs/math.md` of the repository. Each law is a type ([`law`]: [`ConsistentSea`],
+//! [`LiteralSea`], [`ConsistentRigid`], [`LiteralRigid`]), configured by a [`LawConfig`];
+//! one controller, [`ImpedanceController`], runs any of them and is generic over the link
+//! compensation `h = M Ȧ + C A + G`: from a model ([`ModelCompensation`], any
+//! [`sea_dynamics::LinkDynamics`]) or learnt ([`NnCompensation`]). A [`ControllerSpec`]
+//! holds a whole controller's settings (law, compensation, network), with defaults that work
+//! on the paper's plant; a [`MeasurementModel`] turns a joint-space state into the
+//! [`Measurement`] the laws take.
+//!
+//! The NN law on the paper's SEA-driven arm, stepped once:
+//!
+//! ```
+//! use impedance_ctrl::{ControllerSpec, ImpedanceController, MeasurementModel, Reference};
+//! use nalgebra::Vector2;
+//! use sea_dynamics::{Elbow, Kinematics, PlanarTwoLink, SeaState};
+//!
+//! let spec = ControllerSpec::default(); // consistent SEA law, the paper's network
+//! let mut controller = ImpedanceController::new(spec.law()?, spec.network::<2, 9>()?);
+//! let arm = PlanarTwoLink::paper();
+//! let sensors = MeasurementModel::task_sea(arm);
+//! // The arm at rest, its actuators where the law wants them to start.
+//! let q = arm.inverse(&Vector2::new(0.85, 0.1), Elbow::Positive)?;
+//! let at_rest = SeaState { q, qd: Vector2::zeros(), theta: arm.forward(&q), theta_dot: Vector2::zeros() };
+//! let reference = Reference { q: Vector2::new(1.0, 0.0), qd: Vector2::new(0.1, 0.2), qdd: Vector2::zeros() };
+//! let m = sensors.sea(&at_rest, Vector2::zeros());
+//! let start = controller.initial_actuator_position(&m, &reference, 1e-3)?;
+//! let state = SeaState { theta: start.unwrap(), ..at_rest };
+//! let tau = controller.step(&sensors.sea(&state, Vector2::zeros()), &reference, 1e-3)?;
+//! assert!(tau.iter().all(|t| t.is_finite()));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! The crate's examples (`cargo run -p impedance-ctrl --example paper_nn`, `model_law`,
+//! `joint_sea`) close a 1 kHz loop around the paper's plant.
 
 mod command_filter;
 pub mod compensation;
@@ -16,28 +46,40 @@ mod contact_onset;
 mod controller;
 mod error;
 mod impedance;
+pub mod law;
 mod matrix_spec;
+mod measurement;
 mod signals;
+mod spec;
 mod start_blend;
 
 pub use command_filter::{CommandFilter, FilterOutput};
 pub use compensation::{
-    JointSpace, LinkCompensation, ModelCompensation, NnCompensation, NnConfig, NnCoordinates,
-    NnInputScale,
+    Adaptation, CompensationInput, Estimate, JointSpace, Learning, LinkCompensation,
+    ModelCompensation, NnCompensation, NnConfig, NnCoordinates, NnInputScale,
 };
 pub use config::{
-    ActuatorConfig, ContactOnsetConfig, ControllerConfig, ControllerParams, FilterConfig, Form,
-    GainsConfig, ImpedanceConfig, RobustConfig, RobustShape, SeaModel, ZTerm,
+    ActuatorConfig, ContactOnsetConfig, ControllerConfig, FilterConfig, Form, GainsConfig,
+    ImpedanceConfig, RobustConfig, RobustShape, ZTerm,
 };
 pub use contact_onset::ContactOnset;
-pub use controller::{
-    ActuatorErrors, ImpedanceController, consistent_sea_command, consistent_virtual_control,
-};
+pub use controller::ImpedanceController;
 pub use error::ControlError;
 pub use impedance::{ForceRate, ImpedanceTarget};
+pub use law::{
+    ActuatorErrors, ConsistentRigid, ConsistentSea, Law, LawConfig, LiteralRigid, LiteralSea,
+    SeaModel, consistent_virtual_control,
+};
 pub use matrix_spec::MatrixSpec;
+pub use measurement::{MeasurementModel, PlantKind};
 pub use signals::{ActuatorState, Diagnostics, Measurement, Reference, Transmission};
+pub use spec::{Compensation, ControllerSpec};
 pub use start_blend::StartBlend;
+
+/// `true`, the serde default of the `force_feedback` and `adapt` switches.
+pub(crate) fn default_true() -> bool {
+    true
+}
 
 /// The README's example, compiled and run as a doctest.
 #[doc = include_str!("../README.md")]

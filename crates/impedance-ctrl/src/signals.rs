@@ -8,7 +8,7 @@ use nalgebra::{SMatrix, SVector};
 ///
 /// - `transmission: None`: the paper's task-level SEA, `M_p ϑ̈ + K_p(ϑ − x) = τ` with `ϑ` a
 ///   point in the law's (task) coordinates, joined by the spring to the measured position `x`
-///   ([`Measurement::q`]);
+///   ([`Measurement::x`]);
 /// - `transmission: Some(t)`: one SEA per joint, `M_p ϑ̈ + K_p(ϑ − q_j) = τ` with `ϑ` the motor
 ///   angles, `q_j = t.link_position` the joint angles and `J = t.jacobian`; the springs drive the
 ///   arm with joint torques `K_p(ϑ − q_j)`, and a task force `f` is realised by the joint
@@ -42,9 +42,9 @@ impl<const N: usize> Measurement<N> {
     }
 
     /// Where the SEA's spring meets the link, in actuator coordinates: the joint angles `q_j`
-    /// with a transmission, else the task position `x = self.q` (the task-level SEA).
+    /// with a transmission, else the task position `x` (the task-level SEA).
     pub fn sea_link_position(&self) -> SVector<f64, N> {
-        self.transmission().map_or(self.q, |t| t.link_position)
+        self.transmission().map_or(self.x, |t| t.link_position)
     }
 
     /// The actuator-side force that realises the task force `f` on the link: `Jᵀ f` with a
@@ -55,13 +55,14 @@ impl<const N: usize> Measurement<N> {
     }
 }
 
-/// One sample of what the robot measures, in the law's coordinates (task space in the paper).
+/// One sample of what the robot measures, in the law's task coordinates (build it from a
+/// joint-space state with [`crate::MeasurementModel`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Measurement<const N: usize> {
-    /// Link coordinates `q` (the end-effector position in the paper).
-    pub q: SVector<f64, N>,
-    /// Link rates `q̇`.
-    pub qd: SVector<f64, N>,
+    /// Task position `x` (the end-effector position in the paper).
+    pub x: SVector<f64, N>,
+    /// Task velocity `ẋ`.
+    pub x_dot: SVector<f64, N>,
     /// The SEA state (with its transmission, for SEAs acting in joint coordinates); `None`
     /// for a rigid robot.
     pub actuator: Option<ActuatorState<N>>,
@@ -104,7 +105,10 @@ pub struct Diagnostics<const N: usize> {
     pub theta_tilde: SVector<f64, N>,
     /// The law's Lyapunov function, where the law knows the link inertia (model-based laws).
     pub lyapunov: Option<f64>,
-    /// Frobenius norms of the weight blocks `[M̂, Ĉ, Ĝ]` (NN laws).
+    /// Frobenius norms of the weight blocks `[M̂, Ĉ, Ĝ]` after the step, for a learning
+    /// compensation and only when asked for
+    /// ([`crate::ImpedanceController::record_weight_norms`]; on demand at any time:
+    /// [`crate::Learning::weight_norms`]).
     pub weight_norms: Option<[f64; 3]>,
     /// The command before output saturation.
     pub command_unsaturated: SVector<f64, N>,

@@ -50,7 +50,7 @@ impl<const N: usize> StartBlend<N> {
     /// The reference the law tracks at this sample, and the blend after a step of `dt`. The
     /// first call fixes the start offsets from `m` and `r`.
     pub fn shape(&self, m: &Measurement<N>, r: &Reference<N>, dt: f64) -> (Reference<N>, Self) {
-        let (e0, ed0) = self.start.unwrap_or((m.q - r.q, m.qd - r.qd));
+        let (e0, ed0) = self.start.unwrap_or((m.x - r.q, m.x_dot - r.qd));
         let t = self.elapsed;
         let (s, ds, dds) = septic(t, self.duration);
         let p = e0 + ed0 * t;
@@ -97,8 +97,8 @@ mod tests {
     #[test]
     fn starts_on_the_robot_and_ends_on_the_reference() {
         let m = Measurement {
-            q: SVector::from([0.85, 0.1]),
-            qd: SVector::zeros(),
+            x: SVector::from([0.85, 0.1]),
+            x_dot: SVector::zeros(),
             actuator: None,
             force: SVector::zeros(),
         };
@@ -109,7 +109,7 @@ mod tests {
         };
         let blend = StartBlend::<2>::new(1.0);
         let (first, mut b) = blend.shape(&m, &r(0.0), 1e-3);
-        assert!((first.q - m.q).norm() < 1e-15 && (first.qd - m.qd).norm() < 1e-15);
+        assert!((first.q - m.x).norm() < 1e-15 && (first.qd - m.x_dot).norm() < 1e-15);
         let mut last = first;
         for k in 1..=1100 {
             let (shaped, next) = b.shape(&m, &r(k as f64 * 1e-3), 1e-3);

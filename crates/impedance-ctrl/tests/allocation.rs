@@ -55,10 +55,10 @@ fn allocations_of_steps<L: impedance_ctrl::LinkCompensation<2>>(
     c: &mut ImpedanceController<L, 2>,
     transmission: Option<Transmission<2>>,
 ) -> usize {
-    let sea = c.params().sea.is_some();
+    let sea = c.law().sea().is_some();
     let mut m = Measurement {
-        q: Vector2::new(0.85, 0.1),
-        qd: Vector2::new(0.01, -0.02),
+        x: Vector2::new(0.85, 0.1),
+        x_dot: Vector2::new(0.01, -0.02),
         actuator: sea.then_some(ActuatorState {
             theta: Vector2::new(0.9, 0.2),
             theta_dot: Vector2::zeros(),
@@ -76,7 +76,7 @@ fn allocations_of_steps<L: impedance_ctrl::LinkCompensation<2>>(
         .map(|_| {
             allocations_in(|| {
                 for k in 0..100 {
-                    m.q[0] += 1e-5 * k as f64;
+                    m.x[0] += 1e-5 * k as f64;
                     std::hint::black_box(c.step(&m, &r, 1e-3).unwrap());
                 }
             })
@@ -111,7 +111,14 @@ fn every_law_steps_without_allocating() {
                     "model {form:?} sea={sea} joint={joint}"
                 );
                 let nn = NnCompensation::<2, 9>::new(&common::nn_config()).unwrap();
-                let mut nn = ImpedanceController::new(params, nn);
+                let mut plain = ImpedanceController::new(params, nn.clone());
+                assert_eq!(
+                    allocations_of_steps(&mut plain, t),
+                    0,
+                    "nn {form:?} sea={sea} joint={joint}"
+                );
+                // The weight norms, recorded on request, allocate nothing either.
+                let mut nn = ImpedanceController::new(params, nn).record_weight_norms(true);
                 assert_eq!(
                     allocations_of_steps(&mut nn, t),
                     0,
@@ -148,14 +155,8 @@ fn the_counter_sees_an_allocation() {
 #[test]
 fn the_time_optimal_filter_steps_without_allocating() {
     let mut cfg = common::config(Form::Consistent, true);
-    cfg.command_filter.omega = 50.0;
-    cfg.command_filter.acceleration_limit = Some(320.0);
-    cfg.command_filter.acceleration_feedforward = 0.6;
-    cfg.contact_onset = Some(impedance_ctrl::ContactOnsetConfig {
-        k1: 20.0.into(),
-        recovery: 0.03,
-        force_threshold: 0.0,
-    });
+    cfg.command_filter = impedance_ctrl::FilterConfig::time_optimal(50.0, 320.0, 0.6);
+    cfg.contact_onset = Some(impedance_ctrl::ContactOnsetConfig::new(20.0, 0.03));
     let params = cfg.validate::<2>().unwrap();
     let mut model = ImpedanceController::new(params, ModelCompensation::new(common::task()));
     assert_eq!(allocations_of_steps(&mut model, None), 0);

@@ -3,16 +3,13 @@
 mod common;
 
 use impedance_ctrl::{
-    ContactOnsetConfig, ControlError, ControllerConfig, Form, MatrixSpec, NnCompensation, NnConfig,
+    ContactOnsetConfig, ControlError, ControllerConfig, Form, Law, MatrixSpec, NnCompensation,
+    NnConfig,
 };
 
 /// A contact-onset schedule `K_1,o = k1`, recovering over 30 ms.
 fn onset(k1: f64) -> Option<ContactOnsetConfig> {
-    Some(ContactOnsetConfig {
-        k1: k1.into(),
-        recovery: 0.03,
-        force_threshold: 0.0,
-    })
+    Some(ContactOnsetConfig::new(k1, 0.03))
 }
 
 fn field_of(err: ControlError) -> String {
@@ -159,22 +156,28 @@ fn the_coupling_condition_holds_along_the_onset_schedule() {
     let mut cfg = common::config(Form::Consistent, true);
     cfg.gains.k1 = MatrixSpec::Full(vec![vec![40.0, 12.0], vec![12.0, 20.0]]);
     cfg.gains.p = MatrixSpec::Full(vec![vec![14.0, -3.0], vec![-3.0, 12.0]]);
-    cfg.contact_onset = Some(ContactOnsetConfig {
-        k1: MatrixSpec::Full(vec![vec![25.0, -9.0], vec![-9.0, 30.0]]),
-        recovery: 0.03,
-        force_threshold: 0.0,
-    });
-    let params = cfg.validate::<2>().unwrap();
-    let (onset, sea) = (params.contact_onset.unwrap(), params.sea.unwrap());
-    let kp = sea.sea.stiffness();
+    cfg.contact_onset = Some(ContactOnsetConfig::new(
+        MatrixSpec::Full(vec![vec![25.0, -9.0], vec![-9.0, 30.0]]),
+        0.03,
+    ));
+    let Law::ConsistentSea(law) = cfg.validate::<2>().unwrap() else {
+        panic!("the consistent SEA law");
+    };
+    let onset = *law.contact_onset().unwrap();
+    // The matrices above and the paper's K_p = 60, β = 10 (`common::config`), written out.
+    let kp = nalgebra::Matrix2::identity() * 60.0;
+    let (k1_nominal, p) = (
+        nalgebra::Matrix2::new(40.0, 12.0, 12.0, 20.0),
+        nalgebra::Matrix2::new(14.0, -3.0, -3.0, 12.0),
+    );
     let margin = |k1: &nalgebra::Matrix2<f64>| {
-        let m = params.p * params.beta - kp * k1.try_inverse().unwrap() * kp * 0.5;
+        let m = p * 10.0 - kp * k1.try_inverse().unwrap() * kp * 0.5;
         m.symmetric_eigenvalues().min()
     };
-    let ends = [margin(&params.k1), margin(&onset.k1)];
+    let ends = [margin(&k1_nominal), margin(&onset.k1)];
     assert!(ends.iter().all(|&e| e > 0.0 && e < 40.0), "{ends:?}");
     for k in 0..=30 {
-        let k1 = onset.gain(&params.k1, Some(k as f64 * 1e-3));
+        let k1 = onset.gain(&k1_nominal, Some(k as f64 * 1e-3));
         assert!(margin(&k1) > 0.0, "t = {k} ms");
     }
 }

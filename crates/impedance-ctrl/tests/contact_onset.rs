@@ -21,11 +21,8 @@ const RECOVERY: f64 = 0.01;
 fn rigid(form: Form, scheduled: bool) -> Controller {
     let mut cfg = common::config(form, false);
     if scheduled {
-        cfg.contact_onset = Some(ContactOnsetConfig {
-            k1: K1_ONSET.into(),
-            recovery: RECOVERY,
-            force_threshold: 0.5,
-        });
+        cfg.contact_onset =
+            Some(ContactOnsetConfig::new(K1_ONSET, RECOVERY).with_force_threshold(0.5));
     }
     ImpedanceController::new(
         cfg.validate::<2>().unwrap(),
@@ -36,8 +33,8 @@ fn rigid(form: Form, scheduled: bool) -> Controller {
 /// A robot 5 mm into a wall along `y`, moving into it, pressed with `force_y`.
 fn measurement(force_y: f64) -> Measurement<2> {
     Measurement {
-        q: Vector2::new(-0.395, 0.405),
-        qd: Vector2::new(0.05, 0.18),
+        x: Vector2::new(-0.395, 0.405),
+        x_dot: Vector2::new(0.05, 0.18),
         actuator: None,
         force: Vector2::new(0.0, force_y),
     }

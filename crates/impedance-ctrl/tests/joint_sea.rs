@@ -11,9 +11,9 @@
 mod common;
 
 use impedance_ctrl::{
-    ActuatorConfig, ActuatorErrors, ActuatorState, ControlError, ControllerParams, Form,
-    ImpedanceController, LinkCompensation, Measurement, ModelCompensation, NnCompensation,
-    Reference, Transmission, consistent_sea_command, consistent_virtual_control,
+    ActuatorConfig, ActuatorErrors, ActuatorState, ConsistentSea, ControlError, Form,
+    ImpedanceController, ImpedanceTarget, Law, LinkCompensation, Measurement, ModelCompensation,
+    NnCompensation, Reference, Transmission, consistent_virtual_control,
 };
 use nalgebra::{Matrix2, Vector2};
 use proptest::prelude::*;
@@ -24,7 +24,7 @@ use sea_dynamics::{
 
 /// The joint SEAs of the paper scenario's `-joint-sea` variants: `M_q = diag(0.3, 1.5)`,
 /// `K_q = diag(18, 92)`, with `P = 40` and the coupling bound `b = 115`.
-fn joint_params() -> ControllerParams<2> {
+fn joint_params() -> Law<2> {
     let mut c = common::config(Form::Consistent, true);
     c.actuator = ActuatorConfig::Sea {
         inertia: impedance_ctrl::MatrixSpec::Diagonal(vec![0.3, 1.5]),
@@ -33,6 +33,34 @@ fn joint_params() -> ControllerParams<2> {
     c.gains.p = 40.0.into();
     c.coupling_gain_bound = Some(115.0);
     c.validate::<2>().unwrap()
+}
+
+/// The consistent SEA law of `law`.
+fn consistent(law: &Law<2>) -> ConsistentSea<2> {
+    match law {
+        Law::ConsistentSea(l) => *l,
+        other => panic!("expected the consistent SEA law, got {other:?}"),
+    }
+}
+
+/// The gains of [`joint_params`], written out (not read back from the law).
+struct Gains {
+    k1: Matrix2<f64>,
+    k2: Matrix2<f64>,
+    beta: f64,
+    p: Matrix2<f64>,
+    target: ImpedanceTarget<2>,
+}
+
+fn gains() -> Gains {
+    let i = Matrix2::identity();
+    Gains {
+        k1: i * 30.0,
+        k2: i * 40.0,
+        beta: 10.0,
+        p: i * 40.0,
+        target: ImpedanceTarget::new(i * 20.0, i * 4.0).unwrap(),
+    }
 }
 
 fn joint_sea() -> Sea<2> {
@@ -62,8 +90,8 @@ fn measurement(k: usize, transmission: bool) -> Measurement<2> {
     let s = k as f64 * 1e-2;
     let q = Vector2::new(0.85 - 0.1 * s, 0.1 + 0.4 * s);
     Measurement {
-        q,
-        qd: Vector2::new(-0.1 + 0.01 * s.sin(), 0.4 - 0.02 * s),
+        x: q,
+        x_dot: Vector2::new(-0.1 + 0.01 * s.sin(), 0.4 - 0.02 * s),
         actuator: Some(ActuatorState {
             theta: q + Vector2::new(0.05 * s.cos(), 0.3 - 0.1 * s),
             theta_dot: Vector2::new(0.2 * s.sin(), -0.1),
@@ -127,7 +155,7 @@ fn a_real_transmission_changes_the_command() {
         let mut m = measurement(50, true);
         if let Some(a) = &mut m.actuator {
             a.transmission = Some(Transmission {
-                link_position: m.q,
+                link_position: m.x,
                 jacobian,
             });
         }
@@ -154,6 +182,7 @@ proptest! {
         e in v2(),
     ) {
         let params = joint_params();
+        let g = gains();
         let task = common::task();
         let arm = PlanarTwoLink::paper();
         let wall = Wall::paper();
@@ -163,15 +192,15 @@ proptest! {
         let force = wall.contact(&ts.x, &ts.xd).force;
         let r = Reference { q: ts.x - e * 0.1, qd: xd_ref, qdd: xdd_ref };
         // The law's signals (§2), the force rate 0 at the first sample.
-        let target = &params.target;
+        let target = &g.target;
         let a = r.qd - target.t * (ts.x - r.q) + target.tau_rl(&force);
         let a_dot = r.qdd - target.t * (ts.xd - r.qd);
         let z = ts.xd - a;
-        let u_x = mx * a_dot + cx * a + gx + force - params.k1 * z;
+        let u_x = mx * a_dot + cx * a + gx + force - g.k1 * z;
         let jt_u = ts.jacobian.transpose() * u_x;
         let mut m = Measurement {
-            q: ts.x,
-            qd: ts.xd,
+            x: ts.x,
+            x_dot: ts.xd,
             actuator: Some(ActuatorState {
                 theta: q,
                 theta_dot: Vector2::zeros(),
@@ -203,11 +232,11 @@ proptest! {
         let scale = 1.0 + rigid.qd.norm();
         prop_assert!((dy.qd - rigid.qd).norm() <= 1e-8 * scale, "{} vs {}", dy.qd, rigid.qd);
         let z_dot = ts.jacobian * dy.qd + ts.jdot_qd - a_dot;
-        let residual = mx * z_dot + cx * z + params.k1 * z;
+        let residual = mx * z_dot + cx * z + g.k1 * z;
         prop_assert!(residual.norm() <= 1e-8 * (1.0 + u_x.norm()), "residual {residual}");
     }
 
-    /// The actuator side of the joint law (`consistent_sea_command` in joint coordinates): with
+    /// The actuator side of the joint law (`ConsistentSea::command` in joint coordinates): with
     /// `ϑ = ϑ_d`, `ϑ̇ = ϑ̇_d` the motors follow `ϑ̈ = ϑ̈_d` on the joint-SEA plant (`η̇ = 0`).
     #[test]
     fn the_motors_follow_their_desired_acceleration(
@@ -215,12 +244,10 @@ proptest! {
         theta_d_ddot in v2(),
     ) {
         let params = joint_params();
-        let sea_model = params.sea.unwrap();
+        let sea_model = *consistent(&params).sea();
         let q = Vector2::new(q1, q2);
         let theta = consistent_virtual_control(&sea_model, &q, &(u * 50.0));
-        let tau = consistent_sea_command(
-            &params,
-            &sea_model,
+        let tau = consistent(&params).command(
             &ActuatorErrors {
                 theta,
                 theta_tilde: Vector2::zeros(),
@@ -247,23 +274,22 @@ proptest! {
         theta_d_ddot in v2(),
     ) {
         let params = joint_params();
-        let sea_model = params.sea.unwrap();
+        let g = gains();
+        let sea_model = *consistent(&params).sea();
         let task = common::task();
         let arm = PlanarTwoLink::paper();
         let q = Vector2::new(q1, q2);
         let ts = task.at_joint(&q, &qd).unwrap();
         let (mx, cx, gx) = (ts.terms.inertia, ts.terms.coriolis, ts.terms.gravity);
         let e = e * 0.1;
-        let a = xd_ref - params.target.t * e;
-        let a_dot = xdd_ref - params.target.t * (ts.xd - xd_ref);
+        let a = xd_ref - g.target.t * e;
+        let a_dot = xdd_ref - g.target.t * (ts.xd - xd_ref);
         let z = ts.xd - a;
-        let u_x = mx * a_dot + cx * a + gx - params.k1 * z;
+        let u_x = mx * a_dot + cx * a + gx - g.k1 * z;
         let theta_d = consistent_virtual_control(&sea_model, &q, &(ts.jacobian.transpose() * u_x));
         let theta = theta_d + theta_tilde * 0.1;
         let theta_tilde = theta - theta_d;
-        let tau = consistent_sea_command(
-            &params,
-            &sea_model,
+        let tau = consistent(&params).command(
             &ActuatorErrors { theta, theta_tilde, theta_tilde_dot, theta_d_ddot },
             &q,
         );
@@ -271,27 +297,27 @@ proptest! {
         let theta_dot = theta_d_dot + theta_tilde_dot;
         let dy = plant.derivative(&SeaState { q, qd, theta, theta_dot }, &tau).unwrap();
         let z_dot = ts.jacobian * dy.qd + ts.jdot_qd - a_dot;
-        let eta = theta_tilde_dot + theta_tilde * params.beta;
-        let eta_dot = dy.theta_dot - theta_d_ddot + theta_tilde_dot * params.beta;
-        let v_dot = common::lyapunov_rate(&task, &q, &qd, &params, &sea_model, &common::ErrorRates {
+        let eta = theta_tilde_dot + theta_tilde * g.beta;
+        let eta_dot = dy.theta_dot - theta_d_ddot + theta_tilde_dot * g.beta;
+        let v_dot = common::lyapunov_rate(&task, &q, &qd, &g.p, &sea_model, &common::ErrorRates {
             z, z_dot, eta, eta_dot, theta_tilde, theta_tilde_dot,
         });
         let kp = sea_model.sea.stiffness();
         let j_inv_t = ts.jacobian.try_inverse().unwrap().transpose();
         let cross = z.dot(&(j_inv_t * kp * theta_tilde));
-        let derived = -z.dot(&(params.k1 * z)) + cross
-            - eta.dot(&(params.k2 * eta))
-            - params.beta * theta_tilde.dot(&(params.p * theta_tilde));
+        let derived = -z.dot(&(g.k1 * z)) + cross
+            - eta.dot(&(g.k2 * eta))
+            - g.beta * theta_tilde.dot(&(g.p * theta_tilde));
         let scale = 1.0 + z.norm_squared() * 30.0 + eta.norm_squared() * 40.0
             + theta.norm_squared() * 100.0 + cross.abs();
         prop_assert!((v_dot - derived).abs() < 1e-6 * scale, "V̇ = {v_dot}, derived {derived}");
         let b = 115.0;
         if (j_inv_t * kp).norm() <= b {
-            let k1_min = params.k1.symmetric_eigenvalues().min();
-            let bound = -0.5 * z.dot(&(params.k1 * z))
-                - theta_tilde.dot(&((params.p * params.beta) * theta_tilde))
+            let k1_min = g.k1.symmetric_eigenvalues().min();
+            let bound = -0.5 * z.dot(&(g.k1 * z))
+                - theta_tilde.dot(&((g.p * g.beta) * theta_tilde))
                 + 0.5 * b * b / k1_min * theta_tilde.norm_squared()
-                - eta.dot(&(params.k2 * eta));
+                - eta.dot(&(g.k2 * eta));
             prop_assert!(v_dot <= bound + 1e-6 * scale, "V̇ = {v_dot} above the bound {bound}");
             prop_assert!(bound <= 0.0);
         }

@@ -7,9 +7,9 @@
 
 mod common;
 
-use impedance_ctrl::compensation::{Adaptation, CompensationInput, Estimate};
+use impedance_ctrl::compensation::{Adaptation, CompensationInput, Estimate, frozen};
 use impedance_ctrl::{
-    ControlError, JointSpace, LinkCompensation, ModelCompensation, NnCompensation, NnConfig,
+    ControlError, JointSpace, Learning, LinkCompensation, ModelCompensation, NnCompensation,
 };
 use nalgebra::{DMatrix, Matrix2, Vector2};
 use proptest::prelude::*;
@@ -25,7 +25,7 @@ fn task_input(
     let arm = PlanarTwoLink::paper();
     CompensationInput {
         q: arm.forward(&q),
-        qd: arm.jacobian(&q) * qd,
+        q_dot: arm.jacobian(&q) * qd,
         a,
         a_dot,
     }
@@ -47,10 +47,10 @@ proptest! {
         a_dot in vec2(),
     ) {
         let input = task_input(Vector2::new(q1, q2), qd, a, a_dot);
-        let mut on_joints = JointSpace::new(common::task(), ModelCompensation::new(PlanarTwoLink::paper()));
-        let mut task = ModelCompensation::new(common::task());
-        let got = on_joints.evaluate(&input, None).unwrap();
-        let want = task.evaluate(&input, None).unwrap();
+        let on_joints = JointSpace::new(common::task(), ModelCompensation::new(PlanarTwoLink::paper()));
+        let task = ModelCompensation::new(common::task());
+        let got = on_joints.estimate(&input, &mut on_joints.scratch()).unwrap();
+        let want = task.estimate(&input, &mut ()).unwrap();
         let scale = 1.0 + want.h.norm();
         prop_assert!((got.h - want.h).norm() < 1e-9 * scale, "h {} vs {}", got.h, want.h);
         let (mi, mw) = (got.inertia.unwrap(), want.inertia.unwrap());
@@ -58,33 +58,62 @@ proptest! {
     }
 }
 
-/// Records the signals it is evaluated and adapted with; `h` is the joint-space input `A`.
+/// Records the signal it is adapted with (its scratch records the input it is evaluated
+/// at); `h` is the joint-space input `A`.
 #[derive(Debug, Clone, Default)]
 struct Recorder {
-    input: Option<CompensationInput<2>>,
     signal: Option<Vector2<f64>>,
+    frozen: bool,
 }
 
 impl LinkCompensation<2> for Recorder {
-    fn evaluate(
-        &mut self,
+    type Scratch = Option<CompensationInput<2>>;
+
+    fn scratch(&self) -> Self::Scratch {
+        None
+    }
+
+    fn estimate(
+        &self,
         input: &CompensationInput<2>,
-        adapt: Option<&Adaptation<2>>,
+        scratch: &mut Self::Scratch,
     ) -> Result<Estimate<2>, ControlError> {
-        self.input = Some(*input);
-        self.signal = adapt.map(|a| a.signal);
+        *scratch = Some(*input);
         Ok(Estimate {
             h: input.a,
             inertia: None,
         })
     }
 
-    fn weight_norms(&self) -> Option<[f64; 3]> {
-        None
+    fn adapt(
+        &mut self,
+        adaptation: &Adaptation<2>,
+        _scratch: &mut Self::Scratch,
+    ) -> Result<(), ControlError> {
+        self.signal = Some(adaptation.signal);
+        Ok(())
     }
 
-    fn frozen(&self) -> Option<Self> {
-        Some(Self::default())
+    fn learning(&self) -> Option<&dyn Learning> {
+        Some(self)
+    }
+
+    fn learning_mut(&mut self) -> Option<&mut dyn Learning> {
+        Some(self)
+    }
+}
+
+impl Learning for Recorder {
+    fn weight_norms(&self) -> [f64; 3] {
+        [0.0; 3]
+    }
+
+    fn adapting(&self) -> bool {
+        !self.frozen
+    }
+
+    fn set_adapting(&mut self, on: bool) {
+        self.frozen = !on;
     }
 }
 
@@ -100,22 +129,22 @@ fn signals_are_mapped_through_the_jacobian() {
     let j_inv = j.try_inverse().unwrap();
     let s = Vector2::new(0.05, -0.02);
     let mut c = JointSpace::new(common::task(), Recorder::default());
-    let h = c
-        .evaluate(
-            &input,
-            Some(&Adaptation {
-                signal: s,
-                dt: 1e-3,
-            }),
-        )
-        .unwrap()
-        .h;
-    let seen = c.inner().input.unwrap();
+    let mut scratch = c.scratch();
+    let h = c.estimate(&input, &mut scratch).unwrap().h;
+    c.adapt(
+        &Adaptation {
+            signal: s,
+            dt: 1e-3,
+        },
+        &mut scratch,
+    )
+    .unwrap();
+    let seen = scratch.inner().unwrap();
     let qd_r = j_inv * a;
     let qdd_r = j_inv * (a_dot - arm.jacobian_dot(&q, &qd) * qd_r);
     for (got, want) in [
         (seen.q, q),
-        (seen.qd, qd),
+        (seen.q_dot, qd),
         (seen.a, qd_r),
         (seen.a_dot, qdd_r),
         (c.inner().signal.unwrap(), j_inv * s),
@@ -128,30 +157,32 @@ fn signals_are_mapped_through_the_jacobian() {
 /// A point the arm cannot reach is an error of the link model, not a panic.
 #[test]
 fn unreachable_points_are_errors() {
-    let mut c = JointSpace::new(common::task(), Recorder::default());
+    let c = JointSpace::new(common::task(), Recorder::default());
     let input = CompensationInput {
         q: Vector2::new(5.0, 0.0),
-        qd: Vector2::zeros(),
+        q_dot: Vector2::zeros(),
         a: Vector2::zeros(),
         a_dot: Vector2::zeros(),
     };
+    let mut scratch = c.scratch();
     assert!(matches!(
-        c.evaluate(&input, None),
+        c.estimate(&input, &mut scratch),
         Err(ControlError::Model(_))
     ));
-    assert!(c.inner().input.is_none());
+    assert!(scratch.inner().is_none());
 }
 
-/// The frozen copy is the inner compensation's frozen copy (a fixed model has none).
+/// The frozen copy freezes the inner compensation (a fixed model has none).
 #[test]
 fn frozen_follows_the_inner_compensation() {
     let with_recorder = JointSpace::new(common::task(), Recorder::default());
-    assert!(with_recorder.frozen().is_some());
+    let copy = frozen(&with_recorder).expect("a learning compensation");
+    assert!(copy.inner().frozen && !with_recorder.inner().frozen);
     let with_model = JointSpace::new(
         common::task(),
         ModelCompensation::new(PlanarTwoLink::paper()),
     );
-    assert!(with_model.frozen().is_none());
+    assert!(frozen(&with_model).is_none());
 }
 
 /// One sample of the paper's trajectory: the network inputs in task and in joint
@@ -187,13 +218,13 @@ fn trajectory(n: usize) -> Vec<Sample> {
             Sample {
                 task: CompensationInput {
                     q: x,
-                    qd: xd,
+                    q_dot: xd,
                     a: xd,
                     a_dot: xdd,
                 },
                 joint: CompensationInput {
                     q,
-                    qd,
+                    q_dot: qd,
                     a: qd,
                     a_dot: qdd,
                 },
@@ -252,15 +283,8 @@ fn held_out_task_rms(
 #[test]
 fn the_network_represents_the_joint_terms_better() {
     let samples = trajectory(3000);
-    let task_nn = NnCompensation::<2, 9>::new(&NnConfig {
-        width: 2.4,
-        ..common::nn_config()
-    })
-    .unwrap();
-    let mut joint_cfg = NnConfig {
-        width: 2.4,
-        ..common::nn_config()
-    };
+    let task_nn = NnCompensation::<2, 9>::new(&common::nn_config().with_width(2.4)).unwrap();
+    let mut joint_cfg = common::nn_config().with_width(2.4);
     joint_cfg.scale.position_offset = vec![-1.04, 2.5];
     // q1 spans a full turn on the path ([−4.18, 2.10] rad), q2 [2.04, 2.96] rad.
     joint_cfg.scale.position = std::f64::consts::PI;

@@ -8,7 +8,8 @@
 
 mod common;
 
-use impedance_ctrl::{ActuatorErrors, Form, consistent_sea_command, consistent_virtual_control};
+use impedance_ctrl::{ActuatorErrors, Form, Law, consistent_virtual_control};
+use nalgebra::Matrix2;
 use nalgebra::Vector2;
 use proptest::prelude::*;
 use sea_dynamics::{FreeSpace, Kinematics, PaperPlant, PlanarTwoLink, Plant, Sea, SeaState};
@@ -25,8 +26,13 @@ proptest! {
         e in v2(), theta_tilde in v2(), theta_tilde_dot in v2(), theta_d_dot in v2(),
         theta_d_ddot in v2(),
     ) {
-        let params = common::config(Form::Consistent, true).validate::<2>().unwrap();
-        let sea_model = params.sea.unwrap();
+        let Law::ConsistentSea(law) = common::config(Form::Consistent, true).validate::<2>().unwrap() else {
+            panic!("the consistent SEA law");
+        };
+        let sea_model = *law.sea();
+        // The gains of `common::config`, written out (not read back from the law).
+        let (k1, k2, beta, p) = (Matrix2::identity() * 30.0, Matrix2::identity() * 40.0, 10.0, Matrix2::identity() * 10.0);
+        let t = Matrix2::identity() * (20.0 / 4.0);
         let task = common::task();
         let arm = PlanarTwoLink::paper();
         let q = Vector2::new(q1, q2);
@@ -36,17 +42,15 @@ proptest! {
         let x_d = ts.x - e * 0.1;
         let e = ts.x - x_d;
         let e_dot = ts.xd - xd_ref;
-        let a = xd_ref - params.target.t * e;
-        let a_dot = xdd_ref - params.target.t * e_dot;
+        let a = xd_ref - t * e;
+        let a_dot = xdd_ref - t * e_dot;
         let z = ts.xd - a;
         let h = m * a_dot + c * a + g;
-        let theta_d = consistent_virtual_control(&sea_model, &ts.x, &(h - params.k1 * z));
+        let theta_d = consistent_virtual_control(&sea_model, &ts.x, &(h - k1 * z));
         let theta = theta_d + theta_tilde * 0.1;
         let theta_tilde = theta - theta_d;
         let theta_dot = theta_d_dot + theta_tilde_dot;
-        let tau = consistent_sea_command(
-            &params,
-            &sea_model,
+        let tau = law.command(
             &ActuatorErrors { theta, theta_tilde, theta_tilde_dot, theta_d_ddot },
             &ts.x,
         );
@@ -57,21 +61,21 @@ proptest! {
             .unwrap();
         let xdd = ts.jacobian * dy.qd + ts.jdot_qd;
         let z_dot = xdd - a_dot;
-        let eta = theta_tilde_dot + theta_tilde * params.beta;
-        let eta_dot = dy.theta_dot - theta_d_ddot + theta_tilde_dot * params.beta;
-        let v_dot = common::lyapunov_rate(&task, &q, &qd, &params, &sea_model, &common::ErrorRates {
+        let eta = theta_tilde_dot + theta_tilde * beta;
+        let eta_dot = dy.theta_dot - theta_d_ddot + theta_tilde_dot * beta;
+        let v_dot = common::lyapunov_rate(&task, &q, &qd, &p, &sea_model, &common::ErrorRates {
             z, z_dot, eta, eta_dot, theta_tilde, theta_tilde_dot,
         });
         let kp = sea_model.sea.stiffness();
-        let derived = -z.dot(&(params.k1 * z)) + z.dot(&(kp * theta_tilde))
-            - eta.dot(&(params.k2 * eta))
-            - params.beta * theta_tilde.dot(&(params.p * theta_tilde));
+        let derived = -z.dot(&(k1 * z)) + z.dot(&(kp * theta_tilde))
+            - eta.dot(&(k2 * eta))
+            - beta * theta_tilde.dot(&(p * theta_tilde));
         let scale = 1.0 + z.norm_squared() * 30.0 + eta.norm_squared() * 40.0 + theta.norm_squared() * 60.0;
         prop_assert!((v_dot - derived).abs() < 1e-6 * scale, "V̇ = {v_dot}, derived {derived}");
-        let k1_inv = params.k1.try_inverse().unwrap();
-        let bound = -0.5 * z.dot(&(params.k1 * z))
-            - theta_tilde.dot(&((params.p * params.beta - kp * k1_inv * kp * 0.5) * theta_tilde))
-            - eta.dot(&(params.k2 * eta));
+        let k1_inv = k1.try_inverse().unwrap();
+        let bound = -0.5 * z.dot(&(k1 * z))
+            - theta_tilde.dot(&((p * beta - kp * k1_inv * kp * 0.5) * theta_tilde))
+            - eta.dot(&(k2 * eta));
         prop_assert!(v_dot <= bound + 1e-6 * scale, "V̇ = {v_dot} above the bound {bound}");
         prop_assert!(bound <= 0.0);
     }
@@ -81,10 +85,10 @@ proptest! {
 /// reduces to its rigid counterpart (`docs/math.md` §3.2).
 #[test]
 fn sea_law_reduces_to_the_rigid_law_when_the_actuator_tracks() {
-    let params = common::config(Form::Consistent, true)
+    let law = common::config(Form::Consistent, true)
         .validate::<2>()
         .unwrap();
-    let sea = params.sea.unwrap();
+    let sea = *law.sea().unwrap();
     let x = Vector2::new(0.8, 0.3);
     let rigid_command = Vector2::new(12.5, -3.25);
     let theta_d = consistent_virtual_control(&sea, &x, &rigid_command);

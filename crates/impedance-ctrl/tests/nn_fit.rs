@@ -30,31 +30,41 @@ fn reference(t: f64) -> Reference<2> {
 
 /// The common network with its weights frozen (they are fitted, not learnt).
 fn nn_config() -> NnConfig {
-    NnConfig {
-        adapt: false,
-        ..common::nn_config()
-    }
+    common::nn_config().with_adapt(false)
 }
 
 const DURATION: f64 = 1.5;
 
-/// Records `(CompensationInput)` along a model-based run with a recording compensation.
+/// Records `(CompensationInput)` along a model-based run with a recording compensation: its
+/// scratch holds the input of each estimate, kept when the step commits (adapts).
 struct Recorder<D> {
     inner: ModelCompensation<D>,
     inputs: Vec<CompensationInput<2>>,
 }
 
 impl<D: LinkDynamics<2>> LinkCompensation<2> for Recorder<D> {
-    fn evaluate(
-        &mut self,
-        input: &CompensationInput<2>,
-        adapt: Option<&impedance_ctrl::compensation::Adaptation<2>>,
-    ) -> Result<impedance_ctrl::compensation::Estimate<2>, impedance_ctrl::ControlError> {
-        self.inputs.push(*input);
-        self.inner.evaluate(input, adapt)
-    }
-    fn weight_norms(&self) -> Option<[f64; 3]> {
+    type Scratch = Option<CompensationInput<2>>;
+
+    fn scratch(&self) -> Self::Scratch {
         None
+    }
+
+    fn estimate(
+        &self,
+        input: &CompensationInput<2>,
+        scratch: &mut Self::Scratch,
+    ) -> Result<impedance_ctrl::compensation::Estimate<2>, impedance_ctrl::ControlError> {
+        *scratch = Some(*input);
+        self.inner.estimate(input, &mut ())
+    }
+
+    fn adapt(
+        &mut self,
+        _adaptation: &impedance_ctrl::compensation::Adaptation<2>,
+        scratch: &mut Self::Scratch,
+    ) -> Result<(), impedance_ctrl::ControlError> {
+        self.inputs.extend(scratch.take());
+        Ok(())
     }
 }
 
@@ -87,7 +97,7 @@ fn fitted_network_tracks_like_the_model() {
     let inputs = Mat::from_fn(samples.len(), 9, |i, a| nn.network_input(&samples[i])[a]);
     let terms: Vec<_> = samples
         .iter()
-        .map(|s| task.dynamics(&s.q, &s.qd).unwrap())
+        .map(|s| task.dynamics(&s.q, &s.q_dot).unwrap())
         .collect();
     // The stacked rows: M (row-major), C, G.
     let targets = Mat::from_fn(samples.len(), 10, |i, k| match k {
@@ -142,7 +152,7 @@ impl XorShift {
     fn perturb(&mut self, s: &CompensationInput<2>) -> CompensationInput<2> {
         CompensationInput {
             q: s.q + self.vec(0.05),
-            qd: s.qd + self.vec(0.1),
+            q_dot: s.q_dot + self.vec(0.1),
             a: s.a + self.vec(0.1),
             a_dot: s.a_dot + self.vec(0.5),
         }

@@ -11,8 +11,8 @@ use proptest::prelude::*;
 
 fn measurement() -> Measurement<2> {
     Measurement {
-        q: Vector2::new(0.85, 0.1),
-        qd: Vector2::zeros(),
+        x: Vector2::new(0.85, 0.1),
+        x_dot: Vector2::zeros(),
         actuator: Some(ActuatorState {
             theta: Vector2::new(0.9, 0.4),
             theta_dot: Vector2::zeros(),
@@ -47,8 +47,8 @@ fn non_finite_measurement_is_rejected_and_changes_nothing() {
     let mut twin = c.clone();
     type Spoil = fn(&mut Measurement<2>);
     let cases: [(&str, Spoil); 4] = [
-        ("measurement.q", |m| m.q[0] = f64::NAN),
-        ("measurement.qd", |m| m.qd[1] = f64::INFINITY),
+        ("measurement.x", |m| m.x[0] = f64::NAN),
+        ("measurement.x_dot", |m| m.x_dot[1] = f64::INFINITY),
         ("measurement.force", |m| m.force[1] = f64::NAN),
         ("measurement.actuator", |m| {
             m.actuator.as_mut().unwrap().theta[0] = f64::NAN
@@ -89,7 +89,7 @@ fn near_singular_configuration_is_a_typed_error_not_nan() {
     let mut c = controller();
     let mut m = measurement();
     // Fully stretched: |x| = l1 + l2, the Jacobian is singular there.
-    m.q = Vector2::new(2.64, 0.0);
+    m.x = Vector2::new(2.64, 0.0);
     assert!(matches!(
         c.step(&m, &reference(), 1e-3),
         Err(ControlError::Model(
@@ -108,8 +108,8 @@ proptest! {
     ) {
         let mut c = controller();
         let mut m = measurement();
-        m.q = Vector2::new(x, y);
-        m.qd = Vector2::new(vx, vy);
+        m.x = Vector2::new(x, y);
+        m.x_dot = Vector2::new(vx, vy);
         m.force = Vector2::new(0.0, f);
         m.actuator.as_mut().unwrap().theta = Vector2::new(th, -th);
         for _ in 0..3 {

@@ -11,8 +11,8 @@
 //! error recorded in the [`LoopOutcome`] (every sample before it has been observed).
 
 use impedance_ctrl::{
-    ActuatorState, ControlError, Diagnostics, ImpedanceController, LinkCompensation, Measurement,
-    Reference, Transmission,
+    ControlError, Diagnostics, ImpedanceController, LinkCompensation, Measurement, PlantKind,
+    Reference,
 };
 use nalgebra::SVector;
 use rand::SeedableRng;
@@ -114,38 +114,17 @@ pub trait LoopPlant<const N: usize>: Plant<N> {
     fn guard(&self, y: &Self::State) -> f64;
 }
 
-/// Task-space measurement of `arm` against `env` at the joint state `(q, q̇)`.
+/// The measurement of `arm` driven as `kind` against `env` at joint state `(q, q̇)` and
+/// actuator state `actuator` ([`PlantKind::measure`]), the force from the contact model.
 fn measure_arm<A: Kinematics<N>, E: Environment<N>, const N: usize>(
+    kind: PlantKind,
     arm: &A,
     env: &E,
     q: &SVector<f64, N>,
     qd: &SVector<f64, N>,
-    actuator: Option<ActuatorState<N>>,
+    actuator: Option<(SVector<f64, N>, SVector<f64, N>)>,
 ) -> Measurement<N> {
-    let x = arm.forward(q);
-    let xd = arm.jacobian(q) * qd;
-    Measurement {
-        q: x,
-        qd: xd,
-        actuator,
-        force: env.contact(&x, &xd).force,
-    }
-}
-
-/// The measurement of an SEA plant at `y`: the arm's, plus the actuator state with its
-/// `transmission` (`None` for the task-level SEA).
-fn measure_sea<A: Kinematics<N>, E: Environment<N>, const N: usize>(
-    arm: &A,
-    env: &E,
-    y: &SeaState<N>,
-    transmission: Option<Transmission<N>>,
-) -> Measurement<N> {
-    let actuator = ActuatorState {
-        theta: y.theta,
-        theta_dot: y.theta_dot,
-        transmission,
-    };
-    measure_arm(arm, env, &y.q, &y.qd, Some(actuator))
+    kind.measure(arm, q, qd, actuator, |x, xd| env.contact(x, xd).force)
 }
 
 /// The paper plant: the command is the task-level actuator force itself.
@@ -155,7 +134,15 @@ where
     E: ContactGuard<N>,
 {
     fn measure(&self, y: &SeaState<N>) -> Measurement<N> {
-        measure_sea(&self.arm, &self.env, y, None)
+        let actuator = Some((y.theta, y.theta_dot));
+        measure_arm(
+            PlantKind::TaskSea,
+            &self.arm,
+            &self.env,
+            &y.q,
+            &y.qd,
+            actuator,
+        )
     }
 
     fn input(&self, _y: &SeaState<N>, command: &SVector<f64, N>) -> SVector<f64, N> {
@@ -185,11 +172,15 @@ where
     E: ContactGuard<N>,
 {
     fn measure(&self, y: &SeaState<N>) -> Measurement<N> {
-        let transmission = Transmission {
-            link_position: y.q,
-            jacobian: self.arm.jacobian(&y.q),
-        };
-        measure_sea(&self.arm, &self.env, y, Some(transmission))
+        let actuator = Some((y.theta, y.theta_dot));
+        measure_arm(
+            PlantKind::JointSea,
+            &self.arm,
+            &self.env,
+            &y.q,
+            &y.qd,
+            actuator,
+        )
     }
 
     fn input(&self, _y: &SeaState<N>, command: &SVector<f64, N>) -> SVector<f64, N> {
@@ -218,7 +209,7 @@ where
     E: ContactGuard<N>,
 {
     fn measure(&self, y: &RigidState<N>) -> Measurement<N> {
-        measure_arm(&self.arm, &self.env, &y.q, &y.qd, None)
+        measure_arm(PlantKind::Rigid, &self.arm, &self.env, &y.q, &y.qd, None)
     }
 
     fn input(&self, y: &RigidState<N>, command: &SVector<f64, N>) -> SVector<f64, N> {
@@ -397,8 +388,8 @@ impl Noise {
                 });
             }
         };
-        add(&mut m.q, self.cfg.position);
-        add(&mut m.qd, self.cfg.velocity);
+        add(&mut m.x, self.cfg.position);
+        add(&mut m.x_dot, self.cfg.velocity);
         add(&mut m.force, self.cfg.force);
     }
 }

@@ -127,7 +127,7 @@ impl<const N: usize> Observer<N> for Trace<N> {
         if s.k.is_multiple_of(self.every) && self.rows.len() < self.rows.capacity() {
             self.rows.push(TraceRow {
                 t: s.t,
-                x: s.truth.q,
+                x: s.truth.x,
                 x_d: s.reference.q,
                 force: s.contact.force,
                 command: *s.command,

@@ -60,7 +60,7 @@ struct Positions(Vec<Vector2<f64>>);
 
 impl Observer<2> for Positions {
     fn observe(&mut self, s: &LoopSample<'_, 2>) {
-        self.0.push(s.truth.q);
+        self.0.push(s.truth.x);
     }
 }
 
@@ -117,7 +117,7 @@ where
     )
     .unwrap();
     for (k, x) in seen.0.iter().enumerate() {
-        let expected = plant.measure(&open.samples[k].state).q;
+        let expected = plant.measure(&open.samples[k].state).x;
         assert_eq!(*x, expected, "sample {k}");
     }
 }
@@ -158,7 +158,7 @@ struct Tracking {
 impl Observer<2> for Tracking {
     fn observe(&mut self, s: &LoopSample<'_, 2>) {
         if s.t >= self.from {
-            self.worst = self.worst.max((s.truth.q - s.reference.q).norm());
+            self.worst = self.worst.max((s.truth.x - s.reference.q).norm());
         }
         self.max_command = self.max_command.max(s.command.amax());
     }

@@ -10,7 +10,7 @@
 use nalgebra::{SMatrix, SVector};
 use sea_dynamics::{InverseKinematics, TaskSpace};
 
-use super::{Adaptation, CompensationInput, Estimate, LinkCompensation};
+use super::{Adaptation, CompensationInput, Estimate, Learning, LinkCompensation};
 use crate::ControlError;
 
 /// A joint-space compensation `L` serving a law in task coordinates.
@@ -50,18 +50,33 @@ impl<K: InverseKinematics<N>, L, const N: usize> JointSpace<K, L, N> {
         &self,
         input: &CompensationInput<N>,
     ) -> Result<(CompensationInput<N>, SMatrix<f64, N, N>), ControlError> {
-        let (q, qd) = self.kinematics.joint_state(&input.q, &input.qd)?;
+        let (q, q_dot) = self.kinematics.joint_state(&input.q, &input.q_dot)?;
         let j_inv = self.kinematics.jacobian_inverse(&q)?;
-        let jdot = self.kinematics.arm().jacobian_dot(&q, &qd);
+        let jdot = self.kinematics.arm().jacobian_dot(&q, &q_dot);
         let qd_r: SVector<f64, N> = j_inv * input.a;
         let qdd_r = j_inv * (input.a_dot - jdot * qd_r);
         let joint = CompensationInput {
             q,
-            qd,
+            q_dot,
             a: qd_r,
             a_dot: qdd_r,
         };
         Ok((joint, j_inv))
+    }
+}
+
+/// The scratch of a [`JointSpace`]: the inner compensation's, and `J⁻¹` at the last estimate
+/// (the adaptation signal is mapped by it).
+#[derive(Debug, Clone)]
+pub struct JointSpaceScratch<S, const N: usize> {
+    inner: S,
+    j_inv: SMatrix<f64, N, N>,
+}
+
+impl<S, const N: usize> JointSpaceScratch<S, N> {
+    /// The inner compensation's scratch.
+    pub fn inner(&self) -> &S {
+        &self.inner
     }
 }
 
@@ -70,20 +85,25 @@ where
     K: InverseKinematics<N> + Clone,
     L: LinkCompensation<N>,
 {
-    /// `h = J⁻ᵀ h_q` from the joint-space estimate `h_q` before the step; the adaptation of
-    /// `L` driven by `J⁻¹ s`. With a known joint inertia `M`, the task inertia is
-    /// `J⁻ᵀ M J⁻¹`.
-    fn evaluate(
-        &mut self,
+    type Scratch = JointSpaceScratch<L::Scratch, N>;
+
+    fn scratch(&self) -> Self::Scratch {
+        JointSpaceScratch {
+            inner: self.inner.scratch(),
+            j_inv: SMatrix::identity(),
+        }
+    }
+
+    /// `h = J⁻ᵀ h_q` from the joint-space estimate `h_q`. With a known joint inertia `M`, the
+    /// task inertia is `J⁻ᵀ M J⁻¹`.
+    fn estimate(
+        &self,
         input: &CompensationInput<N>,
-        adapt: Option<&Adaptation<N>>,
+        scratch: &mut Self::Scratch,
     ) -> Result<Estimate<N>, ControlError> {
         let (joint, j_inv) = self.joint_input(input)?;
-        let joint_adapt = adapt.map(|ad| Adaptation {
-            signal: j_inv * ad.signal,
-            ..*ad
-        });
-        let estimate = self.inner.evaluate(&joint, joint_adapt.as_ref())?;
+        let estimate = self.inner.estimate(&joint, &mut scratch.inner)?;
+        scratch.j_inv = j_inv;
         let j_inv_t = j_inv.transpose();
         Ok(Estimate {
             h: j_inv_t * estimate.h,
@@ -91,14 +111,24 @@ where
         })
     }
 
-    fn weight_norms(&self) -> Option<[f64; 3]> {
-        self.inner.weight_norms()
+    /// The adaptation of `L` driven by `J⁻¹ s`.
+    fn adapt(
+        &mut self,
+        adaptation: &Adaptation<N>,
+        scratch: &mut Self::Scratch,
+    ) -> Result<(), ControlError> {
+        let joint = Adaptation {
+            signal: scratch.j_inv * adaptation.signal,
+            ..*adaptation
+        };
+        self.inner.adapt(&joint, &mut scratch.inner)
     }
 
-    fn frozen(&self) -> Option<Self> {
-        Some(Self {
-            kinematics: self.kinematics.clone(),
-            inner: self.inner.frozen()?,
-        })
+    fn learning(&self) -> Option<&dyn Learning> {
+        self.inner.learning()
+    }
+
+    fn learning_mut(&mut self) -> Option<&mut dyn Learning> {
+        self.inner.learning_mut()
     }
 }

@@ -4,26 +4,35 @@
 //! ([`NnCompensation`], the paper's (16)–(17)). [`JointSpace`] runs either in the arm's joint
 //! coordinates for a law in task coordinates. The law itself is one type,
 //! [`crate::ImpedanceController`], generic over this trait.
+//!
+//! A compensation is split as Pinocchio splits a model from its data: the compensation holds
+//! what persists (a model, or a network and its weights), its [`LinkCompensation::Scratch`]
+//! the buffers one evaluation fills. [`LinkCompensation::estimate`] changes only the scratch;
+//! the weight update of a learning compensation is a separate call,
+//! [`LinkCompensation::adapt`], which the controller makes only once the rest of the step has
+//! succeeded (so an error leaves the weights as they were).
 
 mod joint_space;
 mod model;
 mod nn;
 
-pub use joint_space::JointSpace;
+pub use joint_space::{JointSpace, JointSpaceScratch};
 pub use model::ModelCompensation;
-pub use nn::{NnCompensation, NnConfig, NnCoordinates, NnInputScale};
+pub use nn::{NnCompensation, NnConfig, NnCoordinates, NnInputScale, NnScratch};
 
 use nalgebra::{SMatrix, SVector};
 
 use crate::ControlError;
 
-/// The signals a compensation is evaluated at: `Z = [q, q̇, A, Ȧ]` of the paper.
+/// The signals a compensation is evaluated at: `Z = [q, q̇, A, Ȧ]` of the paper, in the
+/// compensation's own link coordinates (task space for the paper's law, `x` and `ẋ`; the
+/// joints inside a [`JointSpace`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CompensationInput<const N: usize> {
     /// Link coordinates `q`.
     pub q: SVector<f64, N>,
     /// Link rates `q̇`.
-    pub qd: SVector<f64, N>,
+    pub q_dot: SVector<f64, N>,
     /// Reference velocity `A = q̇_d − T e + τ_rl`.
     pub a: SVector<f64, N>,
     /// Its rate `Ȧ`.
@@ -51,25 +60,63 @@ pub struct Estimate<const N: usize> {
 
 /// A source of the link compensation `h = M Ȧ + C A + G`.
 pub trait LinkCompensation<const N: usize> {
-    /// The estimate at `input`, with the estimate of *before* any adaptation; then, if
-    /// `adapt` is given, one adaptation step (the paper's (17)). Fails without changing
-    /// anything when the input cannot be evaluated.
-    fn evaluate(
-        &mut self,
+    /// The buffers one evaluation fills (and the adaptation step reads).
+    type Scratch: Clone + core::fmt::Debug;
+
+    /// Fresh scratch for this compensation (allocates; made once, outside the loop).
+    fn scratch(&self) -> Self::Scratch;
+
+    /// The estimate at `input`. Changes nothing but `scratch`, which then holds what
+    /// [`LinkCompensation::adapt`] needs to adapt at this point.
+    fn estimate(
+        &self,
         input: &CompensationInput<N>,
-        adapt: Option<&Adaptation<N>>,
+        scratch: &mut Self::Scratch,
     ) -> Result<Estimate<N>, ControlError>;
 
-    /// Frobenius norms of the weight blocks `[M̂, Ĉ, Ĝ]`, for a learning compensation.
-    fn weight_norms(&self) -> Option<[f64; 3]>;
+    /// One adaptation step (the paper's (17)) at the point of the last
+    /// [`LinkCompensation::estimate`] into `scratch`. A fixed model has nothing to adapt (the
+    /// default). Fails without changing anything.
+    fn adapt(
+        &mut self,
+        adaptation: &Adaptation<N>,
+        scratch: &mut Self::Scratch,
+    ) -> Result<(), ControlError> {
+        let _ = (adaptation, scratch);
+        Ok(())
+    }
 
-    /// For a learning compensation, a copy with its current weights and adaptation off (to
-    /// replay a run with the learnt weights frozen: a network that learnt keeps most of its
-    /// gain, one that only tracked does not). `None` for a fixed model.
-    fn frozen(&self) -> Option<Self>
-    where
-        Self: Sized,
-    {
+    /// The learning hooks, for a compensation that learns (`None`, the default, for a fixed
+    /// model).
+    fn learning(&self) -> Option<&dyn Learning> {
         None
     }
+
+    /// Mutable access to the learning hooks (e.g. to freeze the weights).
+    fn learning_mut(&mut self) -> Option<&mut dyn Learning> {
+        None
+    }
+}
+
+/// What only a learning compensation has: weights whose size can be read and whose adaptation
+/// can be switched off. Nothing here runs in the control step unless asked for.
+pub trait Learning {
+    /// Frobenius norms `‖W_M‖_F, ‖W_C‖_F, ‖W_G‖_F` of the weight blocks `[M̂, Ĉ, Ĝ]`, computed
+    /// on demand (one pass over the weights).
+    fn weight_norms(&self) -> [f64; 3];
+
+    /// Whether [`LinkCompensation::adapt`] changes the weights.
+    fn adapting(&self) -> bool;
+
+    /// Switches adaptation on or off (off: replay learnt weights frozen; a network that learnt
+    /// keeps most of its gain, one that only tracked does not).
+    fn set_adapting(&mut self, on: bool);
+}
+
+/// A copy of `compensation` with adaptation off, for a learning compensation; `None` for a
+/// fixed model.
+pub fn frozen<L: LinkCompensation<N> + Clone, const N: usize>(compensation: &L) -> Option<L> {
+    let mut copy = compensation.clone();
+    copy.learning_mut()?.set_adapting(false);
+    Some(copy)
 }

@@ -2,7 +2,7 @@
 
 use sea_dynamics::LinkDynamics;
 
-use super::{Adaptation, CompensationInput, Estimate, LinkCompensation};
+use super::{CompensationInput, Estimate, LinkCompensation};
 use crate::ControlError;
 
 /// `h = M(q) Ȧ + C(q, q̇) A + G(q)` from any [`LinkDynamics`] (the user's own robot included).
@@ -24,19 +24,19 @@ impl<D> ModelCompensation<D> {
 }
 
 impl<D: LinkDynamics<N>, const N: usize> LinkCompensation<N> for ModelCompensation<D> {
-    fn evaluate(
-        &mut self,
+    type Scratch = ();
+
+    fn scratch(&self) {}
+
+    fn estimate(
+        &self,
         input: &CompensationInput<N>,
-        _adapt: Option<&Adaptation<N>>,
+        _scratch: &mut (),
     ) -> Result<Estimate<N>, ControlError> {
-        let terms = self.model.dynamics(&input.q, &input.qd)?;
+        let terms = self.model.dynamics(&input.q, &input.q_dot)?;
         Ok(Estimate {
             h: terms.inertia * input.a_dot + terms.coriolis * input.a + terms.gravity,
             inertia: Some(terms.inertia),
         })
-    }
-
-    fn weight_norms(&self) -> Option<[f64; 3]> {
-        None
     }
 }

@@ -11,18 +11,18 @@
 
 use nalgebra::SVector;
 use rbfnn::{
-    AdaptLaw, BasisBuffer, BlockStep, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock,
-    Widths,
+    AdaptLaw, BasisBuffer, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock, Widths,
 };
 use serde::{Deserialize, Serialize};
 
-use super::{Adaptation, CompensationInput, Estimate, LinkCompensation};
-use crate::ControlError;
+use super::{Adaptation, CompensationInput, Estimate, Learning, LinkCompensation};
 use crate::matrix_spec::{non_negative, positive};
+use crate::{ControlError, default_true};
 
 /// How the signals are scaled into the centre box `[−bound, bound]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct NnInputScale {
     /// Position offset `q₀` (the workspace centre), one entry per link coordinate.
     pub position_offset: Vec<f64>,
@@ -39,6 +39,7 @@ pub struct NnInputScale {
 /// Configuration of the network and its adaptation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct NnConfig {
     /// Grid levels per signal axis (the paper: 2, giving 2^(4N) nodes).
     pub levels: usize,
@@ -65,6 +66,83 @@ pub struct NnConfig {
     pub coordinates: NnCoordinates,
 }
 
+impl Default for NnInputScale {
+    /// The paper scenario's scaling of task signals (`docs/math.md` §4): positions about the
+    /// origin by 1 m, rates by 1 m/s, `A` by 1 m/s, `Ȧ` by 5 m/s².
+    fn default() -> Self {
+        Self {
+            position_offset: vec![0.0; 2],
+            position: 1.0,
+            velocity: 1.0,
+            reference_velocity: 1.0,
+            reference_acceleration: 5.0,
+        }
+    }
+}
+
+impl Default for NnConfig {
+    /// The paper's network (Appendix C: 2 levels per signal axis, centres on `[−1, 1]`,
+    /// `Γ = 100`, `σ = 0.02`, adapting, forward Euler) with the width validated on the paper's
+    /// SEA plant, `b = 2.4` (`docs/validation.md`; the rigid arm tracks best at 3.0, which
+    /// diverges on the SEA plant), in task coordinates with [`NnInputScale::default`].
+    fn default() -> Self {
+        Self {
+            levels: 2,
+            bound: 1.0,
+            width: 2.4,
+            gamma: 100.0,
+            sigma: 0.02,
+            scale: NnInputScale::default(),
+            adapt: true,
+            exact_decay: false,
+            coordinates: NnCoordinates::Law,
+        }
+    }
+}
+
+impl NnConfig {
+    /// The same with Gaussian width `b`.
+    pub fn with_width(mut self, width: f64) -> Self {
+        self.width = width;
+        self
+    }
+
+    /// The same with adaptation gain `Γ` and σ-modification `σ`.
+    pub fn with_adaptation(mut self, gamma: f64, sigma: f64) -> Self {
+        self.gamma = gamma;
+        self.sigma = sigma;
+        self
+    }
+
+    /// The same with adaptation on or off.
+    pub fn with_adapt(mut self, adapt: bool) -> Self {
+        self.adapt = adapt;
+        self
+    }
+
+    /// The same with the input scaling `scale`.
+    pub fn with_scale(mut self, scale: NnInputScale) -> Self {
+        self.scale = scale;
+        self
+    }
+
+    /// The same learning in `coordinates`.
+    pub fn with_coordinates(mut self, coordinates: NnCoordinates) -> Self {
+        self.coordinates = coordinates;
+        self
+    }
+}
+
+impl NnInputScale {
+    /// Joint-angle scaling: offset `q₀` and scale `s_q` of the angles, the rest as the
+    /// default (for [`NnCoordinates::Joint`]).
+    pub fn with_position(mut self, offset: Vec<f64>, scale: f64) -> Self {
+        self.position_offset = offset;
+        self.position = scale;
+        self
+    }
+}
+
 /// Where the network's `M̂, Ĉ, Ĝ` live (`docs/math.md` §4, *Coordinates of the network*).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -77,10 +155,6 @@ pub enum NnCoordinates {
     Joint,
 }
 
-fn default_true() -> bool {
-    true
-}
-
 /// The learnt compensation on `N` link coordinates with network input dimension `D = 4N + 1`.
 #[derive(Debug, Clone)]
 pub struct NnCompensation<const N: usize, const D: usize> {
@@ -91,12 +165,20 @@ pub struct NnCompensation<const N: usize, const D: usize> {
     scale: [f64; 4],
     /// The rows of `M̂`, `Ĉ`, `Ĝ`, stacked (see the module documentation).
     weights: WeightBlock,
-    /// `φ(Z)` of the last step.
+}
+
+/// The buffers of one network evaluation ([`LinkCompensation::Scratch`] of
+/// [`NnCompensation`]).
+#[derive(Debug, Clone)]
+pub struct NnScratch<const N: usize> {
+    /// `φ(Z)` at the last estimate.
     phi: BasisBuffer,
-    /// The signal `s_i` of each row (see [`LinkCompensation::evaluate`]).
+    /// The signal `s_i` of each row (see [`LinkCompensation::adapt`]).
     signals: Vec<f64>,
     /// The prediction `ŷ_i` of each row.
     predictions: Vec<f64>,
+    /// The input of the last estimate (its `A`, `Ȧ` multiply the rows' signals).
+    input: Option<CompensationInput<N>>,
 }
 
 /// The stacked rows of `M̂` (`N²`), `Ĉ` (`N²`) and `Ĝ` (`N`) for `N` link coordinates.
@@ -162,9 +244,6 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
             offset: SVector::from_column_slice(&s.position_offset),
             scale,
             weights: WeightBlock::zeros(2 * N * N + N, nodes),
-            phi: net.basis_buffer(),
-            signals: vec![0.0; 2 * N * N + N],
-            predictions: vec![0.0; 2 * N * N + N],
             net,
         })
     }
@@ -172,6 +251,12 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
     /// The network (centres and widths).
     pub fn net(&self) -> &RbfNet<D> {
         &self.net
+    }
+
+    /// The adaptation law (17) of every weight row: `Γ`, `σ` and the discretisation (to step
+    /// the network alone as the law steps it, e.g. with [`RbfNet::predict_adapt`]).
+    pub fn adapt_law(&self) -> &AdaptLaw {
+        &self.law
     }
 
     /// The weights: the rows of `M̂` (entry `(i, j)` at row `i·N + j`), then of `Ĉ`, then of
@@ -194,18 +279,13 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
         Ok(())
     }
 
-    /// Switches adaptation on or off.
-    pub fn set_adapt(&mut self, adapt: bool) {
-        self.adapt = adapt;
-    }
-
     /// The scaled network input `Z = [(q − q₀)/s_q, q̇/s_v, A/s_A, Ȧ/s_Ȧ, 1]` at `s` (e.g. to
     /// fit the weights offline with [`WeightBlock::fit_ridge`]).
     pub fn network_input(&self, s: &CompensationInput<N>) -> [f64; D] {
         let mut z = [1.0; D];
         for i in 0..N {
             z[i] = (s.q[i] - self.offset[i]) / self.scale[0];
-            z[N + i] = s.qd[i] / self.scale[1];
+            z[N + i] = s.q_dot[i] / self.scale[1];
             z[2 * N + i] = s.a[i] / self.scale[2];
             z[3 * N + i] = s.a_dot[i] / self.scale[3];
         }
@@ -213,50 +293,40 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
     }
 }
 
+/// Entry `(i, j)` of `M̂` multiplies `Ȧ_j`, of `Ĉ` multiplies `A_j`; `Ĝ`'s entry `i` stands
+/// alone: the factors of the three stacked row ranges.
+fn factors<const N: usize>(input: &CompensationInput<N>) -> [Option<&SVector<f64, N>>; 3] {
+    [Some(&input.a_dot), Some(&input.a), None]
+}
+
 impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D> {
-    /// `h = M̂ Ȧ + Ĉ A + Ĝ` with the weights before the step; adaptation (17):
-    /// `ẇ_M,ij = −Γ(φ s_i Ȧ_j + σ w_M,ij)`, `ẇ_C,ij = −Γ(φ s_i A_j + σ w_C,ij)`,
-    /// `ẇ_G,i = −Γ(φ s_i + σ w_G,i)`, all in one fused step of the network
-    /// ([`RbfNet::predict_adapt`]: the basis once, one pass over the stacked weights).
-    fn evaluate(
-        &mut self,
+    type Scratch = NnScratch<N>;
+
+    fn scratch(&self) -> NnScratch<N> {
+        NnScratch {
+            phi: self.net.basis_buffer(),
+            signals: vec![0.0; 2 * N * N + N],
+            predictions: vec![0.0; 2 * N * N + N],
+            input: None,
+        }
+    }
+
+    /// `h = M̂ Ȧ + Ĉ A + Ĝ` with the current weights: the basis `φ(Z)` once
+    /// ([`RbfNet::basis_into`]), one pass over the stacked weights
+    /// ([`WeightBlock::predict_into`]).
+    fn estimate(
+        &self,
         input: &CompensationInput<N>,
-        adapt: Option<&Adaptation<N>>,
+        scratch: &mut NnScratch<N>,
     ) -> Result<Estimate<N>, ControlError> {
         let z = self.network_input(input);
-        // Entry (i, j) of M̂ multiplies Ȧ_j, of Ĉ multiplies A_j; Ĝ's entry i stands alone.
-        let factors = [Some(&input.a_dot), Some(&input.a), None];
-        match adapt {
-            Some(ad) if self.adapt => {
-                for (range, v) in rows(N).into_iter().zip(factors) {
-                    for (k, s) in self.signals[range].iter_mut().enumerate() {
-                        *s = match v {
-                            Some(v) => ad.signal[k / N] * v[k % N],
-                            None => ad.signal[k],
-                        };
-                    }
-                }
-                self.net.predict_adapt(
-                    &z,
-                    ad.dt,
-                    &mut self.phi,
-                    &mut [BlockStep {
-                        block: &mut self.weights,
-                        law: &self.law,
-                        signals: &self.signals,
-                        out: &mut self.predictions,
-                    }],
-                )?;
-            }
-            _ => {
-                self.net.basis_into(&z, &mut self.phi)?;
-                self.weights
-                    .predict_into(&self.phi, &mut self.predictions)?;
-            }
-        }
+        self.net.basis_into(&z, &mut scratch.phi)?;
+        self.weights
+            .predict_into(&scratch.phi, &mut scratch.predictions)?;
+        scratch.input = Some(*input);
         let mut h = SVector::<f64, N>::zeros();
-        for (range, v) in rows(N).into_iter().zip(factors) {
-            let predictions = &self.predictions[range];
+        for (range, v) in rows(N).into_iter().zip(factors(input)) {
+            let predictions = &scratch.predictions[range];
             for i in 0..N {
                 h[i] += match v {
                     Some(v) => (0..N).map(|j| predictions[i * N + j] * v[j]).sum::<f64>(),
@@ -267,20 +337,58 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
         Ok(Estimate { h, inertia: None })
     }
 
-    /// `‖W_M‖_F, ‖W_C‖_F, ‖W_G‖_F`, each over its rows of the stacked block.
-    fn weight_norms(&self) -> Option<[f64; 3]> {
-        Some(rows(N).map(|range| {
+    /// Adaptation (17) at the basis of the last estimate: `ẇ_M,ij = −Γ(φ s_i Ȧ_j + σ w_M,ij)`,
+    /// `ẇ_C,ij = −Γ(φ s_i A_j + σ w_C,ij)`, `ẇ_G,i = −Γ(φ s_i + σ w_G,i)`, one pass over the
+    /// stacked weights ([`WeightBlock::adapt`]; the same update, bit for bit, as the fused
+    /// [`RbfNet::predict_adapt`]). Nothing to do with adaptation off or before any estimate.
+    fn adapt(
+        &mut self,
+        adaptation: &Adaptation<N>,
+        scratch: &mut NnScratch<N>,
+    ) -> Result<(), ControlError> {
+        let Some(input) = scratch.input.filter(|_| self.adapt) else {
+            return Ok(());
+        };
+        for (range, v) in rows(N).into_iter().zip(factors(&input)) {
+            for (k, s) in scratch.signals[range].iter_mut().enumerate() {
+                *s = match v {
+                    Some(v) => adaptation.signal[k / N] * v[k % N],
+                    None => adaptation.signal[k],
+                };
+            }
+        }
+        self.weights
+            .adapt(&scratch.phi, &scratch.signals, &self.law, adaptation.dt)?;
+        Ok(())
+    }
+
+    fn learning(&self) -> Option<&dyn Learning> {
+        Some(self)
+    }
+
+    fn learning_mut(&mut self) -> Option<&mut dyn Learning> {
+        Some(self)
+    }
+}
+
+impl<const N: usize, const D: usize> Learning for NnCompensation<N, D> {
+    /// `‖W_M‖_F, ‖W_C‖_F, ‖W_G‖_F`, each over its rows of the stacked block, summed in row
+    /// order.
+    fn weight_norms(&self) -> [f64; 3] {
+        rows(N).map(|range| {
             range
                 .flat_map(|i| self.weights.weights(i))
                 .map(|w| w * w)
                 .sum::<f64>()
                 .sqrt()
-        }))
+        })
     }
 
-    fn frozen(&self) -> Option<Self> {
-        let mut copy = self.clone();
-        copy.set_adapt(false);
-        Some(copy)
+    fn adapting(&self) -> bool {
+        self.adapt
+    }
+
+    fn set_adapting(&mut self, on: bool) {
+        self.adapt = on;
     }
 }

@@ -1,77 +1,37 @@
 //! Shared pieces of the impedance-ctrl tests: the paper's settings and a small closed loop.
 #![allow(dead_code)]
 
+use impedance_ctrl::SeaModel;
 use impedance_ctrl::{
-    ActuatorConfig, ActuatorState, ControllerConfig, FilterConfig, Form, GainsConfig,
-    ImpedanceConfig, ImpedanceController, LinkCompensation, Measurement, NnConfig, NnInputScale,
-    Reference, ZTerm,
+    ActuatorConfig, ActuatorState, ControllerConfig, FilterConfig, Form, ImpedanceController,
+    LinkCompensation, Measurement, NnConfig, Reference, ZTerm,
 };
-use impedance_ctrl::{ControllerParams, SeaModel};
 use nalgebra::{Matrix2, Vector2};
 use sea_dynamics::{
     Elbow, Environment, InverseKinematics, Kinematics, OdeState, PaperPlant, PlanarTwoLink, Plant,
     RigidPlant, RigidState, Sea, SeaState, TaskSpace,
 };
 
-/// The paper's gains (Appendix C) with our open settings (D_d = 4, β = 10, P = 10).
+/// The paper's gains (Appendix C) with our open settings (D_d = 4, β = 10, P = 10), the
+/// derived A15 and a fast filter (1000 rad/s), no soft start.
 pub fn config(form: Form, sea: bool) -> ControllerConfig {
-    ControllerConfig {
-        form,
-        literal_z_term: ZTerm::Derived,
-        impedance: ImpedanceConfig {
-            stiffness: 20.0.into(),
-            damping: 4.0.into(),
-        },
-        gains: GainsConfig {
-            k1: 30.0.into(),
-            k2: 40.0.into(),
-            beta: 10.0,
-            p: 10.0.into(),
-        },
-        actuator: if sea {
-            ActuatorConfig::Sea {
-                inertia: 1.0.into(),
-                stiffness: 60.0.into(),
-            }
-        } else {
-            ActuatorConfig::Rigid
-        },
-        command_filter: FilterConfig {
-            omega: 1000.0,
-            zeta: 1.0,
-            acceleration_limit: None,
-            acceleration_feedforward: 0.0,
-        },
-        force_rate_time_constant: 0.01,
-        robust: None,
-        output_limit: None,
-        start_blend: None,
-        force_feedback: true,
-        expected_wall_stiffness: None,
-        coupling_gain_bound: None,
-        contact_onset: None,
+    let mut c = ControllerConfig::default();
+    c.form = form;
+    c.literal_z_term = ZTerm::Derived;
+    if !sea {
+        c.actuator = ActuatorConfig::Rigid;
     }
+    c.command_filter = FilterConfig::linear(1000.0, 1.0);
+    c.force_rate_time_constant = 0.01;
+    c.start_blend = None;
+    c.expected_wall_stiffness = None;
+    c
 }
 
-/// The paper's network (Appendix C) with our width and input scaling, adapting.
+/// The paper's network (Appendix C) with our input scaling and the rigid arm's width 3,
+/// adapting.
 pub fn nn_config() -> NnConfig {
-    NnConfig {
-        levels: 2,
-        bound: 1.0,
-        width: 3.0,
-        gamma: 100.0,
-        sigma: 0.02,
-        scale: NnInputScale {
-            position_offset: vec![0.0, 0.0],
-            position: 1.0,
-            velocity: 1.0,
-            reference_velocity: 1.0,
-            reference_acceleration: 5.0,
-        },
-        adapt: true,
-        exact_decay: false,
-        coordinates: Default::default(),
-    }
+    NnConfig::default().with_width(3.0)
 }
 
 pub fn task() -> TaskSpace<PlanarTwoLink, 2> {
@@ -102,8 +62,8 @@ pub fn run<L: LinkCompensation<2>, E: Environment<2> + Copy>(
     let measure = |q: &Vector2<f64>, qd: &Vector2<f64>, act: Option<ActuatorState<2>>| {
         let ts = task.at_joint(q, qd).unwrap();
         Measurement {
-            q: ts.x,
-            qd: ts.xd,
+            x: ts.x,
+            x_dot: ts.xd,
             actuator: act,
             force: env.contact(&ts.x, &ts.xd).force,
         }
@@ -115,7 +75,7 @@ pub fn run<L: LinkCompensation<2>, E: Environment<2> + Copy>(
         max_command: 0.0,
     };
     let steps = (duration / dt).round() as usize;
-    if c.params().sea.is_some() {
+    if c.law().sea().is_some() {
         let plant = PaperPlant {
             arm,
             sea: Sea::paper(),
@@ -214,7 +174,7 @@ pub fn lyapunov_rate(
     task: &TaskSpace<PlanarTwoLink, 2>,
     q: &Vector2<f64>,
     qd: &Vector2<f64>,
-    params: &ControllerParams<2>,
+    p: &Matrix2<f64>,
     sea: &SeaModel<2>,
     r: &ErrorRates,
 ) -> f64 {
@@ -225,5 +185,5 @@ pub fn lyapunov_rate(
     r.z.dot(&(m * r.z_dot))
         + 0.5 * r.z.dot(&(m_dot * r.z))
         + r.eta.dot(&(sea.sea.inertia() * r.eta_dot))
-        + r.theta_tilde.dot(&(params.p * r.theta_tilde_dot))
+        + r.theta_tilde.dot(&(p * r.theta_tilde_dot))
 }

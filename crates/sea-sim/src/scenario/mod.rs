@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use impedance_ctrl::{
-    ActuatorConfig, ControllerConfig, ControllerParams, ImpedanceController, JointSpace,
-    LinkCompensation, ModelCompensation, NnCompensation, NnConfig, NnCoordinates,
+    ActuatorConfig, ControllerConfig, ImpedanceController, JointSpace, Law, LinkCompensation,
+    ModelCompensation, NnCompensation, NnConfig, NnCoordinates,
 };
 use nalgebra::Vector2;
 use rand::{Rng, SeedableRng};
@@ -469,7 +469,7 @@ struct Setup<'a> {
     scenario: &'a Scenario,
     variant: Variant,
     q0: Vector2<f64>,
-    params: ControllerParams<2>,
+    params: Law<2>,
     wall: Wall<2>,
     plant_arm: PlanarTwoLink,
     progress: &'a (dyn Fn(usize) + Sync),
@@ -533,7 +533,8 @@ impl Setup<'_> {
         O: closed_loop::Observer<2>,
     {
         let c = &self.scenario.config;
-        let mut controller = ImpedanceController::new(self.params, compensation);
+        let mut controller =
+            ImpedanceController::new(self.params, compensation).record_weight_norms(true);
         let outcome = closed_loop::run(
             plant,
             &mut controller,
@@ -551,7 +552,7 @@ impl Setup<'_> {
         let steps = self.scenario.loop_config().steps;
         Metrics::new(
             self.scenario.config.metrics,
-            Some(self.params.target),
+            Some(*self.params.target()),
             steps,
         )
     }
@@ -575,7 +576,7 @@ impl Setup<'_> {
     fn run<P, L>(&self, plant: &P, compensation: L) -> VariantRun
     where
         P: LoopPlant<2>,
-        L: LinkCompensation<2>,
+        L: LinkCompensation<2> + Clone,
     {
         let c = &self.scenario.config;
         let mut metrics = self.metrics();
@@ -594,8 +595,7 @@ impl Setup<'_> {
         };
         let bounded = error.is_none() && metrics.within_bound();
         let frozen_replay_tracking_rms_free_m = controller
-            .compensation()
-            .frozen()
+            .frozen_compensation()
             .and_then(|frozen| self.replay(plant, frozen));
         let v = self.variant;
         VariantRun {

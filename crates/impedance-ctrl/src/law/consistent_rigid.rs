@@ -1,0 +1,99 @@
+//! The consistent law on a rigid actuator: `τ = h + τ_f − K_1 z + r_z` (`docs/math.md` §3.3),
+//! the command of the consistent SEA law's virtual control; NN weights adapt on `z`. With a
+//! contact-onset schedule `K_1(t)` replaces `K_1` (`docs/math.md` §3.5).
+
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+use super::consistent_sea::scheduled_gain;
+use super::sea::ActuatorLoop;
+use super::{LawStep, LinkSettings, LinkTerms, RigidGains, Signals, rigid_lyapunov};
+use crate::compensation::Estimate;
+use crate::config::{ContactOnsetConfig, ImpedanceConfig, RobustConfig};
+use crate::contact_onset::ContactOnset;
+use crate::signals::Diagnostics;
+use crate::{ControlError, default_true};
+
+/// The consistent rigid law's settings, and only those (an unknown key is an error).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[non_exhaustive]
+pub struct ConsistentRigidConfig {
+    /// The target impedance.
+    pub impedance: ImpedanceConfig,
+    /// Gains.
+    pub gains: RigidGains,
+    /// Time constant `τ_c` of the force-rate filter (s).
+    pub force_rate_time_constant: f64,
+    /// The robust term; none by default.
+    #[serde(default)]
+    pub robust: Option<RobustConfig>,
+    /// Symmetric limit `|τ_i| ≤ limit` on each command entry; none by default.
+    #[serde(default)]
+    pub output_limit: Option<f64>,
+    /// Soft start over this many seconds ([`crate::StartBlend`]); none by default.
+    #[serde(default)]
+    pub start_blend: Option<f64>,
+    /// Feed the measured force back (`false`: a plain position law, `docs/math.md` §5).
+    #[serde(default = "default_true")]
+    pub force_feedback: bool,
+    /// The contact-onset schedule of `K_1`; none by default.
+    #[serde(default)]
+    pub contact_onset: Option<ContactOnsetConfig>,
+}
+
+/// The validated consistent rigid law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConsistentRigid<const N: usize> {
+    pub(crate) link: LinkTerms<N>,
+    contact_onset: Option<ContactOnset<N>>,
+}
+
+impl ConsistentRigidConfig {
+    /// Validates the settings for `N` coordinates; each failure names the field and rule.
+    pub fn validate<const N: usize>(&self) -> Result<ConsistentRigid<N>, ControlError> {
+        Ok(ConsistentRigid {
+            link: LinkSettings {
+                impedance: &self.impedance,
+                k1: &self.gains.k1,
+                force_rate_time_constant: self.force_rate_time_constant,
+                robust: self.robust,
+                output_limit: self.output_limit,
+                start_blend: self.start_blend,
+                force_feedback: self.force_feedback,
+            }
+            .validate::<N>()?,
+            contact_onset: self
+                .contact_onset
+                .as_ref()
+                .map(ContactOnsetConfig::validate::<N>)
+                .transpose()?,
+        })
+    }
+}
+
+impl<const N: usize> ConsistentRigid<N> {
+    /// `K_1` at this sample and the contact clock after it.
+    pub(crate) fn link_gain(
+        &self,
+        force: &SVector<f64, N>,
+        clock: Option<f64>,
+        dt: f64,
+    ) -> (SMatrix<f64, N, N>, Option<f64>) {
+        scheduled_gain(self.contact_onset.as_ref(), &self.link.k1, force, clock, dt)
+    }
+
+    /// One step of the law.
+    pub(crate) fn step(&self, s: &Signals<'_, N>, estimate: &Estimate<N>) -> LawStep<N> {
+        let z = s.link.z;
+        LawStep {
+            command: estimate.h + s.m.force - s.k1 * z + self.link.robust(&z),
+            adaptation: z,
+            actuator: ActuatorLoop::default(),
+            diagnostics: Diagnostics {
+                lyapunov: rigid_lyapunov(estimate, &z),
+                ..Diagnostics::default()
+            },
+        }
+    }
+}

@@ -1,0 +1,83 @@
+//! The literal law on a rigid actuator: `τ = h + τ_f − c z + r_z` with `c = I` (A15 as
+//! printed) or `K_1` (derived), `docs/math.md` §3.3; NN weights adapt on `z`.
+
+use nalgebra::SMatrix;
+use serde::{Deserialize, Serialize};
+
+use super::sea::ActuatorLoop;
+use super::{LawStep, LinkSettings, LinkTerms, RigidGains, Signals, rigid_lyapunov};
+use crate::compensation::Estimate;
+use crate::config::{ImpedanceConfig, RobustConfig, ZTerm};
+use crate::signals::Diagnostics;
+use crate::{ControlError, default_true};
+
+/// The literal rigid law's settings, and only those (an unknown key is an error).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[non_exhaustive]
+pub struct LiteralRigidConfig {
+    /// The target impedance.
+    pub impedance: ImpedanceConfig,
+    /// Gains.
+    pub gains: RigidGains,
+    /// The `z` coefficient of A15.
+    #[serde(default)]
+    pub literal_z_term: ZTerm,
+    /// Time constant `τ_c` of the force-rate filter (s).
+    pub force_rate_time_constant: f64,
+    /// The robust term; none by default.
+    #[serde(default)]
+    pub robust: Option<RobustConfig>,
+    /// Symmetric limit `|τ_i| ≤ limit` on each command entry; none by default.
+    #[serde(default)]
+    pub output_limit: Option<f64>,
+    /// Soft start over this many seconds ([`crate::StartBlend`]); none by default.
+    #[serde(default)]
+    pub start_blend: Option<f64>,
+    /// Feed the measured force back (`false`: a plain position law, `docs/math.md` §5).
+    #[serde(default = "default_true")]
+    pub force_feedback: bool,
+}
+
+/// The validated literal rigid law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiteralRigid<const N: usize> {
+    pub(crate) link: LinkTerms<N>,
+    z_gain: SMatrix<f64, N, N>,
+}
+
+impl LiteralRigidConfig {
+    /// Validates the settings for `N` coordinates; each failure names the field and rule.
+    pub fn validate<const N: usize>(&self) -> Result<LiteralRigid<N>, ControlError> {
+        let link = LinkSettings {
+            impedance: &self.impedance,
+            k1: &self.gains.k1,
+            force_rate_time_constant: self.force_rate_time_constant,
+            robust: self.robust,
+            output_limit: self.output_limit,
+            start_blend: self.start_blend,
+            force_feedback: self.force_feedback,
+        }
+        .validate::<N>()?;
+        Ok(LiteralRigid {
+            z_gain: self.literal_z_term.gain(&link.k1),
+            link,
+        })
+    }
+}
+
+impl<const N: usize> LiteralRigid<N> {
+    /// One step of the law.
+    pub(crate) fn step(&self, s: &Signals<'_, N>, estimate: &Estimate<N>) -> LawStep<N> {
+        let z = s.link.z;
+        LawStep {
+            command: estimate.h + s.m.force - self.z_gain * z + self.link.robust(&z),
+            adaptation: z,
+            actuator: ActuatorLoop::default(),
+            diagnostics: Diagnostics {
+                lyapunov: rigid_lyapunov(estimate, &z),
+                ..Diagnostics::default()
+            },
+        }
+    }
+}

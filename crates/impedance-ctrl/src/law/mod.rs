@@ -1,0 +1,216 @@
+//! The laws, one type each: a serde-tagged [`LawConfig`] whose variants carry only their own
+//! settings (a setting that does not apply to a law is an unknown key, an error), validated
+//! into a [`Law`] whose laws keep their fields private.
+//!
+//! | law | virtual control `ϑ_d` (raw) | command `τ` | adapts on |
+//! |---|---|---|---|
+//! | [`ConsistentSea`] | `q_a + K_p⁻¹ Jᵀ(h + τ_f − K_1 z + r_z)` | `K_p(ϑ − q_a) + M_p(ϑ̈_d − β ϑ̃̇) − K_2 η − P ϑ̃` | `z` |
+//! | [`LiteralSea`] (A9, A15) | `K_p⁻¹(−K_1 z + τ_f + h) + x_d + e(0) − β ∫(e − ϑ̃)` | `−K_2 η + M_p(ϑ̈_d − β ϑ̃̇) − c z + τ_f + h + r_η` | `η` |
+//! | [`ConsistentRigid`] | — | `h + τ_f − K_1 z + r_z` | `z` |
+//! | [`LiteralRigid`] | — | `h + τ_f − c z + r_z` | `z` |
+//!
+//! with `h = M Ȧ + C A + G` from the compensation (model or NN), `c = I` (A15 as printed) or
+//! `K_1` (derived), `r_s = −K_q ψ(s)` the robust term, and `ϑ_d, ϑ̇_d, ϑ̈_d` from the command
+//! filter (`docs/math.md` §3–§4).
+
+mod consistent_rigid;
+mod consistent_sea;
+mod link;
+mod literal_rigid;
+mod literal_sea;
+mod sea;
+
+pub use consistent_rigid::{ConsistentRigid, ConsistentRigidConfig};
+pub use consistent_sea::{
+    ActuatorErrors, ConsistentSea, ConsistentSeaConfig, ConsistentSeaGains,
+    consistent_virtual_control,
+};
+pub use literal_rigid::{LiteralRigid, LiteralRigidConfig};
+pub use literal_sea::{LiteralSea, LiteralSeaConfig, LiteralSeaGains};
+pub use sea::{SeaConfig, SeaModel};
+
+pub(crate) use link::{LinkSettings, LinkSignals, LinkTerms};
+pub(crate) use sea::ActuatorLoop;
+
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+use crate::ControlError;
+use crate::compensation::Estimate;
+use crate::config::Form;
+use crate::impedance::ImpedanceTarget;
+use crate::matrix_spec::MatrixSpec;
+use crate::signals::{Diagnostics, Measurement, Reference};
+
+/// A law and its settings, as written in a config file: `law = "consistent-sea"` (or
+/// `"literal-sea"`, `"consistent-rigid"`, `"literal-rigid"`) beside the law's own keys.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "law", rename_all = "kebab-case")]
+#[non_exhaustive]
+pub enum LawConfig {
+    /// The consistent backstepping law on an SEA (`docs/math.md` §3.2).
+    ConsistentSea(ConsistentSeaConfig),
+    /// The paper's SEA law as printed, A9 and A15 (`docs/math.md` §3.1).
+    LiteralSea(LiteralSeaConfig),
+    /// The consistent law on a rigid actuator.
+    ConsistentRigid(ConsistentRigidConfig),
+    /// The literal law on a rigid actuator.
+    LiteralRigid(LiteralRigidConfig),
+}
+
+impl LawConfig {
+    /// Validates the law's settings for `N` coordinates; each failure names the field and
+    /// the rule.
+    pub fn validate<const N: usize>(&self) -> Result<Law<N>, ControlError> {
+        Ok(match self {
+            Self::ConsistentSea(c) => Law::ConsistentSea(c.validate()?),
+            Self::LiteralSea(c) => Law::LiteralSea(c.validate()?),
+            Self::ConsistentRigid(c) => Law::ConsistentRigid(c.validate()?),
+            Self::LiteralRigid(c) => Law::LiteralRigid(c.validate()?),
+        })
+    }
+}
+
+/// The gains of a rigid law: the link gain alone.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[non_exhaustive]
+pub struct RigidGains {
+    /// Link gain `K_1`; the paper: 30.
+    pub k1: MatrixSpec,
+}
+
+/// A validated law ([`LawConfig::validate`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Law<const N: usize> {
+    /// See [`ConsistentSea`].
+    ConsistentSea(ConsistentSea<N>),
+    /// See [`LiteralSea`].
+    LiteralSea(LiteralSea<N>),
+    /// See [`ConsistentRigid`].
+    ConsistentRigid(ConsistentRigid<N>),
+    /// See [`LiteralRigid`].
+    LiteralRigid(LiteralRigid<N>),
+}
+
+/// What the law stage reads: the measurement as the law sees it, the reference it tracks,
+/// the link signals and this sample's link gain.
+pub(crate) struct Signals<'a, const N: usize> {
+    pub(crate) m: &'a Measurement<N>,
+    pub(crate) r: &'a Reference<N>,
+    pub(crate) link: LinkSignals<N>,
+    /// `K_1`, or `K_1(t)` under a contact-onset schedule.
+    pub(crate) k1: SMatrix<f64, N, N>,
+    pub(crate) dt: f64,
+}
+
+/// What the law stage gives the commit: the command before the output limit, the signal the
+/// adaptation is driven by, the actuator state after the step, and the law's diagnostics.
+pub(crate) struct LawStep<const N: usize> {
+    pub(crate) command: SVector<f64, N>,
+    pub(crate) adaptation: SVector<f64, N>,
+    pub(crate) actuator: ActuatorLoop<N>,
+    pub(crate) diagnostics: Diagnostics<N>,
+}
+
+/// `½ zᵀ M z`, the rigid laws' Lyapunov function, where the inertia is known.
+fn rigid_lyapunov<const N: usize>(estimate: &Estimate<N>, z: &SVector<f64, N>) -> Option<f64> {
+    estimate.inertia.map(|inertia| 0.5 * z.dot(&(inertia * z)))
+}
+
+impl<const N: usize> Law<N> {
+    /// The link settings every law has.
+    pub(crate) fn link(&self) -> &LinkTerms<N> {
+        match self {
+            Self::ConsistentSea(l) => &l.link,
+            Self::LiteralSea(l) => &l.link,
+            Self::ConsistentRigid(l) => &l.link,
+            Self::LiteralRigid(l) => &l.link,
+        }
+    }
+
+    /// The target impedance `D_d ė + K_d e = −τ_f`.
+    pub fn target(&self) -> &ImpedanceTarget<N> {
+        &self.link().target
+    }
+
+    /// The SEA the law drives; `None` for a rigid law.
+    pub fn sea(&self) -> Option<&SeaModel<N>> {
+        match self {
+            Self::ConsistentSea(l) => Some(l.sea()),
+            Self::LiteralSea(l) => Some(l.sea()),
+            Self::ConsistentRigid(_) | Self::LiteralRigid(_) => None,
+        }
+    }
+
+    /// Consistent or literal.
+    pub fn form(&self) -> Form {
+        match self {
+            Self::ConsistentSea(_) | Self::ConsistentRigid(_) => Form::Consistent,
+            Self::LiteralSea(_) | Self::LiteralRigid(_) => Form::Literal,
+        }
+    }
+
+    /// The measurement checks of the law: an SEA law needs the actuator state; the literal
+    /// SEA law (A9 is defined in task coordinates only, `docs/math.md` §3.1) refuses a joint
+    /// transmission.
+    pub(crate) fn check(&self, m: &Measurement<N>) -> Result<(), ControlError> {
+        match self {
+            Self::ConsistentSea(_) | Self::LiteralSea(_) if m.actuator.is_none() => {
+                Err(ControlError::MissingActuatorState)
+            }
+            Self::LiteralSea(_) if m.transmission().is_some() => {
+                Err(ControlError::LiteralNeedsTaskLevelSea)
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// `K_1` at this sample and the contact clock after it (a schedule applies to the
+    /// consistent laws only).
+    pub(crate) fn link_gain(
+        &self,
+        force: &SVector<f64, N>,
+        clock: Option<f64>,
+        dt: f64,
+    ) -> (SMatrix<f64, N, N>, Option<f64>) {
+        match self {
+            Self::ConsistentSea(l) => l.link_gain(force, clock, dt),
+            Self::ConsistentRigid(l) => l.link_gain(force, clock, dt),
+            Self::LiteralSea(l) => (l.link.k1, None),
+            Self::LiteralRigid(l) => (l.link.k1, None),
+        }
+    }
+
+    /// The law stage of one step. An SEA law reads the actuator state (present: see
+    /// [`Law::check`]).
+    pub(crate) fn step(
+        &self,
+        s: &Signals<'_, N>,
+        estimate: &Estimate<N>,
+        actuator: &ActuatorLoop<N>,
+    ) -> Result<LawStep<N>, ControlError> {
+        let act = || {
+            s.m.actuator
+                .as_ref()
+                .ok_or(ControlError::MissingActuatorState)
+        };
+        Ok(match self {
+            Self::ConsistentSea(l) => l.step(s, act()?, estimate, actuator),
+            Self::LiteralSea(l) => l.step(s, act()?, estimate, actuator),
+            Self::ConsistentRigid(l) => l.step(s, estimate),
+            Self::LiteralRigid(l) => l.step(s, estimate),
+        })
+    }
+
+    /// `ϑ_d(0)` for an SEA law (`None` for a rigid one).
+    pub(crate) fn initial_actuator_position(
+        &self,
+        s: &Signals<'_, N>,
+        h: &SVector<f64, N>,
+    ) -> Option<SVector<f64, N>> {
+        self.sea()
+            .map(|sea| consistent_sea::initial_position(sea, s.m, h, s))
+    }
+}
