@@ -1,4 +1,4 @@
-//! Contact detection with hysteresis above the force noise floor (`docs/math.md` §6.3).
+//! Contact detection with hysteresis above the force noise floor ([`docs/math.md`](crate::math) §6.3).
 //!
 //! The detector low-passes the tared force with its own first-order filter,
 //! `w_{k+1} = w_k + a (f_k − w_k)`, `a = 1 − e^{−dt/τ_d}`, whose step response never

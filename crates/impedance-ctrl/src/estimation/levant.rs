@@ -1,4 +1,4 @@
-//! Levant's robust exact differentiator, first order (`docs/math.md` §6.1).
+//! Levant's robust exact differentiator, first order ([`docs/math.md`](crate::math) §6.1).
 //!
 //! For a signal whose second derivative is bounded, `|ÿ| ≤ L`, the super-twisting
 //! differentiator (Levant 1998; the form of Levant 2003 with `λ_1 = 1.5`, `λ_0 = 1.1`)

@@ -1,6 +1,6 @@
 //! The estimation stage: from raw samples (quantised positions, a noisy and biased force) to
 //! the signals the laws need, `x, ẋ, ϑ, ϑ̇, τ_f, τ̇_f`, and the time in contact
-//! (`docs/math.md` §6).
+//! ([`docs/math.md`](crate::math) §6).
 //!
 //! Every estimator here is allocation-free and generic over the dimension `N`, and every
 //! update is a pure function `(&self, sample, dt) → (estimate, next)`: the caller commits the

@@ -1,4 +1,4 @@
-//! Critically damped polynomial observers: the α-β and α-β-γ filters (`docs/math.md` §6.1).
+//! Critically damped polynomial observers: the α-β and α-β-γ filters ([`docs/math.md`](crate::math) §6.1).
 //!
 //! A signal `y` is modelled per axis as a polynomial of degree `M − 1` over each sample
 //! (constant velocity for `M = 2`, constant acceleration for `M = 3`), with state

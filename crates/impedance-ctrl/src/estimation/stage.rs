@@ -1,4 +1,4 @@
-//! The estimation stage: raw samples in, the laws' signals out (`docs/math.md` §6).
+//! The estimation stage: raw samples in, the laws' signals out ([`docs/math.md`](crate::math) §6).
 
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -17,7 +17,7 @@ pub enum VelocitySource {
     /// The sample's measured velocities, passed through unchanged (and the positions too).
     Measured,
     /// Estimated from the positions by the α-β-γ observer, which also filters the positions
-    /// (`docs/math.md` §6.1; 100 rad/s suits the `lab` link encoders, 50 rad/s the `harsh`).
+    /// ([`docs/math.md`](crate::math) §6.1; 100 rad/s suits the `lab` link encoders, 50 rad/s the `harsh`).
     Observed {
         /// `ω` of the link position's observer (rad/s).
         bandwidth: f64,
@@ -38,7 +38,7 @@ pub enum ForceSource {
         /// `τ_c` (s, > 0).
         rate_time_constant: f64,
     },
-    /// Force and rate from the α-β observer of this bandwidth (rad/s) (`docs/math.md` §6.1;
+    /// Force and rate from the α-β observer of this bandwidth (rad/s) ([`docs/math.md`](crate::math) §6.1;
     /// 25 rad/s suits the `lab` sensor, 10 rad/s the `harsh`).
     Observed {
         /// `ω` (rad/s).

@@ -1,4 +1,4 @@
-//! Force-sensor bias tare over a start-up window in free space (`docs/math.md` §6.2).
+//! Force-sensor bias tare over a start-up window in free space ([`docs/math.md`](crate::math) §6.2).
 //!
 //! A force sensor reads `τ_f + b + n` with a constant bias `b` and zero-mean noise `n`. While
 //! the robot is known to be in free space (`τ_f = 0`) the mean of the readings estimates `b`:
