@@ -1,5 +1,7 @@
 //! `f64` buffers that start on a 64-byte boundary.
 
+use crate::RbfError;
+
 /// Bytes of one AVX-512 vector, and of a cache line.
 const ALIGN_BYTES: usize = 64;
 
@@ -29,12 +31,38 @@ impl AlignedVec {
         v
     }
 
+    /// `values`, copied into an aligned buffer, or [`RbfError::OutOfMemory`] naming `what`.
+    pub(crate) fn try_from_slice(values: &[f64], what: &'static str) -> Result<Self, RbfError> {
+        let mut v = Self::try_zeros(values.len(), what)?;
+        v.as_mut_slice().copy_from_slice(values);
+        Ok(v)
+    }
+
     /// `len` zeros.
     ///
     /// # Panics
     /// If the allocation fails or its size overflows, like `vec!`.
     pub(crate) fn zeros(len: usize) -> Self {
         let buf = vec![0.0; len.checked_add(ALIGN_SLACK).expect("capacity overflow")];
+        Self::aligned(buf, len)
+    }
+
+    /// `len` zeros, or [`RbfError::OutOfMemory`] naming `what` if they cannot be allocated
+    /// (`try_reserve`: for sizes that come from user input).
+    pub(crate) fn try_zeros(len: usize, what: &'static str) -> Result<Self, RbfError> {
+        let total = len.saturating_add(ALIGN_SLACK);
+        let mut buf = Vec::new();
+        buf.try_reserve_exact(total)
+            .map_err(|_| RbfError::OutOfMemory {
+                what,
+                bytes: total as u128 * core::mem::size_of::<f64>() as u128,
+            })?;
+        buf.resize(total, 0.0);
+        Ok(Self::aligned(buf, len))
+    }
+
+    /// `buf` (`len + ALIGN_SLACK` values) with its first aligned value located.
+    fn aligned(buf: Vec<f64>, len: usize) -> Self {
         // `align_offset` may in principle decline (usize::MAX): the values are then merely
         // unaligned, which costs speed only.
         let start = buf.as_ptr().align_offset(ALIGN_BYTES);

@@ -6,7 +6,26 @@ use crate::RbfError;
 use crate::aligned::AlignedVec;
 use crate::kernel::ops::MAX_LANES;
 
-/// The centres `c_0 … c_{L−1}` of an RBF network over `ℝ^D`.
+/// The most nodes a set of centres may have: 2²⁰ = 1,048,576. Every builder checks its node
+/// count against it before allocating anything (a grid's count is the product of its axes'
+/// levels, so a few small numbers can ask for exabytes: 100 levels on each of 9 axes are
+/// 10¹⁸ nodes). Larger networks are beyond any control loop this crate serves: one basis
+/// evaluation of 2²⁰ nodes alone takes about a millisecond.
+pub const MAX_NODES: usize = 1 << 20;
+
+/// `Ok(n)` if `n ≤ MAX_NODES` nodes (`what` names the count), else [`RbfError::TooLarge`].
+pub(crate) fn check_nodes(what: &'static str, n: u128) -> Result<usize, RbfError> {
+    match usize::try_from(n) {
+        Ok(n) if n <= MAX_NODES => Ok(n),
+        _ => Err(RbfError::TooLarge {
+            what,
+            value: n,
+            limit: MAX_NODES as u128,
+        }),
+    }
+}
+
+/// The centres `c_0 … c_{L−1}` of an RBF network over `ℝ^D` (at most [`MAX_NODES`]).
 ///
 /// # Layout
 /// Structure of arrays: axis `a` of every node is one contiguous array, padded with zeros to
@@ -34,8 +53,9 @@ impl<const D: usize> Centres<D> {
     /// Centres at the given points, in the given order.
     ///
     /// # Errors
-    /// [`RbfError::NodeCount`] for an empty list, [`RbfError::NonFinite`] for a non-finite
-    /// coordinate (index `k·D + a`).
+    /// [`RbfError::NodeCount`] for an empty list, [`RbfError::TooLarge`] for more than
+    /// [`MAX_NODES`] points, [`RbfError::NonFinite`] for a non-finite coordinate (index
+    /// `k·D + a`), [`RbfError::OutOfMemory`] if the centres cannot be allocated.
     pub fn from_points(points: &[[f64; D]]) -> Result<Self, RbfError> {
         if let Some(index) = points.as_flattened().iter().position(|v| !v.is_finite()) {
             return Err(RbfError::NonFinite {
@@ -47,6 +67,7 @@ impl<const D: usize> Centres<D> {
     }
 
     /// Builds the padded arrays from `coord(axis, node)`; inputs already validated finite.
+    /// Checks `len` against [`MAX_NODES`] before allocating.
     pub(crate) fn from_axes_fn(
         len: usize,
         grid: Option<Vec<Vec<f64>>>,
@@ -55,11 +76,11 @@ impl<const D: usize> Centres<D> {
         if len == 0 || D == 0 {
             return Err(RbfError::NodeCount { what: "is zero" });
         }
+        check_nodes("centres", len as u128)?;
         let stride = len.div_ceil(MAX_LANES) * MAX_LANES;
-        let total = stride.checked_mul(D).ok_or(RbfError::NodeCount {
-            what: "overflows usize",
-        })?;
-        let mut coords = AlignedVec::zeros(total);
+        // `stride ≤ MAX_NODES`: `D` would have to exceed 2⁴⁴ to overflow.
+        let total = stride.saturating_mul(D);
+        let mut coords = AlignedVec::try_zeros(total, "centre coordinates")?;
         for (a, axis) in coords.as_mut_slice().chunks_exact_mut(stride).enumerate() {
             for (k, c) in axis[..len].iter_mut().enumerate() {
                 *c = coord(a, k);

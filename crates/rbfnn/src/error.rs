@@ -51,11 +51,30 @@ pub enum RbfError {
         /// What is wrong with it.
         reason: &'static str,
     },
-    /// A network or block would have no node, or more than `usize` can count.
+    /// A network would have no node.
     #[error("node count {what}")]
     NodeCount {
-        /// `"is zero"` or `"overflows usize"`.
+        /// `"is zero"`.
         what: &'static str,
+    },
+    /// A size computed from the input exceeds its documented limit (e.g. the node count of
+    /// a grid, [`MAX_NODES`](crate::MAX_NODES)); checked before anything is allocated.
+    #[error("{what} = {value} exceeds the limit of {limit}")]
+    TooLarge {
+        /// The quantity (e.g. `"grid nodes (product of the axes' levels)"`).
+        what: &'static str,
+        /// Its value (exact; saturated at `u128::MAX` for a product that overflows even that).
+        value: u128,
+        /// The limit it exceeds.
+        limit: u128,
+    },
+    /// An allocation within the limits failed (the machine has not that much memory free).
+    #[error("cannot allocate {bytes} bytes for {what}")]
+    OutOfMemory {
+        /// What the memory was for (e.g. `"centre coordinates"`).
+        what: &'static str,
+        /// The size requested.
+        bytes: u128,
     },
     /// The requested instruction set is not available on this CPU (or this target).
     #[error("instruction set {0:?} is not available on this machine")]

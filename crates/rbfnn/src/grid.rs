@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::centres::check_nodes;
 use crate::{Centres, RbfError};
 
 /// One axis of a tensor grid: `levels` equally spaced values over `[lo, hi]`.
@@ -64,15 +65,12 @@ impl<const D: usize> Centres<D> {
     /// separable fast path.
     ///
     /// # Errors
-    /// [`RbfError::InvalidGridAxis`] for a malformed axis, [`RbfError::NodeCount`] if the
-    /// product overflows.
+    /// [`RbfError::InvalidGridAxis`] for a malformed axis, [`RbfError::TooLarge`] if the
+    /// product of the levels exceeds [`MAX_NODES`](crate::MAX_NODES) (checked before
+    /// anything is allocated).
     pub fn grid(axes: [GridAxis; D]) -> Result<Self, RbfError> {
         // The count first, so a huge `levels` is an error rather than an allocation failure.
-        axes.iter()
-            .try_fold(1usize, |n, axis| n.checked_mul(axis.levels))
-            .ok_or(RbfError::NodeCount {
-                what: "overflows usize",
-            })?;
+        grid_nodes(axes.iter().map(|axis| axis.levels))?;
         let mut levels: [Vec<f64>; D] = core::array::from_fn(|_| Vec::new());
         for (a, (axis, out)) in axes.iter().zip(&mut levels).enumerate() {
             *out = axis.values(a)?;
@@ -85,23 +83,18 @@ impl<const D: usize> Centres<D> {
     ///
     /// # Errors
     /// [`RbfError::InvalidGridAxis`] for an empty, non-finite or non-increasing axis,
-    /// [`RbfError::NodeCount`] if the product overflows.
+    /// [`RbfError::TooLarge`] if the product of the levels exceeds
+    /// [`MAX_NODES`](crate::MAX_NODES).
     pub fn grid_from_levels(levels: [Vec<f64>; D]) -> Result<Self, RbfError> {
-        let mut len: usize = 1;
+        let len = grid_nodes(levels.iter().map(Vec::len))?;
         for (axis, values) in levels.iter().enumerate() {
             let fail = |reason| Err(RbfError::InvalidGridAxis { axis, reason });
-            if values.is_empty() {
-                return fail("levels must be >= 1");
-            }
             if values.iter().any(|v| !v.is_finite()) {
                 return fail("levels must be finite");
             }
             if values.windows(2).any(|w| w[0] >= w[1]) {
                 return fail("levels must be strictly increasing");
             }
-            len = len.checked_mul(values.len()).ok_or(RbfError::NodeCount {
-                what: "overflows usize",
-            })?;
         }
         let coord = |a: usize, k: usize| {
             let below: usize = levels[..a].iter().map(Vec::len).product();
@@ -109,4 +102,22 @@ impl<const D: usize> Centres<D> {
         };
         Self::from_axes_fn(len, Some(levels.to_vec()), coord)
     }
+}
+
+/// The node count of a grid with `levels` per axis: an axis without levels is
+/// [`RbfError::InvalidGridAxis`], a product above [`MAX_NODES`](crate::MAX_NODES)
+/// [`RbfError::TooLarge`] (the product in `u128`, saturating, so any `usize` levels are
+/// reported exactly or as `u128::MAX`).
+fn grid_nodes(levels: impl Iterator<Item = usize>) -> Result<usize, RbfError> {
+    let mut nodes: u128 = 1;
+    for (axis, m) in levels.enumerate() {
+        if m == 0 {
+            return Err(RbfError::InvalidGridAxis {
+                axis,
+                reason: "levels must be >= 1",
+            });
+        }
+        nodes = nodes.saturating_mul(m as u128);
+    }
+    check_nodes("grid nodes (product of the axes' levels)", nodes)
 }

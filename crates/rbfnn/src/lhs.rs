@@ -1,5 +1,6 @@
 //! Latin-hypercube centres.
 
+use crate::centres::check_nodes;
 use crate::{Centres, RbfError};
 
 /// SplitMix64 (Steele, Lea, Flood 2014): a tiny, fixed generator, so a seed gives the same
@@ -33,8 +34,9 @@ impl<const D: usize> Centres<D> {
     /// The same `seed` gives the same centres everywhere.
     ///
     /// # Errors
-    /// [`RbfError::NodeCount`] for `n == 0`, [`RbfError::InvalidGridAxis`] for a bound pair
-    /// that is not finite with `lo ≤ hi`.
+    /// [`RbfError::NodeCount`] for `n == 0`, [`RbfError::TooLarge`] for `n` above
+    /// [`MAX_NODES`](crate::MAX_NODES) (before anything is allocated),
+    /// [`RbfError::InvalidGridAxis`] for a bound pair that is not finite with `lo ≤ hi`.
     pub fn latin_hypercube(n: usize, bounds: [(f64, f64); D], seed: u64) -> Result<Self, RbfError> {
         for (axis, &(lo, hi)) in bounds.iter().enumerate() {
             if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
@@ -47,6 +49,7 @@ impl<const D: usize> Centres<D> {
         if n == 0 {
             return Err(RbfError::NodeCount { what: "is zero" });
         }
+        check_nodes("latin hypercube nodes", n as u128)?;
         let mut rng = SplitMix64(seed);
         let mut axes = Vec::with_capacity(D);
         for &(lo, hi) in &bounds {

@@ -54,7 +54,7 @@ mod widths;
 
 pub use adapt::{AdaptLaw, Discretisation, Gain};
 pub use aligned::BasisBuffer;
-pub use centres::Centres;
+pub use centres::{Centres, MAX_NODES};
 pub use error::RbfError;
 pub use fit::{ErrorStats, Solver};
 pub use fused::BlockStep;

@@ -1,10 +1,11 @@
 //! The Gaussian RBF network: centres, widths and basis evaluation.
 
-use faer::{Mat, MatRef};
+use faer::{Mat, MatMut, MatRef};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::aligned::{AlignedVec, BasisBuffer};
+use crate::kernel::batch::{self, Columns, TILE, Tile};
 use crate::kernel::grid::{self, GridPlan};
 use crate::kernel::{Kernel, Simd, dispatch, ops};
 use crate::{Centres, RbfError, Widths};
@@ -14,8 +15,18 @@ use crate::{Centres, RbfError, Widths};
 pub const MAX_GRID_LEVELS: usize = 64;
 const _: () = assert!(MAX_GRID_LEVELS.is_multiple_of(ops::MAX_LANES));
 
-/// Rows per task of [`RbfNet::basis_batch`].
-const BATCH_ROWS: usize = 64;
+/// A `rows × cols` matrix of zeros, or [`RbfError::OutOfMemory`] (`try_reserve`: the
+/// sizes come from user input).
+fn zeros(rows: usize, cols: usize) -> Result<Mat<f64>, RbfError> {
+    let mut m = Mat::new();
+    m.try_reserve(rows, cols)
+        .map_err(|_| RbfError::OutOfMemory {
+            what: "basis matrix",
+            bytes: rows as u128 * cols as u128 * 8,
+        })?;
+    m.resize_with(rows, cols, |_, _| 0.0);
+    Ok(m)
+}
 
 /// A Gaussian RBF network over `ℝ^D`: `φ_k(Z) = exp(−‖Z − c_k‖² / b_k²)`, `k < L`.
 ///
@@ -51,7 +62,7 @@ impl<const D: usize> RbfNet<D> {
     pub fn new(centres: Centres<D>, widths: Widths) -> Result<Self, RbfError> {
         widths.validate(centres.len())?;
         let (_, stride) = centres.padded();
-        let mut neg_q = AlignedVec::zeros(stride);
+        let mut neg_q = AlignedVec::try_zeros(stride, "widths")?;
         for (k, q) in neg_q.as_mut_slice()[..centres.len()].iter_mut().enumerate() {
             let b = widths.get(k).unwrap_or(f64::NAN);
             *q = -1.0 / (b * b);
@@ -147,12 +158,62 @@ impl<const D: usize> RbfNet<D> {
     }
 
     /// The basis matrix `Φ[i, k] = φ_k(points[i, ·])` (points × nodes) of a batch of points
-    /// (one per row, `D` columns), split over the rayon thread pool in blocks of 64 rows.
+    /// (one per row, `D` columns): [`RbfNet::basis_batch_into`] into a new matrix.
     ///
     /// # Errors
-    /// [`RbfError::LengthMismatch`] if `points.ncols() != D`, [`RbfError::NonFinite`] for a
-    /// non-finite coordinate (index `row·D + col`).
+    /// As [`RbfNet::basis_batch_into`], and [`RbfError::OutOfMemory`] if the matrix cannot
+    /// be allocated.
     pub fn basis_batch(&self, points: MatRef<'_, f64>) -> Result<Mat<f64>, RbfError> {
+        self.check_points(points)?;
+        let mut phi = zeros(points.nrows(), self.nodes())?;
+        self.basis_batch_into(points, phi.as_mut())?;
+        Ok(phi)
+    }
+
+    /// `out[(i, k)] = φ_k(points[i, ·])` for a batch of points (one per row, `D` columns) and
+    /// every node: the basis matrix, points × nodes, written in place (every entry once, no
+    /// scratch matrix), split over the rayon thread pool in tiles of 64 points.
+    ///
+    /// Vectorised across points: for one node, consecutive points are one vector, so the
+    /// values go to `out`'s columns as contiguous stores (fastest with contiguous columns,
+    /// as in any `Mat`; another layout, e.g. a transposed view, is filled through a
+    /// column-major copy).
+    ///
+    /// # Accuracy
+    /// Each entry is computed by the operations of the single-point path for its point: on
+    /// the direct path the same bits as [`RbfNet::basis_direct_into`] on the same kernel; on
+    /// the separable grid path the same factors, multiplied in axis order, so within the
+    /// bound of [`RbfNet::basis_into`] (its products are grouped differently).
+    ///
+    /// # Errors
+    /// [`RbfError::LengthMismatch`] if `points.ncols() != D` or `out` is not
+    /// `points.nrows() × nodes()`, [`RbfError::NonFinite`] for a non-finite coordinate
+    /// (index `row·D + col`). `out` is unchanged on error.
+    pub fn basis_batch_into(
+        &self,
+        points: MatRef<'_, f64>,
+        out: MatMut<'_, f64>,
+    ) -> Result<(), RbfError> {
+        self.check_points(points)?;
+        crate::check_len("out rows", points.nrows(), out.nrows())?;
+        crate::check_len("out columns", self.nodes(), out.ncols())?;
+        if out.row_stride() == 1 {
+            if let Some(columns) = out.try_as_col_major_mut() {
+                self.batch_columns(points, columns);
+            }
+        } else {
+            let mut copy = zeros(points.nrows(), self.nodes())?;
+            if let Some(columns) = copy.as_mut().try_as_col_major_mut() {
+                self.batch_columns(points, columns);
+            }
+            let mut out = out;
+            out.copy_from(&copy);
+        }
+        Ok(())
+    }
+
+    /// `points`: `D` columns of finite values.
+    fn check_points(&self, points: MatRef<'_, f64>) -> Result<(), RbfError> {
         crate::check_len("points columns", D, points.ncols())?;
         for i in 0..points.nrows() {
             for a in 0..D {
@@ -164,38 +225,23 @@ impl<const D: usize> RbfNet<D> {
                 }
             }
         }
-        let nodes = self.nodes();
-        let mut phi = Mat::<f64>::zeros(points.nrows(), nodes);
-        phi.as_mut()
-            .par_row_chunks_mut(BATCH_ROWS)
-            .enumerate()
-            .for_each_init(
-                || vec![0.0; BATCH_ROWS * nodes],
-                |rows, (chunk, mut block)| {
-                    let rows = &mut rows[..block.nrows() * nodes];
-                    dispatch!(self.kernel, |s| {
-                        for (r, row) in rows.chunks_exact_mut(nodes).enumerate() {
-                            let i = chunk * BATCH_ROWS + r;
-                            let mut z = [0.0; D];
-                            for (a, z) in z.iter_mut().enumerate() {
-                                *z = points[(i, a)];
-                            }
-                            self.basis_with(s, &z, row);
-                        }
-                    });
-                    // Transpose into the column-major block in tiles of 8 nodes: each row's
-                    // tile is one cache line, each column's writes are sequential.
-                    for k0 in (0..nodes).step_by(8) {
-                        let k1 = (k0 + 8).min(nodes);
-                        for (r, row) in rows.chunks_exact(nodes).enumerate() {
-                            for (k, &v) in (k0..k1).zip(&row[k0..k1]) {
-                                block[(r, k)] = v;
-                            }
-                        }
-                    }
-                },
-            );
-        Ok(phi)
+        Ok(())
+    }
+
+    /// The batch into contiguous columns, one rayon task per tile of points.
+    fn batch_columns(&self, points: MatRef<'_, f64>, out: Columns<'_>) {
+        let (coords, stride) = self.centres.padded();
+        let levels = self.grid.as_ref().map_or(0, |g| g.level_values().len());
+        out.par_row_chunks_mut(TILE).enumerate().for_each_init(
+            || vec![[0.0; TILE]; levels],
+            |e, (t, rows)| {
+                let tile = Tile::<D>::new(rows.nrows(), |i, a| points[(t * TILE + i, a)]);
+                dispatch!(self.kernel, |s| match &self.grid {
+                    Some(plan) => batch::grid(s, plan, &tile, e, rows),
+                    None => batch::direct(s, coords, stride, self.neg_q.as_slice(), &tile, rows),
+                });
+            },
+        );
     }
 
     fn check_point(&self, z: &[f64; D], out: &[f64]) -> Result<(), RbfError> {

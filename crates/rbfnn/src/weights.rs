@@ -70,10 +70,13 @@ impl WeightBlock {
     ///
     /// # Errors
     /// [`RbfError::LengthMismatch`] if `weights.len() != outputs·nodes`,
-    /// [`RbfError::NonFinite`] for a non-finite weight.
+    /// [`RbfError::TooLarge`] if that product overflows `usize`, [`RbfError::NonFinite`] for
+    /// a non-finite weight, [`RbfError::OutOfMemory`] if the block cannot be allocated.
     pub fn from_weights(outputs: usize, nodes: usize, weights: Vec<f64>) -> Result<Self, RbfError> {
-        let expected = outputs.checked_mul(nodes).ok_or(RbfError::NodeCount {
-            what: "overflows usize",
+        let expected = outputs.checked_mul(nodes).ok_or(RbfError::TooLarge {
+            what: "outputs × nodes",
+            value: outputs as u128 * nodes as u128,
+            limit: usize::MAX as u128,
         })?;
         check_len("weights", expected, weights.len())?;
         check_finite("weights", &weights)?;
@@ -81,7 +84,7 @@ impl WeightBlock {
             outputs,
             nodes,
             scale: 1.0,
-            v: AlignedVec::from_slice(&weights),
+            v: AlignedVec::try_from_slice(&weights, "weights")?,
             kernel: Kernel::detect(),
         })
     }

@@ -102,6 +102,16 @@ fn single_point_and_fused_paths_do_not_allocate() {
             assert!(m.norm() > 0.0);
         }
     }
+    // Sizes over the limits are refused before anything is allocated (`tests/limits.rs`).
+    let n = allocations_during(|| {
+        let axes = [GridAxis::new(-1.0, 1.0, 100); 9];
+        assert!(matches!(
+            Centres::grid(axes),
+            Err(rbfnn::RbfError::TooLarge { .. })
+        ));
+        assert!(Centres::latin_hypercube(usize::MAX, [(0.0, 1.0); 9], 1).is_err());
+    });
+    assert_eq!(n, 0, "refusals allocate nothing");
     // The counter works.
     assert!(allocations_during(|| drop(std::hint::black_box(vec![1u8; 10]))) > 0);
 }

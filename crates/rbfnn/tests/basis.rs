@@ -180,29 +180,80 @@ fn value_at_a_centre_is_one_and_far_away_is_zero() {
     }
 }
 
+/// The batch path on every kernel: direct entries are the bits of the single-point direct
+/// path, grid entries within the grid path's bound of the formula; point counts around the
+/// vector widths and the tile of 64 points; contiguous and transposed outputs.
 #[test]
-fn batch_rows_equal_single_point_evaluations() {
+fn batch_entries_equal_single_point_evaluations_on_every_kernel() {
     let mut rng = Rng(4);
-    for net in [
+    let nets = [
         RbfNet::new(paper_grid(), Widths::Uniform(2.0)).unwrap(),
         RbfNet::new(
             Centres::latin_hypercube(37, [(-1.0, 1.0); 9], 9).unwrap(),
-            Widths::Uniform(0.8),
+            Widths::PerNode(rng.values(37, 0.3, 2.0)),
         )
         .unwrap(),
-    ] {
-        let points: Vec<[f64; 9]> = (0..150).map(|_| rng.point(-1.2, 1.2)).collect();
-        let mat = faer::Mat::from_fn(points.len(), 9, |i, a| points[i][a]);
-        let phi = net.basis_batch(mat.as_ref()).unwrap();
-        assert_eq!((phi.nrows(), phi.ncols()), (150, net.nodes()));
-        let mut row = vec![0.0; net.nodes()];
-        for (i, z) in points.iter().enumerate() {
-            net.basis_into(z, &mut row).unwrap();
-            for (k, &v) in row.iter().enumerate() {
-                assert_eq!(phi[(i, k)].to_bits(), v.to_bits(), "row {i} node {k}");
+    ];
+    for kernel in Kernel::available() {
+        for net in &nets {
+            let net = net.clone().with_kernel(kernel);
+            for rows in [0, 1, 3, 8, 63, 64, 65, 150] {
+                let points: Vec<[f64; 9]> = (0..rows).map(|_| rng.point(-1.2, 1.2)).collect();
+                let mat = faer::Mat::from_fn(rows, 9, |i, a| points[i][a]);
+                let phi = net.basis_batch(mat.as_ref()).unwrap();
+                assert_eq!((phi.nrows(), phi.ncols()), (rows, net.nodes()));
+                // The same into a transposed (row-major) view.
+                let mut t = faer::Mat::<f64>::zeros(net.nodes(), rows);
+                net.basis_batch_into(mat.as_ref(), t.as_mut().transpose_mut())
+                    .unwrap();
+                let mut row = vec![0.0; net.nodes()];
+                for (i, z) in points.iter().enumerate() {
+                    if net.uses_grid_path() {
+                        net.basis_into(z, &mut row).unwrap();
+                        check_against_formula(
+                            &net,
+                            z,
+                            &phi.row(i).iter().copied().collect::<Vec<_>>(),
+                            2.0 * 9.0 - 1.0,
+                        );
+                    } else {
+                        net.basis_direct_into(z, &mut row).unwrap();
+                        for (k, &v) in row.iter().enumerate() {
+                            assert_eq!(
+                                phi[(i, k)].to_bits(),
+                                v.to_bits(),
+                                "{:?} row {i} node {k}",
+                                kernel.isa()
+                            );
+                        }
+                    }
+                    for k in 0..net.nodes() {
+                        assert_eq!(phi[(i, k)].to_bits(), t[(k, i)].to_bits());
+                    }
+                }
             }
         }
     }
+}
+
+/// Shapes are checked before anything is written.
+#[test]
+fn batch_into_checks_the_output_shape() {
+    let net = RbfNet::new(paper_grid(), Widths::Uniform(2.0)).unwrap();
+    let points = faer::Mat::from_fn(5, 9, |i, a| (i + a) as f64 * 0.1);
+    let mut out = faer::Mat::from_fn(5, 255, |_, _| 7.0);
+    assert_eq!(
+        net.basis_batch_into(points.as_ref(), out.as_mut())
+            .unwrap_err(),
+        rbfnn::RbfError::LengthMismatch {
+            what: "out columns",
+            expected: 256,
+            got: 255
+        }
+    );
+    let mut out = faer::Mat::from_fn(4, 256, |_, _| 7.0);
+    assert!(net.basis_batch_into(points.as_ref(), out.as_mut()).is_err());
+    assert!(out.col_iter().all(|c| c.iter().all(|&v| v == 7.0)));
 }
 
 proptest! {

@@ -72,8 +72,10 @@ fn malformed_axes_are_rejected_with_their_index() {
     .unwrap_err();
     assert_eq!(
         err,
-        RbfError::NodeCount {
-            what: "overflows usize"
+        RbfError::TooLarge {
+            what: "grid nodes (product of the axes' levels)",
+            value: 2 * usize::MAX as u128,
+            limit: rbfnn::MAX_NODES as u128,
         }
     );
 }

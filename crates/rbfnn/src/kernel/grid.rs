@@ -19,6 +19,8 @@ pub(crate) struct GridPlan<const D: usize> {
     level: [f64; MAX_GRID_LEVELS],
     /// `Σ_a m_a`.
     levels: usize,
+    /// `(offset in level, m_a)` of every axis, in axis order.
+    axis: [(usize, usize); D],
     /// `−1/b²`.
     neg_q: f64,
     /// `z_a` spread over the levels of axis `a`, one widest vector of levels at a time:
@@ -95,6 +97,7 @@ impl<const D: usize> GridPlan<D> {
         let mut plan = Self {
             level: [0.0; MAX_GRID_LEVELS],
             levels: 0,
+            axis: [(0, 0); D],
             neg_q: -1.0 / (b * b),
             spread: Vec::new(),
             constant: [0; D],
@@ -114,6 +117,7 @@ impl<const D: usize> GridPlan<D> {
         for (a, values) in levels.iter().enumerate() {
             let (at, m) = (plan.levels, values.len());
             plan.level[at..at + m].copy_from_slice(values);
+            plan.axis[a] = (at, m);
             for j in at..at + m {
                 mark(&mut plan.spread, a, j - j % MAX_LANES, j % MAX_LANES, false);
             }
@@ -147,6 +151,23 @@ impl<const D: usize> GridPlan<D> {
             t.last = true;
         }
         Some(plan)
+    }
+}
+
+impl<const D: usize> GridPlan<D> {
+    /// The levels of all axes, concatenated (see [`GridPlan::axes`]).
+    pub(crate) fn level_values(&self) -> &[f64] {
+        &self.level[..self.levels]
+    }
+
+    /// `(offset, m_a)` of each axis's levels in [`GridPlan::level_values`].
+    pub(crate) fn axes(&self) -> &[(usize, usize); D] {
+        &self.axis
+    }
+
+    /// `−1/b²`.
+    pub(crate) fn neg_q(&self) -> f64 {
+        self.neg_q
     }
 }
 

@@ -12,6 +12,7 @@
 mod avx2;
 #[cfg(target_arch = "x86_64")]
 mod avx512;
+pub(crate) mod batch;
 pub(crate) mod grid;
 #[cfg(target_arch = "aarch64")]
 mod neon;

@@ -24,7 +24,7 @@ fn load_padded<S: Simd>(s: S, src: &[f64], i: usize) -> S::V {
 
 /// Stores the lanes of `v` to `dst` from `i`, dropping those past its end.
 #[inline(always)]
-fn store_padded<S: Simd>(s: S, dst: &mut [f64], i: usize, v: S::V) {
+pub(crate) fn store_padded<S: Simd>(s: S, dst: &mut [f64], i: usize, v: S::V) {
     if i + S::LANES <= dst.len() {
         s.store(&mut dst[i..], v);
     } else {

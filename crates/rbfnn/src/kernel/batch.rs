@@ -1,0 +1,121 @@
+//! The basis of a batch of points, vectorised across points: for one node, `LANES`
+//! consecutive points are one vector, so each node's values over a tile of points are
+//! contiguous stores into its column of the (column-major) basis matrix. No transposition,
+//! no scratch matrix.
+//!
+//! Every lane runs the operations of the single-point path for its point (lanes are
+//! independent IEEE operations), so the direct batch equals [`super::ops::basis`] bit for
+//! bit on the same kernel, and the grid batch is within the separable path's bound.
+
+use faer::reborrow::ReborrowMut;
+use faer::{ContiguousFwd, MatMut};
+
+use super::Simd;
+use super::grid::GridPlan;
+use super::ops::{MAX_LANES, store_padded};
+use crate::exp::exp_v;
+
+/// Points per tile: 8 widest vectors, so a node's stores to its column are 512 contiguous
+/// bytes (whole cache lines when the column is aligned).
+pub(crate) const TILE: usize = 8 * MAX_LANES;
+
+/// Up to [`TILE`] points as a structure of arrays: axis `a` of point `i` at `axes[a][i]`,
+/// zero past `len`.
+pub(crate) struct Tile<const D: usize> {
+    pub(crate) axes: [[f64; TILE]; D],
+    pub(crate) len: usize,
+}
+
+impl<const D: usize> Tile<D> {
+    /// `len ≤ TILE` points, `point(i, a)` the coordinate `a` of point `i`.
+    pub(crate) fn new(len: usize, point: impl Fn(usize, usize) -> f64) -> Self {
+        let mut axes = [[0.0; TILE]; D];
+        for (a, axis) in axes.iter_mut().enumerate() {
+            for (i, x) in axis[..len].iter_mut().enumerate() {
+                *x = point(i, a);
+            }
+        }
+        Self { axes, len }
+    }
+}
+
+/// Φ's columns for one tile: `nrows = tile.len`, one column per node, each contiguous.
+pub(crate) type Columns<'a> = MatMut<'a, f64, usize, usize, ContiguousFwd>;
+
+/// `out[(i, k)] = exp(−‖p_i − c_k‖²·q_k)` for every point `i` of the tile and node `k`
+/// (`out.ncols()` nodes), with the operations and order of [`super::ops::basis`]:
+/// `d = c_a − p_a` summed as `d² + acc` over the even and the odd axes, the sums added,
+/// times `−q_k`, then exp.
+#[inline(always)]
+pub(crate) fn direct<S: Simd, const D: usize>(
+    s: S,
+    coords: &[f64],
+    stride: usize,
+    neg_q: &[f64],
+    tile: &Tile<D>,
+    mut out: Columns<'_>,
+) {
+    for k in 0..out.ncols() {
+        let mut c = [s.splat(0.0); D];
+        for (a, c) in c.iter_mut().enumerate() {
+            *c = s.splat(coords[a * stride + k]);
+        }
+        let q = s.splat(neg_q[k]);
+        let col = out.rb_mut().col_mut(k).as_slice_mut();
+        for i in (0..col.len()).step_by(S::LANES) {
+            let mut acc = [s.splat(0.0); 2];
+            for (a, (axis, &c)) in tile.axes.iter().zip(&c).enumerate() {
+                let d = s.sub(c, s.load(&axis[i..]));
+                acc[a % 2] = s.mul_add(d, d, acc[a % 2]);
+            }
+            let x = s.mul(s.add(acc[0], acc[1]), q);
+            store_padded(s, col, i, exp_v(s, x));
+        }
+    }
+}
+
+/// The separable basis of a uniform-width grid over one tile: the factors
+/// `e_{a,j}(p_i) = exp((p_{i,a} − level_{a,j})²·(−1/b²))` of every level of every axis
+/// (`Σ_a m_a` exps per point, with the operations of the single-point grid path), then node
+/// `k = j_0 + m_0·(j_1 + …)` as `Π_a e_{a, j_a}` in axis order (D − 1 products: the bound
+/// of the single-point grid path). `e` is scratch for the factors, one row per level.
+#[inline(always)]
+pub(crate) fn grid<S: Simd, const D: usize>(
+    s: S,
+    plan: &GridPlan<D>,
+    tile: &Tile<D>,
+    e: &mut [[f64; TILE]],
+    mut out: Columns<'_>,
+) {
+    let n = tile.len;
+    let (level, axes) = (plan.level_values(), plan.axes());
+    let neg_q = s.splat(plan.neg_q());
+    for (&(at, m), points) in axes.iter().zip(&tile.axes) {
+        for (j, e) in e[at..at + m].iter_mut().enumerate() {
+            let l = s.splat(level[at + j]);
+            for i in (0..n).step_by(S::LANES) {
+                let d = s.sub(s.load(&points[i..]), l);
+                s.store(&mut e[i..], exp_v(s, s.mul(s.mul(d, d), neg_q)));
+            }
+        }
+    }
+    // The level of each axis for node k, first axis fastest.
+    let mut j = [0usize; D];
+    for k in 0..out.ncols() {
+        let col = out.rb_mut().col_mut(k).as_slice_mut();
+        for i in (0..n).step_by(S::LANES) {
+            let mut p = s.load(&e[axes[0].0 + j[0]][i..]);
+            for (&(at, _), &j) in axes.iter().zip(&j).skip(1) {
+                p = s.mul(p, s.load(&e[at + j][i..]));
+            }
+            store_padded(s, col, i, p);
+        }
+        for (j, &(_, m)) in j.iter_mut().zip(axes) {
+            *j += 1;
+            if *j < m {
+                break;
+            }
+            *j = 0;
+        }
+    }
+}
