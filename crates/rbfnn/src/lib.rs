@@ -5,8 +5,9 @@
 //!
 //! * [`Centres`] (structure of arrays; [`Centres::grid`], [`Centres::from_points`],
 //!   [`Centres::latin_hypercube`]) and [`Widths`] make an [`RbfNet`];
-//! * [`RbfNet::basis_into`] evaluates one point allocation-free; [`RbfNet::basis_batch`]
-//!   a batch into a `faer` matrix, in parallel;
+//! * [`RbfNet::basis_into`] evaluates one point allocation-free;
+//!   [`RbfNet::basis_batch_into`] a batch into the caller's `faer` matrix, vectorised across
+//!   points and in parallel ([`RbfNet::basis_batch`] allocates the matrix);
 //! * [`WeightBlock`] holds one weight vector per output; [`WeightBlock::predict_adapt`]
 //!   predicts and takes one [`AdaptLaw`] step in one pass; [`RbfNet::predict_adapt`] shares
 //!   one basis evaluation among several blocks (the NN law's hot path);

@@ -58,7 +58,7 @@ impl<const D: usize> RbfNet<D> {
     /// # Errors
     /// [`RbfError::InvalidWidth`] if a width is not positive and finite or so small that
     /// `1/b²` overflows; [`RbfError::LengthMismatch`] if per-node widths do not match the
-    /// centres.
+    /// centres; [`RbfError::OutOfMemory`] if `−1/b²` cannot be allocated.
     pub fn new(centres: Centres<D>, widths: Widths) -> Result<Self, RbfError> {
         widths.validate(centres.len())?;
         let (_, stride) = centres.padded();
