@@ -1,5 +1,6 @@
-//! `rbfnn` against the straightforward implementation ([`benches::naive_rbf`]), in one run:
-//! single-point basis, the paper's full NN step, batch throughput.
+//! `rbfnn` against the straightforward implementation ([`benches::naive_rbf`]) and the C
+//! floor (`benches::floor`), in one run: single-point basis, the paper's full NN step,
+//! batch throughput.
 //!
 //! Run: `cargo bench -p benches --bench rbf` (no `target-cpu` flags: the kernel finds the
 //! instruction set at run time).
@@ -172,19 +173,29 @@ fn nn_step(c: &mut Criterion) {
 fn batch(c: &mut Criterion) {
     let mut group = c.benchmark_group("batch_4096x256");
     let rows = 4096;
-    group.throughput(Throughput::Elements((rows * L) as u64));
+    group.throughput(Throughput::Elements(rows as u64));
     let points = faer::Mat::from_fn(rows, D, |i, a| point(i as f64 * 0.01)[a]);
     let net = RbfNet::new(scattered(), Widths::Uniform(WIDTH)).expect("valid net");
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .expect("pool");
+    let mut out = faer::Mat::<f64>::zeros(rows, L);
+    group.bench_function("rbfnn_into_1_core", |b| {
+        b.iter(|| {
+            one.install(|| net.basis_batch_into(points.as_ref(), out.as_mut()))
+                .expect("ok");
+        });
+    });
     group.bench_function("rbfnn_1_core", |b| {
         b.iter(|| one.install(|| net.basis_batch(points.as_ref()).expect("ok")));
     });
     let cores = rayon::current_num_threads();
-    group.bench_function(format!("rbfnn_{cores}_cores"), |b| {
-        b.iter(|| net.basis_batch(points.as_ref()).expect("ok"));
+    group.bench_function(format!("rbfnn_into_{cores}_cores"), |b| {
+        b.iter(|| {
+            net.basis_batch_into(points.as_ref(), out.as_mut())
+                .expect("ok")
+        });
     });
     let naive = naive_net(&scattered());
     let pts = DMatrix::from_fn(rows, D, |i, a| points[(i, a)]);
@@ -194,5 +205,112 @@ fn batch(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, single_point, nn_step, batch);
+/// rbfnn against the C floor of the same algorithms (`benches::floor`) on every instruction
+/// set both have on this CPU, in the same run: the NN step on the direct path (scattered
+/// centres, the stacked block of 10 rows) and the batch basis on one core. Ids:
+/// `floor_<what>/<isa>/{rbfnn,c}`.
+#[cfg(target_arch = "x86_64")]
+fn floor(c: &mut Criterion) {
+    use benches::floor::{Floor, FloorBlock, FloorNet};
+    let law = AdaptLaw::new(Gain::Scalar(100.0), 0.02, Discretisation::Euler).expect("valid");
+    let coefficients = (1.0 - 100.0 * 0.02 * DT, 100.0 * DT);
+    let floor_net = FloorNet::new(&scattered(), &Widths::Uniform(WIDTH)).expect("256 nodes");
+    let zs = inputs();
+    let rows = 4096;
+    let points: Vec<[f64; D]> = (0..rows).map(|i| point(i as f64 * 0.01)).collect();
+    let mat = faer::Mat::from_fn(rows, D, |i, a| points[i][a]);
+    let soa: Vec<f64> = (0..D)
+        .flat_map(|a| points.iter().map(move |p| p[a]))
+        .collect();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("pool");
+    for fl in Floor::available() {
+        let kernel = rbfnn::Kernel::new(fl.isa()).expect("the floor's ISA");
+        let net = RbfNet::new(scattered(), Widths::Uniform(WIDTH))
+            .expect("valid net")
+            .with_kernel(kernel);
+        let mut group = c.benchmark_group("floor_step_scattered");
+        bench_step(
+            &mut group,
+            BenchmarkId::new(fl.name(), "rbfnn"),
+            &net,
+            &law,
+            [10],
+        );
+        let mut block = FloorBlock::zeros(10, L);
+        let mut phi = net.basis_buffer();
+        let mut y = [0.0; 10];
+        let mut i = 0;
+        group.bench_function(BenchmarkId::new(fl.name(), "c"), |b| {
+            b.iter(|| {
+                i = (i + 1) % zs.len();
+                floor_net.step(
+                    fl,
+                    black_box(&zs[i]),
+                    &mut phi,
+                    &mut block,
+                    &SIGNALS,
+                    coefficients,
+                    &mut y,
+                );
+            });
+        });
+        group.finish();
+        let mut group = c.benchmark_group("floor_batch_4096x256_1_core");
+        group.throughput(Throughput::Elements(rows as u64));
+        let mut out = faer::Mat::<f64>::zeros(rows, L);
+        group.bench_function(BenchmarkId::new(fl.name(), "rbfnn"), |b| {
+            b.iter(|| {
+                one.install(|| net.basis_batch_into(mat.as_ref(), out.as_mut()))
+                    .expect("ok");
+            });
+        });
+        let mut c_out = vec![0.0; rows * L];
+        group.bench_function(BenchmarkId::new(fl.name(), "c"), |b| {
+            b.iter(|| floor_net.batch(fl, black_box(&soa), rows, &mut c_out));
+        });
+        group.finish();
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn floor(_: &mut Criterion) {}
+
+/// The weight pass of the step (10 rows × 256, predict + update) by rbfnn's
+/// `WeightBlock::predict_adapt` (which also checks its arguments, a scan of `φ` included)
+/// and by the same loop written over pulp's `WithSimd` (`benches::pulp_pass`).
+fn pulp_pass(c: &mut Criterion) {
+    let mut group = c.benchmark_group("weight_pass_10x256");
+    let law = AdaptLaw::new(Gain::Scalar(100.0), 0.02, Discretisation::Euler).expect("valid");
+    let net = RbfNet::new(scattered(), Widths::Uniform(WIDTH)).expect("valid net");
+    let mut phi = net.basis_buffer();
+    net.basis_into(&point(0.3), &mut phi).expect("ok");
+    let mut block = WeightBlock::zeros(10, L);
+    let mut y = [0.0; 10];
+    group.bench_function("rbfnn", |b| {
+        b.iter(|| {
+            block
+                .predict_adapt(black_box(&phi), &SIGNALS, &law, DT, &mut y)
+                .expect("ok");
+        });
+    });
+    let mut rows = BasisBuffer::zeros(10 * L);
+    let coef = SIGNALS.map(|s| -0.1 * s);
+    group.bench_function("pulp", |b| {
+        b.iter(|| {
+            benches::pulp_pass::PulpPass {
+                rows: &mut rows,
+                phi: black_box(&phi),
+                coef: &coef,
+                y: &mut y,
+            }
+            .run();
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(benches, single_point, nn_step, batch, floor, pulp_pass);
 criterion_main!(benches);
