@@ -93,9 +93,7 @@ mod tests {
     #[test]
     fn the_pulp_pass_computes_rbfnns_step() {
         let nodes = 256;
-        let phi: Vec<f64> = (0..nodes)
-            .map(|k| (f64::from(k) * 0.37).sin().abs())
-            .collect();
+        let phi: Vec<f64> = (0..nodes).map(|k| (k as f64 * 0.37).sin().abs()).collect();
         let signals: Vec<f64> = (0..10).map(|i| 0.1 * f64::from(i) - 0.4).collect();
         let (gamma, dt) = (100.0, 1e-3);
         let law = AdaptLaw::new(Gain::Scalar(gamma), 0.0, Discretisation::Euler).expect("law");
