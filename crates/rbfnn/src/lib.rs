@@ -5,8 +5,9 @@
 //!
 //! * [`Centres`] (structure of arrays; [`Centres::grid`], [`Centres::from_points`],
 //!   [`Centres::latin_hypercube`]) and [`Widths`] make an [`RbfNet`];
-//! * [`RbfNet::basis_into`] evaluates one point allocation-free; [`RbfNet::basis_batch`]
-//!   a batch into a `faer` matrix, in parallel;
+//! * [`RbfNet::basis_into`] evaluates one point allocation-free;
+//!   [`RbfNet::basis_batch_into`] a batch into the caller's `faer` matrix, vectorised across
+//!   points and in parallel ([`RbfNet::basis_batch`] allocates the matrix);
 //! * [`WeightBlock`] holds one weight vector per output; [`WeightBlock::predict_adapt`]
 //!   predicts and takes one [`AdaptLaw`] step in one pass; [`RbfNet::predict_adapt`] shares
 //!   one basis evaluation among several blocks (the NN law's hot path);
@@ -54,7 +55,7 @@ mod widths;
 
 pub use adapt::{AdaptLaw, Discretisation, Gain};
 pub use aligned::BasisBuffer;
-pub use centres::Centres;
+pub use centres::{Centres, MAX_NODES};
 pub use error::RbfError;
 pub use fit::{ErrorStats, Solver};
 pub use fused::BlockStep;
