@@ -29,6 +29,7 @@ pub mod metrics;
 pub mod open_loop;
 pub mod output;
 pub mod plot;
+pub mod provenance;
 pub mod reference;
 pub mod scenario;
 pub mod trace;

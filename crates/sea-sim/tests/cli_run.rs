@@ -34,7 +34,7 @@ fn run_writes_trace_summary_and_table() {
     assert_eq!(v["law"], "model");
     assert_eq!(v["form"], "consistent");
     assert_eq!(v["sea"], false);
-    assert_eq!(v["bounded"], true);
+    assert_eq!(v["stable"], true);
     assert!(v["final_weight_norm"].is_null());
     assert!(v["max_command"].is_f64());
     // Only one half of Figure 1's pair ran: no figure, and no stray temporary files.

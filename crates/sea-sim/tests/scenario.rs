@@ -31,13 +31,19 @@ fn every_variant_runs_and_reports() {
             "law",
             "form",
             "sea",
-            "bounded",
+            "stable",
+            "instability",
             "error",
             "tracking_rms_free_m",
             "tracking_max_free_m",
             "tracking_rms_contact_m",
             "impedance_residual_rel",
-            "peak_force_first_contact_n",
+            "first_impact",
+            "impact",
+            "command_rms",
+            "saturation_fraction",
+            "spring_deflection_range",
+            "reference_contact_onsets",
             "max_command",
             "final_weight_norm",
             "wall_time_s",
@@ -48,7 +54,7 @@ fn every_variant_runs_and_reports() {
             assert!(json.get(key).is_some(), "{v}: missing {key}");
         }
         if v.to_string().starts_with("model-consistent") {
-            assert!(r.summary.bounded, "{v}: {:?}", r.summary.error);
+            assert!(r.summary.stable, "{v}: {:?}", r.summary.error);
             // It reaches the wall once in 3 s and stays on it.
             assert_eq!(m.contact_onsets, 1, "{v}");
         }

@@ -8,6 +8,7 @@ use clap::Args;
 use rayon::prelude::*;
 use sea_sim::output::write_atomic;
 use sea_sim::plot::Figure;
+use sea_sim::provenance::Provenance;
 use sea_sim::scenario::{
     Actuation, Law, PlantMismatch, Scenario, ScenarioSummary, Variant, VariantRun,
 };
@@ -72,8 +73,10 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         let path = args.out.join(format!("{}.csv", r.variant));
         write_atomic(&path, |w| r.trace.write_csv(w)).map_err(|e| CliError::path(&path, e))?;
     }
+    let command_line: Vec<String> = std::env::args().collect();
     let summary = ScenarioSummary {
         scenario: scenario.config.name.clone(),
+        provenance: Provenance::of(&scenario, Default::default(), &command_line),
         variants: runs.iter().map(|r| r.summary.clone()).collect(),
     };
     let path = args.out.join("summary.json");
@@ -122,7 +125,7 @@ fn print_table(s: &ScenarioSummary, out: &mut dyn Write) -> Result<(), CliError>
         out,
         "{:<26} {:>7} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10} {:>9} {:>8}",
         "variant",
-        "bounded",
+        "stable",
         "free rms",
         "free max",
         "cont rms",
@@ -143,17 +146,17 @@ fn print_table(s: &ScenarioSummary, out: &mut dyn Write) -> Result<(), CliError>
             out,
             "{:<26} {:>7} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10.1} {:>9} {:>8.3}",
             v.name,
-            if v.bounded { "yes" } else { "NO" },
+            if v.stable { "yes" } else { "NO" },
             opt(m.tracking_rms_free_m, 1e3),
             opt(m.tracking_max_free_m, 1e3),
             opt(m.tracking_rms_contact_m, 1e3),
             opt(m.impedance_residual_rel, 1e2),
-            opt(m.peak_force_first_contact_n, 1.0),
+            opt(m.first_impact.map(|i| i.peak_force_n), 1.0),
             m.max_command,
             opt(m.final_weight_norm, 1.0),
             v.wall_time_s,
         )?;
-        if let Some(e) = &v.error {
+        if let Some(e) = &v.instability {
             writeln!(out, "  {}: {e}", v.name)?;
         }
     }

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use clap::Args;
 use rayon::prelude::*;
 use sea_sim::output::write_atomic;
+use sea_sim::provenance::Provenance;
 use sea_sim::scenario::{PARAMETERS, PlantMismatch, Scenario, ScenarioError, set_parameter};
 
 use super::run::{load, select};
@@ -80,6 +81,27 @@ fn grid(params: &[(String, Vec<f64>)]) -> Vec<Vec<f64>> {
     })
 }
 
+/// The provenance columns of every row (the effective scenario of its grid point).
+const PROVENANCE_COLUMNS: [&str; 5] = [
+    "version",
+    "scenario_hash",
+    "seeds",
+    "duration_s",
+    "command_line",
+];
+
+/// A row's [`PROVENANCE_COLUMNS`].
+fn provenance_cells(p: &Provenance) -> [String; 5] {
+    let seeds: Vec<String> = p.seeds.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    [
+        p.version.clone(),
+        p.scenario_hash.clone(),
+        seeds.join(" "),
+        format!("{:?}", p.duration_s),
+        p.command_line.join(" "),
+    ]
+}
+
 pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let mut base = load(args.config.as_deref())?;
     if let Some(d) = args.duration {
@@ -91,6 +113,7 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .iter()
         .map(|p| parse_param(p))
         .collect::<Result<Vec<_>, _>>()?;
+    let command_line: Vec<String> = std::env::args().collect();
     let scenarios = grid(&params)
         .into_iter()
         .map(|point| {
@@ -98,7 +121,13 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
             for ((name, _), v) in params.iter().zip(&point) {
                 set_parameter(&mut cfg, name, *v)?;
             }
-            Ok((point, Scenario::new(cfg, &base.origin)?))
+            let scenario = Scenario::new(cfg, &base.origin)?;
+            let mut seeds = std::collections::BTreeMap::new();
+            if args.monte_carlo > 0 {
+                seeds.insert("monte_carlo".to_owned(), args.seed);
+            }
+            let provenance = Provenance::of(&scenario, seeds, &command_line);
+            Ok((point, scenario, provenance))
         })
         .collect::<Result<Vec<_>, ScenarioError>>()?;
     let mismatches: Vec<(u64, PlantMismatch)> = if args.monte_carlo == 0 {
@@ -109,18 +138,22 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
             .collect()
     };
     let mut jobs = Vec::new();
-    for s in &scenarios {
+    for (point, scenario, provenance) in &scenarios {
         for m in &mismatches {
-            jobs.extend(variants.iter().map(|v| (s, m, *v)));
+            jobs.extend(
+                variants
+                    .iter()
+                    .map(|v| ((point, scenario, provenance), m, *v)),
+            );
         }
     }
     let bar = progress_bar((jobs.len() * base.loop_config().steps) as u64, "sweeping");
     let tick = |n: usize| bar.inc(n as u64);
     let rows = jobs
         .par_iter()
-        .map(|((point, scenario), (draw, mismatch), v)| {
+        .map(|((point, scenario, provenance), (draw, mismatch), v)| {
             let run = scenario.run_variant(*v, mismatch, &tick)?;
-            Ok((point, *draw, *mismatch, run.summary))
+            Ok((point, *draw, *mismatch, run.summary, provenance))
         })
         .collect::<Result<Vec<_>, ScenarioError>>()?;
     bar.finish_and_clear();
@@ -128,12 +161,13 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     header.push("draw".to_owned());
     header.extend(["m1", "m2", "l1", "l2", "wall_stiffness"].map(|n| format!("mismatch_{n}")));
     let mut records = Vec::with_capacity(rows.len());
-    for (point, draw, m, summary) in &rows {
+    for (point, draw, m, summary, provenance) in &rows {
         let serde_json::Value::Object(map) = serde_json::to_value(summary)? else {
             unreachable!("a summary serialises to an object");
         };
         if records.is_empty() {
             header.extend(map.keys().cloned());
+            header.extend(PROVENANCE_COLUMNS.map(str::to_owned));
         }
         let mut record: Vec<String> = point.iter().map(|v| format!("{v:?}")).collect();
         record.push(draw.to_string());
@@ -143,6 +177,7 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
             serde_json::Value::String(s) => s.clone(),
             other => other.to_string(),
         }));
+        record.extend(provenance_cells(provenance));
         records.push(record);
     }
     write_atomic(&args.out, |w| {

@@ -29,6 +29,7 @@ pub use variants::{Actuation, Law, Variant};
 
 use crate::closed_loop::{self, LoopConfig, LoopPlant};
 use crate::metrics::{Metrics, RunMetrics};
+use crate::reference::Trajectory;
 use crate::trace::Trace;
 
 /// The paper scenario's TOML text, as shipped in `scenarios/paper.toml`.
@@ -138,6 +139,27 @@ impl PlantMismatch {
     }
 }
 
+impl PlantMismatch {
+    /// The mass part of this draw alone (lengths and wall nominal): a wrong dynamic model on
+    /// the right kinematics.
+    pub fn masses_only(self) -> Self {
+        Self {
+            m1: self.m1,
+            m2: self.m2,
+            ..Self::NOMINAL
+        }
+    }
+
+    /// The length part of this draw alone (masses and wall nominal): a kinematic mismatch.
+    pub fn lengths_only(self) -> Self {
+        Self {
+            l1: self.l1,
+            l2: self.l2,
+            ..Self::NOMINAL
+        }
+    }
+}
+
 /// Summary of one variant's run (one object of `summary.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct VariantSummary {
@@ -149,15 +171,19 @@ pub struct VariantSummary {
     pub form: String,
     /// Whether it drives an SEA.
     pub sea: bool,
-    /// Ran to the end without error, the error within `metrics.bounded_error`.
-    pub bounded: bool,
+    /// Ran to the end without error, and stable ([`Metrics::instability`]): finite, the
+    /// free-space error after the transient within `metrics.divergence_error`, the command
+    /// within its multiple of the actuator's limit, no repeated loss of contact.
+    pub stable: bool,
+    /// Why it is not stable (the early stop, or the divergence), if it is not.
+    pub instability: Option<String>,
     /// Why it stopped early, if it did.
     pub error: Option<String>,
     /// The metrics (computed from every control sample).
     #[serde(flatten)]
     pub metrics: RunMetrics,
     /// NN laws: the free-space RMS error of a replay of the run with the final weights frozen
-    /// (null for model-based laws or when the replay is unbounded).
+    /// (null for model-based laws or when the replay is not stable).
     pub frozen_replay_tracking_rms_free_m: Option<f64>,
     /// Plant right-hand side evaluations.
     pub rhs_evals: u64,
@@ -165,11 +191,13 @@ pub struct VariantSummary {
     pub wall_time_s: f64,
 }
 
-/// `summary.json`: the scenario's name and one summary per variant run.
+/// `summary.json`: the scenario's name, what produced it, and one summary per variant run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScenarioSummary {
     /// Scenario name.
     pub scenario: String,
+    /// Version, effective-scenario hash, seeds, duration, command line.
+    pub provenance: crate::provenance::Provenance,
     /// The variants, in run order.
     pub variants: Vec<VariantSummary>,
 }
@@ -261,8 +289,12 @@ impl Scenario {
         let m = &c.metrics;
         for (key, v) in [
             ("metrics.transient", m.transient),
-            ("metrics.first_contact_window", m.first_contact_window),
-            ("metrics.bounded_error", m.bounded_error),
+            ("metrics.impact_window", m.impact_window),
+            ("metrics.divergence_error", m.divergence_error),
+            (
+                "metrics.divergence_command_multiple",
+                m.divergence_command_multiple,
+            ),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(self.invalid(key, "must be finite and >= 0"));
@@ -395,6 +427,32 @@ impl Scenario {
         }
         self.config.simulation.duration = duration;
         Ok(())
+    }
+
+    /// The closest and farthest approach (m) of the desired path to the arm's base over the
+    /// run, from the path at every control sample.
+    pub fn path_radii(&self) -> (f64, f64) {
+        let cfg = self.loop_config();
+        (0..=cfg.steps)
+            .map(|k| {
+                Trajectory::<2>::at(&self.config.trajectory, k as f64 * cfg.period)
+                    .q
+                    .norm()
+            })
+            .fold((f64::INFINITY, 0.0), |(lo, hi), r| (lo.min(r), hi.max(r)))
+    }
+
+    /// Whether the arm drawn with `mismatch` reaches the whole desired path with `margin` (m)
+    /// to spare: a two-link arm reaches the annulus `|l1 − l2| ≤ ‖x‖ ≤ l1 + l2`, so the path
+    /// must lie in `[|l1 − l2| + margin, l1 + l2 − margin]`. A draw that fails this makes the
+    /// task impossible and measures nothing.
+    pub fn reachable(&self, mismatch: &PlantMismatch, margin: f64) -> bool {
+        let (l1, l2) = (
+            self.config.arm.l1 * mismatch.l1,
+            self.config.arm.l2 * mismatch.l2,
+        );
+        let (lo, hi) = self.path_radii();
+        (l1 - l2).abs() + margin <= lo && hi <= l1 + l2 - margin
     }
 
     /// Runs variant `v` on the plant with `mismatch`, reporting progress in control samples.
@@ -554,10 +612,12 @@ impl Setup<'_> {
             Some(self.params.target),
             steps,
         )
+        .against(self.wall)
+        .with_actuator_limit(self.params.output_limit)
     }
 
     /// Free-space RMS error of the run replayed with `compensation` (no trace), `None` when the
-    /// replay fails or is unbounded.
+    /// replay fails or is not stable.
     fn replay<P, L>(&self, plant: &P, compensation: L) -> Option<f64>
     where
         P: LoopPlant<2>,
@@ -565,7 +625,7 @@ impl Setup<'_> {
     {
         let mut metrics = self.metrics();
         let (outcome, _) = self.close_loop(plant, compensation, &mut metrics, &|_| {});
-        let clean = outcome.ok()?.error.is_none() && metrics.within_bound();
+        let clean = outcome.ok()?.error.is_none() && metrics.instability().is_none();
         clean
             .then(|| metrics.finish().tracking_rms_free_m)
             .flatten()
@@ -592,7 +652,7 @@ impl Setup<'_> {
             Ok(o) => (o.error.map(|e| e.to_string()), o.rhs_evals),
             Err(e) => (Some(e.to_string()), 0),
         };
-        let bounded = error.is_none() && metrics.within_bound();
+        let instability = error.clone().or_else(|| metrics.instability());
         let frozen_replay_tracking_rms_free_m = controller
             .compensation()
             .frozen()
@@ -605,7 +665,8 @@ impl Setup<'_> {
                 law: v.law_name().to_owned(),
                 form: v.form_name().to_owned(),
                 sea: v.sea(),
-                bounded,
+                stable: instability.is_none(),
+                instability,
                 error,
                 metrics: metrics.finish(),
                 frozen_replay_tracking_rms_free_m,

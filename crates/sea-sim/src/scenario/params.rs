@@ -45,7 +45,59 @@ pub(crate) fn names() -> String {
         .join(", ")
 }
 
-/// Sets parameter `name` of `cfg` to `value` (before the variants' overrides apply). Values
+/// Where parameter `name` sits in a variant's `[overrides.<variant>]` tables: the table
+/// (`controller` or `nn`) and the key path inside it; `None` for settings no override holds.
+fn override_key(name: &str) -> Option<(&'static str, &'static [&'static str])> {
+    Some(match name {
+        "k1" => ("controller", &["gains", "k1"]),
+        "k2" => ("controller", &["gains", "k2"]),
+        "beta" => ("controller", &["gains", "beta"]),
+        "p" => ("controller", &["gains", "p"]),
+        "damping" => ("controller", &["impedance", "damping"]),
+        "stiffness" => ("controller", &["impedance", "stiffness"]),
+        "omega" => ("controller", &["command_filter", "omega"]),
+        "zeta" => ("controller", &["command_filter", "zeta"]),
+        "acc_limit" => ("controller", &["command_filter", "acceleration_limit"]),
+        "acc_ff" => (
+            "controller",
+            &["command_filter", "acceleration_feedforward"],
+        ),
+        "k1_onset" => ("controller", &["contact_onset", "k1"]),
+        "onset_recovery" => ("controller", &["contact_onset", "recovery"]),
+        "force_tau" => ("controller", &["force_rate_time_constant"]),
+        "width" => ("nn", &["width"]),
+        "gamma" => ("nn", &["gamma"]),
+        "sigma" => ("nn", &["sigma"]),
+        "scale_acc" => ("nn", &["scale", "reference_acceleration"]),
+        _ => return None,
+    })
+}
+
+/// Removes parameter `name` from every variant override of `cfg`, so that the value a sweep
+/// sets is the value every variant runs with.
+fn drop_from_overrides(cfg: &mut ScenarioConfig, name: &str) {
+    let Some((table, path)) = override_key(name) else {
+        return;
+    };
+    let (last, parents) = path.split_last().expect("a non-empty key path");
+    for o in cfg.overrides.values_mut() {
+        let mut t = match table {
+            "controller" => o.controller.as_mut(),
+            _ => o.nn.as_mut(),
+        };
+        for key in parents {
+            t = t
+                .and_then(|t| t.get_mut(*key))
+                .and_then(|v| v.as_table_mut());
+        }
+        if let Some(t) = t {
+            t.remove(*last);
+        }
+    }
+}
+
+/// Sets parameter `name` of `cfg` to `value` for every variant: an explicit sweep value beats
+/// a variant's `[overrides.<variant>]` entry for the same setting, which is removed. Values
 /// are checked when the scenario is rebuilt ([`super::Scenario::new`]).
 pub fn set_parameter(
     cfg: &mut ScenarioConfig,
@@ -94,5 +146,6 @@ pub fn set_parameter(
             });
         }
     }
+    drop_from_overrides(cfg, name);
     Ok(())
 }
