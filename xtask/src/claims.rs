@@ -1,6 +1,10 @@
-//! A claim: what is measured, against which threshold, and whether it guards CI.
+//! A claim: what is measured, against which threshold, whether it guards CI, and why the
+//! threshold has its value. [`ClaimDef`] declares one (its metric a function of the typed
+//! [`Results`]); [`Claim`] is its evaluated row.
 
 use std::fmt;
+
+use crate::experiment::Results;
 
 /// How a claim's failure is treated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -32,6 +36,104 @@ pub enum Bound {
     AtLeast(f64),
 }
 
+/// A claim's metric: a number computed from the typed results, `None` when the runs it needs
+/// are missing or not stable.
+pub type Metric = Box<dyn Fn(&Results) -> Option<f64> + Send + Sync>;
+
+/// A deliberately broken result a gate must fail on (`cargo xtask validate --self-check`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Break {
+    /// Every run of every experiment marked as diverged (not stable).
+    Diverged,
+    /// The runs of experiment `exp` replaced by those of experiment `by` (same variants and
+    /// sweep points): a contact-unaware law, adaptation off, a noisy run.
+    Substitute {
+        /// The experiment whose runs are replaced.
+        exp: &'static str,
+        /// The experiment whose runs stand in for them.
+        by: &'static str,
+    },
+}
+
+impl fmt::Display for Break {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Break::Diverged => f.write_str("every run diverged"),
+            Break::Substitute { exp, by } => write!(f, "`{exp}` replaced by `{by}`"),
+        }
+    }
+}
+
+/// One declared claim.
+pub struct ClaimDef {
+    /// Claim number and short name, e.g. `1 free-space RMS error`.
+    pub claim: String,
+    /// The variant or setting it is measured on.
+    pub setting: String,
+    /// Unit of the metric and the bound.
+    pub unit: &'static str,
+    /// The bound, if any (a report has none).
+    pub bound: Option<Bound>,
+    /// Gate, target or report.
+    pub kind: Kind,
+    /// Why the bound has its value (or why the row is a report).
+    pub reason: &'static str,
+    /// The metric.
+    pub metric: Metric,
+    /// Broken results the claim must fail on, besides [`Break::Diverged`] (gates only).
+    pub breaks: Vec<Break>,
+}
+
+impl ClaimDef {
+    /// A claim; [`Self::gate`], [`Self::target`] or a report (no bound) by default.
+    pub fn new(
+        claim: impl Into<String>,
+        setting: impl Into<String>,
+        unit: &'static str,
+        reason: &'static str,
+        metric: impl Fn(&Results) -> Option<f64> + Send + Sync + 'static,
+    ) -> Self {
+        Self {
+            claim: claim.into(),
+            setting: setting.into(),
+            unit,
+            bound: None,
+            kind: Kind::Report,
+            reason,
+            metric: Box::new(metric),
+            breaks: Vec::new(),
+        }
+    }
+
+    /// A gate with `bound`, which must fail on each of `breaks` (and on diverged runs).
+    pub fn gate(mut self, bound: Bound, breaks: &[Break]) -> Self {
+        self.bound = Some(bound);
+        self.kind = Kind::Gate;
+        self.breaks = breaks.to_vec();
+        self
+    }
+
+    /// A target with `bound`.
+    pub fn target(mut self, bound: Bound) -> Self {
+        self.bound = Some(bound);
+        self.kind = Kind::Target;
+        self
+    }
+
+    /// The row of this claim on `results`.
+    pub fn evaluate(&self, results: &Results) -> Claim {
+        Claim {
+            claim: self.claim.clone(),
+            variant: self.setting.clone(),
+            measured: (self.metric)(results).filter(|v| v.is_finite()),
+            unit: self.unit,
+            bound: self.bound,
+            kind: self.kind,
+            reason: self.reason,
+        }
+    }
+}
+
 /// One row of the validation table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Claim {
@@ -47,6 +149,8 @@ pub struct Claim {
     pub bound: Option<Bound>,
     /// Gate, target or report.
     pub kind: Kind,
+    /// Why the threshold has its value.
+    pub reason: &'static str,
 }
 
 impl Claim {
@@ -108,6 +212,7 @@ mod tests {
             unit: "mm",
             bound,
             kind: Kind::Gate,
+            reason: "",
         }
     }
 

@@ -6,20 +6,42 @@ use std::path::Path;
 
 use sea_sim::plot::{Panel, Panels, RGBColor, Series};
 
+use sea_sim::scenario::VariantSummary;
+
 use crate::Error;
-use crate::validate::{Row, row_num};
+use crate::experiment::{Outcome, Run};
 
 /// The sweeps the figures draw.
 pub struct EffortRuns<'a> {
     /// Linear command filter over `ω_n × τ_c` (the accuracy-first design's family).
-    pub linear: &'a [Row],
+    pub linear: &'a Outcome,
     /// Time-optimal filter over acceleration limit × `D_d`.
-    pub bounded: &'a [Row],
+    pub bounded: &'a Outcome,
     /// The accuracy-first design over wall stiffnesses.
-    pub walls: &'a [Row],
+    pub walls: &'a Outcome,
     /// The bounded-effort design over wall stiffnesses.
-    pub bounded_walls: &'a [Row],
+    pub bounded_walls: &'a Outcome,
 }
+
+/// A figure's coordinate: a sweep parameter or a metric of a stable run.
+#[derive(Clone, Copy)]
+enum Axis {
+    Param(&'static str),
+    Metric(fn(&VariantSummary) -> Option<f64>),
+}
+
+impl Axis {
+    fn of(self, o: &Outcome, r: &Run) -> Option<f64> {
+        match self {
+            Axis::Param(name) => o.param(r, name),
+            Axis::Metric(f) => r.summary.stable.then(|| f(&r.summary)).flatten(),
+        }
+    }
+}
+
+const PEAK: Axis = Axis::Metric(|s| Some(s.metrics.max_command));
+const RESIDUAL: Axis = Axis::Metric(|s| s.metrics.impedance_residual_rel);
+const FREE: Axis = Axis::Metric(|s| s.metrics.tracking_rms_free_m);
 
 /// Colours of successive series.
 const PALETTE: [RGBColor; 6] = [
@@ -31,14 +53,21 @@ const PALETTE: [RGBColor; 6] = [
     RGBColor(255, 127, 14),
 ];
 
-/// `(x, log10(scale · y))` of each bounded run in `rows` (`log10 x` with `log_x`): effort and
+/// `(x, log10(scale · y))` of each stable run in `runs` (`log10 x` with `log_x`): effort and
 /// accuracy span decades.
-fn points(rows: &[&Row], x: &str, log_x: bool, y: &str, y_scale: f64) -> Vec<(f64, f64)> {
-    rows.iter()
+fn points(
+    o: &Outcome,
+    runs: &[&Run],
+    x: Axis,
+    log_x: bool,
+    y: Axis,
+    y_scale: f64,
+) -> Vec<(f64, f64)> {
+    runs.iter()
         .filter_map(|r| {
-            let x = row_num(r, x)?;
+            let x = x.of(o, r)?;
             let x = if log_x { x.log10() } else { x };
-            Some((x, (row_num(r, y)? * y_scale).log10()))
+            Some((x, (y.of(o, r)? * y_scale).log10()))
         })
         .collect()
 }
@@ -56,38 +85,39 @@ fn series(label: String, colour: usize, points: Vec<(f64, f64)>, markers: bool) 
 /// that shows them.
 pub fn effort(dir: &Path, runs: &EffortRuns) -> Result<String, Error> {
     std::fs::create_dir_all(dir)?;
-    let mut families: Vec<(String, Vec<&Row>)> = vec![(
+    let mut families: Vec<(String, &Outcome, Vec<&Run>)> = vec![(
         "linear filter, D_d = 4 (ω_n × τ_c)".into(),
-        runs.linear.iter().collect(),
+        runs.linear,
+        runs.linear.runs.iter().collect(),
     )];
-    let mut dampings: Vec<&String> = runs
-        .bounded
+    let b = runs.bounded;
+    let mut dampings: Vec<f64> = b
+        .runs
         .iter()
-        .filter_map(|r| r.get("damping"))
+        .filter_map(|r| b.param(r, "damping"))
         .collect();
-    let num = |d: &String| d.parse::<f64>().unwrap_or(f64::NAN);
-    dampings.sort_by(|a, b| num(a).total_cmp(&num(b)));
+    dampings.sort_by(f64::total_cmp);
     dampings.dedup();
     for d in dampings {
-        let rows = runs
-            .bounded
+        let rows = b
+            .runs
             .iter()
-            .filter(|r| r.get("damping") == Some(d))
+            .filter(|r| b.param(r, "damping") == Some(d))
             .collect();
-        families.push((format!("time-optimal filter, D_d = {d} (limits)"), rows));
+        families.push((format!("time-optimal filter, D_d = {d} (limits)"), b, rows));
     }
-    let tradeoff_panel = |title: &str, y: &str, y_desc: &str, scale: f64| Panel {
+    let tradeoff_panel = |title: &str, y: Axis, y_desc: &str, scale: f64| Panel {
         title: title.into(),
         x_desc: "log10 peak |τ| (N)".into(),
         y_desc: y_desc.into(),
         series: families
             .iter()
             .enumerate()
-            .map(|(i, (label, rows))| {
+            .map(|(i, (label, o, rows))| {
                 series(
                     label.clone(),
                     i,
-                    points(rows, "max_command", true, y, scale),
+                    points(o, rows, PEAK, true, y, scale),
                     true,
                 )
             })
@@ -98,13 +128,13 @@ pub fn effort(dir: &Path, runs: &EffortRuns) -> Result<String, Error> {
         panels: vec![
             tradeoff_panel(
                 "impedance residual in contact",
-                "impedance_residual_rel",
+                RESIDUAL,
                 "log10 residual (%)",
                 1e2,
             ),
             tradeoff_panel(
                 "free-space RMS tracking error",
-                "tracking_rms_free_m",
+                FREE,
                 "log10 RMS error (mm)",
                 1e3,
             ),
@@ -118,39 +148,35 @@ pub fn effort(dir: &Path, runs: &EffortRuns) -> Result<String, Error> {
             runs.bounded_walls,
         ),
     ];
-    let wall_panel = |title: &str, y: &str, y_desc: &str, scale: f64| Panel {
+    let wall_panel = |title: &str, y: Axis, y_desc: &str, scale: f64| Panel {
         title: title.into(),
         x_desc: "wall stiffness k_w (N/m)".into(),
         y_desc: y_desc.into(),
         series: designs
             .iter()
             .enumerate()
-            .map(|(i, (label, rows))| {
-                let rows: Vec<&Row> = rows.iter().collect();
+            .map(|(i, (label, o))| {
+                let rows: Vec<&Run> = o.runs.iter().collect();
+                let x = Axis::Param("wall_stiffness");
                 series(
                     (*label).into(),
                     i + 1,
-                    points(&rows, "wall_stiffness", false, y, scale),
+                    points(o, &rows, x, false, y, scale),
                     true,
                 )
             })
             .collect(),
     };
     Panels {
-        title: "Wall-stiffness sweep: model law, SEA plant (missing point = diverged)".into(),
+        title: "Wall-stiffness sweep: model law, SEA plant (missing point = unstable)".into(),
         panels: vec![
             wall_panel(
                 "impedance residual in contact",
-                "impedance_residual_rel",
+                RESIDUAL,
                 "log10 residual (%)",
                 1e2,
             ),
-            wall_panel(
-                "peak actuator command",
-                "max_command",
-                "log10 peak |τ| (N)",
-                1.0,
-            ),
+            wall_panel("peak actuator command", PEAK, "log10 peak |τ| (N)", 1.0),
         ],
     }
     .write(dir, "wall-sweep")?;

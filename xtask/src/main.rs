@@ -1,15 +1,19 @@
 //! Project tasks, run as `cargo xtask <task>`:
 //!
-//! - `validate [--quick] [--strict]`: runs the paper scenario and the extra experiments in
-//!   release mode, checks each claim of `docs/math.md` §5 against its threshold, prints the
-//!   table and writes `docs/validation.md` and `docs/figures/`;
+//! - `validate [--quick] [--strict] [--self-check]`: runs the experiments of the claim table
+//!   (`families`) in process, checks each claim of `docs/math.md` §5 against its threshold,
+//!   prints the table and writes `docs/validation.md` and `docs/figures/`; `--self-check`
+//!   then shows every gate failing on deliberately broken results;
 //! - `bench [--quick]`: runs the criterion benchmarks and the closed-loop timing and writes
 //!   `docs/performance.md`.
 
 mod bench;
 mod claims;
+mod experiment;
+mod families;
 mod figures;
 mod report;
+mod selfcheck;
 mod sim;
 mod validate;
 
@@ -32,12 +36,15 @@ struct Cli {
 enum Task {
     /// Check the paper's claims with numbers and write docs/validation.md.
     Validate {
-        /// A shortened run (CI): 14 s scenario, small sweeps.
+        /// A shortened run (CI): 3-draw Monte Carlo sets instead of 8.
         #[arg(long)]
         quick: bool,
         /// Exit non-zero on any failing claim, targets included.
         #[arg(long)]
         strict: bool,
+        /// Also show every gate failing on deliberately broken results.
+        #[arg(long)]
+        self_check: bool,
     },
     /// Run the benchmarks and write docs/performance.md.
     Bench {
@@ -55,11 +62,41 @@ fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
+/// Runs this task again from a release build (the simulations run in process, far too slow
+/// unoptimised); `None` when this already is one.
+fn in_release() -> Option<ExitCode> {
+    if !cfg!(debug_assertions) {
+        return None;
+    }
+    let status = std::process::Command::new(env!("CARGO"))
+        .current_dir(workspace_root())
+        .args(["run", "--release", "--quiet", "--package", "xtask", "--"])
+        .args(std::env::args_os().skip(1))
+        .status();
+    Some(match status {
+        Ok(s) if s.success() => ExitCode::SUCCESS,
+        Ok(_) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("error: cannot run the release build of xtask: {e}");
+            ExitCode::FAILURE
+        }
+    })
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if matches!(cli.task, Task::Validate { .. })
+        && let Some(code) = in_release()
+    {
+        return code;
+    }
     let root = workspace_root();
     let result = match cli.task {
-        Task::Validate { quick, strict } => validate::run(&root, quick, strict),
+        Task::Validate {
+            quick,
+            strict,
+            self_check,
+        } => validate::run(&root, quick, strict, self_check),
         Task::Bench { quick } => bench::run(&root, quick).map(|()| true),
     };
     match result {

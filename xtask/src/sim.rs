@@ -1,9 +1,7 @@
-//! Driving the `sea-sim` program: scenarios as TOML tables, runs, sweeps, their outputs.
-//!
-//! The tasks use the program's public interface (scenario files, `summary.json`, the sweep
-//! CSV), the same one a user has, so that what is validated is what users run.
+//! Driving the `sea-sim` program (the benchmark task's closed-loop timing): scenarios as TOML
+//! tables, runs and their `summary.json`, through the program's public interface, as a user
+//! runs it.
 
-use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -66,55 +64,7 @@ impl SeaSim {
         let text = fs::read_to_string(out.join("summary.json"))?;
         Ok(Summary {
             json: serde_json::from_str(&text)?,
-            dir: out,
         })
-    }
-
-    /// [`Self::sweep`] of one variant over `params` (each `NAME=V1,V2,…`).
-    pub fn sweep_variant(
-        &self,
-        name: &str,
-        scenario: &Path,
-        variant: &str,
-        params: &[&str],
-    ) -> Result<Vec<BTreeMap<String, String>>, Error> {
-        let mut args: Vec<String> = params
-            .iter()
-            .flat_map(|p| ["--param".to_owned(), (*p).to_owned()])
-            .collect();
-        args.extend(["--variant".to_owned(), variant.to_owned()]);
-        self.sweep(name, scenario, &args)
-    }
-
-    /// `sea-sim sweep SCENARIO --param …` or `--monte-carlo N --seed S`, one CSV row per run,
-    /// returned as column → value maps.
-    pub fn sweep(
-        &self,
-        name: &str,
-        scenario: &Path,
-        args: &[String],
-    ) -> Result<Vec<BTreeMap<String, String>>, Error> {
-        let out = self.work.join(format!("{name}.csv"));
-        let mut cmd = Command::new(&self.bin);
-        cmd.arg("sweep")
-            .arg(scenario)
-            .args(args)
-            .arg("--out")
-            .arg(&out);
-        run_quietly(&mut cmd)?;
-        let mut reader = csv::Reader::from_path(&out)?;
-        let header = reader.headers()?.clone();
-        reader
-            .records()
-            .map(|r| {
-                let r = r?;
-                Ok(header
-                    .iter()
-                    .zip(r.iter())
-                    .map(|(k, v)| (k.to_string(), v.to_string()))
-                    .collect())
-            })
-            .collect()
     }
 }
 
@@ -139,26 +89,9 @@ pub fn paper_scenario(root: &Path) -> Result<toml::Table, Error> {
     Ok(fs::read_to_string(&path)?.parse::<toml::Table>()?)
 }
 
-/// Sets `value` at the dotted `path` of `table`, creating tables on the way.
-pub fn set(table: &mut toml::Table, path: &str, value: impl Into<toml::Value>) {
-    let mut keys: Vec<&str> = path.split('.').collect();
-    let last = keys.pop().expect("a non-empty path");
-    let mut t = table;
-    for k in keys {
-        t = t
-            .entry(k)
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-            .as_table_mut()
-            .expect("a table on the path");
-    }
-    t.insert(last.to_string(), value.into());
-}
-
-/// A run's `summary.json` and the folder it was written in.
+/// A run's `summary.json`.
 pub struct Summary {
     json: Value,
-    /// The output folder (traces, figures).
-    pub dir: PathBuf,
 }
 
 impl Summary {
@@ -170,22 +103,10 @@ impl Summary {
             .find(|v| v["name"] == name)
     }
 
-    /// Names of all variants, in order.
-    pub fn names(&self) -> Vec<String> {
-        self.json["variants"]
-            .as_array()
-            .map(|vs| {
-                vs.iter()
-                    .filter_map(|v| v["name"].as_str().map(String::from))
-                    .collect()
-            })
-            .unwrap_or_default()
-    }
-
-    /// A number of variant `name`, `None` if absent, null or the variant failed.
+    /// A number of variant `name`, `None` if absent, null or the variant is not stable.
     pub fn num(&self, name: &str, key: &str) -> Option<f64> {
         let v = self.variant(name)?;
-        if v["bounded"] == false {
+        if v["stable"] != true {
             return None;
         }
         v[key].as_f64()

@@ -183,7 +183,8 @@ pub struct VariantSummary {
     #[serde(flatten)]
     pub metrics: RunMetrics,
     /// NN laws: the free-space RMS error of a replay of the run with the final weights frozen
-    /// (null for model-based laws or when the replay is not stable).
+    /// (null for model-based laws or when the replay stops early; a replay far off the path is
+    /// reported as it is: it measures how much of the learning the weights kept).
     pub frozen_replay_tracking_rms_free_m: Option<f64>,
     /// Plant right-hand side evaluations.
     pub rhs_evals: u64,
@@ -617,7 +618,7 @@ impl Setup<'_> {
     }
 
     /// Free-space RMS error of the run replayed with `compensation` (no trace), `None` when the
-    /// replay fails or is not stable.
+    /// replay stops early.
     fn replay<P, L>(&self, plant: &P, compensation: L) -> Option<f64>
     where
         P: LoopPlant<2>,
@@ -625,8 +626,8 @@ impl Setup<'_> {
     {
         let mut metrics = self.metrics();
         let (outcome, _) = self.close_loop(plant, compensation, &mut metrics, &|_| {});
-        let clean = outcome.ok()?.error.is_none() && metrics.instability().is_none();
-        clean
+        let completed = outcome.ok()?.error.is_none();
+        completed
             .then(|| metrics.finish().tracking_rms_free_m)
             .flatten()
     }

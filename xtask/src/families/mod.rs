@@ -1,0 +1,87 @@
+//! The claim table: every experiment and every claim of `cargo xtask validate`, declared once,
+//! by claim family (`docs/math.md` §5). A family is one module here and one line in
+//! [`FAMILIES`]: its experiments, its claims, and the tables it adds to the report.
+
+mod accuracy;
+mod adaptation;
+mod effort;
+mod impact;
+mod robustness;
+mod sensing;
+
+use std::path::Path;
+
+use sea_sim::scenario::VariantSummary;
+
+use crate::Error;
+use crate::claims::ClaimDef;
+use crate::experiment::{Experiment, Results};
+
+/// How large a run: `--quick` shortens the Monte Carlo sets only.
+#[derive(Debug, Clone, Copy)]
+pub struct Settings {
+    /// The shortened run.
+    pub quick: bool,
+}
+
+/// One claim family.
+pub struct Family {
+    /// Its name.
+    pub name: &'static str,
+    /// The experiments it declares (ids unique across families; a family may use another's).
+    pub experiments: fn(&Settings) -> Vec<Experiment>,
+    /// Its claims.
+    pub claims: fn(&Settings) -> Vec<ClaimDef>,
+    /// Markdown tables (and figures, written into the folder given) it adds after the claim
+    /// table (may be empty).
+    pub tables: fn(&Results, &Path) -> Result<String, Error>,
+}
+
+/// Every family, in report order.
+pub const FAMILIES: &[Family] = &[
+    accuracy::FAMILY,
+    impact::FAMILY,
+    adaptation::FAMILY,
+    robustness::FAMILY,
+    effort::FAMILY,
+    sensing::FAMILY,
+];
+
+/// Every experiment of every family.
+pub fn experiments(s: &Settings) -> Vec<Experiment> {
+    FAMILIES.iter().flat_map(|f| (f.experiments)(s)).collect()
+}
+
+/// Every claim of every family, in report order.
+pub fn claims(s: &Settings) -> Vec<ClaimDef> {
+    FAMILIES.iter().flat_map(|f| (f.claims)(s)).collect()
+}
+
+/// Every family's tables, its figures written into `figures`.
+pub fn tables(r: &Results, figures: &Path) -> Result<String, Error> {
+    FAMILIES.iter().map(|f| (f.tables)(r, figures)).collect()
+}
+
+/// A metric of the stable nominal run of `variant` in experiment `exp` at `point`.
+pub fn of(
+    exp: &'static str,
+    variant: impl Into<String>,
+    point: Vec<(&'static str, f64)>,
+    f: impl Fn(&VariantSummary) -> Option<f64> + Send + Sync + 'static,
+) -> impl Fn(&Results) -> Option<f64> + Send + Sync + 'static {
+    let variant = variant.into();
+    move |r: &Results| r.stable(exp, &variant, &point).and_then(&f)
+}
+
+/// No tables.
+fn no_tables(_: &Results, _: &Path) -> Result<String, Error> {
+    Ok(String::new())
+}
+
+/// `a / b` of two optional numbers.
+pub fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    a.zip(b).map(|(a, b)| a / b)
+}
+
+/// The experiment whose traces draw Figure 1.
+pub const FIGURE_EXPERIMENT: &str = accuracy::PAPER;
