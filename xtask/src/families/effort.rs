@@ -72,8 +72,11 @@ const BOUNDED_EFFORT: &[(&str, f64)] = &[
     ),
     ("overrides.nn-consistent-sea.controller.gains.k1", 180.0),
 ];
-/// One ingredient of the design taken out at a time: label and sweep parameters.
-const ABLATIONS: &[(&str, &str, &[(&str, f64)])] = &[
+/// An ablation: experiment id, what is taken out, its sweep parameters.
+type Ablation = (&'static str, &'static str, &'static [(&'static str, f64)]);
+
+/// One ingredient of the design taken out at a time.
+const ABLATIONS: &[Ablation] = &[
     (
         "bounded-effort-ablation-feedforward",
         "no input-acceleration feedforward",

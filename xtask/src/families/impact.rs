@@ -26,8 +26,11 @@ The figures are taken over the first 50 ms of the contact, the impact itself (th
 0.5 s was the quasi-static impedance force). None holds with a margin (≤ 0.9, a tenth \
 gentler), so every ratio is reported whichever way it comes out.";
 
-/// The figures compared, with their names and units.
-const FIGURES: &[(&str, fn(&Impact) -> f64)] = &[
+/// A compared figure: its name and how to read it.
+type Figure = (&'static str, fn(&Impact) -> f64);
+
+/// The figures compared.
+const FIGURES: &[Figure] = &[
     ("peak force", |i| i.peak_force_n),
     ("peak force rate", |i| i.peak_force_rate_n_s),
     ("impact energy", |i| i.energy_j),
