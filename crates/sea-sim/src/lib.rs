@@ -31,6 +31,7 @@ pub mod open_loop;
 pub mod output;
 pub mod plot;
 pub mod preflight;
+pub mod provenance;
 pub mod reference;
 pub mod scenario;
 pub mod trace;

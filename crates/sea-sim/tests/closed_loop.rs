@@ -173,7 +173,7 @@ fn joint_sea_closed_loop_tracks() {
     let v = sea_sim::scenario::Variant::from_name("model-consistent-joint-sea").unwrap();
     let (ctrl, _) = scenario.variant_configs(v).unwrap();
     let params = ctrl.validate::<2>().unwrap();
-    let sea = params.sea.unwrap().sea;
+    let sea = params.sea().unwrap().sea;
     let arm = PlanarTwoLink::paper();
     let plant = JointSeaPlant {
         arm,

@@ -42,7 +42,7 @@ struct Sum(f64);
 
 impl Observer<2> for Sum {
     fn observe(&mut self, s: &LoopSample<'_, 2>) {
-        self.0 += s.truth.q.sum();
+        self.0 += s.truth.x.sum();
     }
 }
 
@@ -106,7 +106,7 @@ fn joint_sea_allocations_do_not_grow_with_the_run() {
     let scenario = Scenario::paper();
     let v = Variant::from_name("nn-consistent-joint-sea").unwrap();
     let (ctrl, _) = scenario.variant_configs(v).unwrap();
-    let sea = ctrl.validate::<2>().unwrap().sea.unwrap().sea;
+    let sea = ctrl.validate::<2>().unwrap().sea().unwrap().sea;
     let joint = JointSeaPlant {
         arm: PlanarTwoLink::paper(),
         sea,

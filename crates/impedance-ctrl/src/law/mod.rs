@@ -144,6 +144,11 @@ impl<const N: usize> Law<N> {
         }
     }
 
+    /// The bound on each component of the command, if the law clips its output.
+    pub fn output_limit(&self) -> Option<f64> {
+        self.link().output_limit
+    }
+
     /// Consistent or literal.
     pub fn form(&self) -> Form {
         match self {

@@ -8,6 +8,7 @@ use clap::Args;
 use rayon::prelude::*;
 use sea_sim::limits;
 use sea_sim::output::{AtomicFile, check_output_file};
+use sea_sim::provenance::Provenance;
 use sea_sim::scenario::{PARAMETERS, PlantMismatch, Scenario, ScenarioError, set_parameter};
 
 use super::run::{load, select};
@@ -84,6 +85,27 @@ fn grid(params: &[(String, Vec<f64>)]) -> Vec<Vec<f64>> {
     })
 }
 
+/// The provenance columns of every row (the effective scenario of its grid point).
+const PROVENANCE_COLUMNS: [&str; 5] = [
+    "version",
+    "scenario_hash",
+    "seeds",
+    "duration_s",
+    "command_line",
+];
+
+/// A row's [`PROVENANCE_COLUMNS`].
+fn provenance_cells(p: &Provenance) -> [String; 5] {
+    let seeds: Vec<String> = p.seeds.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    [
+        p.version.clone(),
+        p.scenario_hash.clone(),
+        seeds.join(" "),
+        format!("{:?}", p.duration_s),
+        p.command_line.join(" "),
+    ]
+}
+
 /// Checks that the sweep's runs (grid points × draws × variants) are within `max_runs`,
 /// before any of them is listed.
 fn check_runs(
@@ -130,6 +152,7 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
     check_runs(&params, args.monte_carlo, variants.len(), args.max_runs)?;
     // Created now, so that an unwritable folder is known before the runs.
     let file = AtomicFile::create(&args.out).map_err(|e| CliError::path(&args.out, e))?;
+    let command_line: Vec<String> = std::env::args().collect();
     let scenarios = grid(&params)
         .into_iter()
         .map(|point| {
@@ -137,7 +160,13 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
             for ((name, _), v) in params.iter().zip(&point) {
                 set_parameter(&mut cfg, name, *v)?;
             }
-            Ok((point, Scenario::new(cfg, &base.origin)?))
+            let scenario = Scenario::new(cfg, &base.origin)?;
+            let mut seeds = std::collections::BTreeMap::new();
+            if args.monte_carlo > 0 {
+                seeds.insert("monte_carlo".to_owned(), args.seed);
+            }
+            let provenance = Provenance::of(&scenario, seeds, &command_line);
+            Ok((point, scenario, provenance))
         })
         .collect::<Result<Vec<_>, ScenarioError>>()?;
     let mismatches: Vec<(u64, PlantMismatch)> = if args.monte_carlo == 0 {
@@ -148,18 +177,22 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
             .collect()
     };
     let mut jobs = Vec::new();
-    for s in &scenarios {
+    for (point, scenario, provenance) in &scenarios {
         for m in &mismatches {
-            jobs.extend(variants.iter().map(|v| (s, m, *v)));
+            jobs.extend(
+                variants
+                    .iter()
+                    .map(|v| ((point, scenario, provenance), m, *v)),
+            );
         }
     }
     let bar = progress_bar((jobs.len() * base.loop_config().steps) as u64, "sweeping");
     let tick = |n: usize| bar.inc(n as u64);
     let rows = jobs
         .par_iter()
-        .map(|((point, scenario), (draw, mismatch), v)| {
+        .map(|((point, scenario, provenance), (draw, mismatch), v)| {
             let run = scenario.run_variant(*v, mismatch, &tick)?;
-            Ok((point, *draw, *mismatch, run.summary))
+            Ok((point, *draw, *mismatch, run.summary, provenance))
         })
         .collect::<Result<Vec<_>, ScenarioError>>()?;
     bar.finish_and_clear();
@@ -167,12 +200,13 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
     header.push("draw".to_owned());
     header.extend(["m1", "m2", "l1", "l2", "wall_stiffness"].map(|n| format!("mismatch_{n}")));
     let mut records = Vec::with_capacity(rows.len());
-    for (point, draw, m, summary) in &rows {
+    for (point, draw, m, summary, provenance) in &rows {
         let serde_json::Value::Object(map) = serde_json::to_value(summary)? else {
             unreachable!("a summary serialises to an object");
         };
         if records.is_empty() {
             header.extend(map.keys().cloned());
+            header.extend(PROVENANCE_COLUMNS.map(str::to_owned));
         }
         let mut record: Vec<String> = point.iter().map(|v| format!("{v:?}")).collect();
         record.push(draw.to_string());
@@ -182,6 +216,7 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
             serde_json::Value::String(s) => s.clone(),
             other => other.to_string(),
         }));
+        record.extend(provenance_cells(provenance));
         records.push(record);
     }
     file.write(|w| {
@@ -199,5 +234,5 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
         records.len(),
         args.out.display()
     )?;
-    Ok(Status::of(rows.iter().map(|(_, _, _, s)| s)))
+    Ok(Status::of(rows.iter().map(|(_, _, _, s, _)| s)))
 }

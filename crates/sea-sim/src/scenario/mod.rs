@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use impedance_ctrl::{
-    ActuatorConfig, ControllerConfig, ImpedanceController, JointSpace, Law, LinkCompensation,
+    ActuatorConfig, ControllerConfig, ImpedanceController, JointSpace, Law as ValidatedLaw,
+    LinkCompensation,
     ModelCompensation, NnCompensation, NnConfig, NnCoordinates,
 };
 use nalgebra::Vector2;
@@ -29,6 +30,7 @@ pub use variants::{Actuation, Law, Variant};
 
 use crate::closed_loop::{self, LoopConfig, LoopPlant};
 use crate::metrics::{Metrics, RunMetrics};
+use crate::reference::Trajectory;
 use crate::trace::Trace;
 
 /// The paper scenario's TOML text, as shipped in `scenarios/paper.toml`.
@@ -138,6 +140,27 @@ impl PlantMismatch {
     }
 }
 
+impl PlantMismatch {
+    /// The mass part of this draw alone (lengths and wall nominal): a wrong dynamic model on
+    /// the right kinematics.
+    pub fn masses_only(self) -> Self {
+        Self {
+            m1: self.m1,
+            m2: self.m2,
+            ..Self::NOMINAL
+        }
+    }
+
+    /// The length part of this draw alone (masses and wall nominal): a kinematic mismatch.
+    pub fn lengths_only(self) -> Self {
+        Self {
+            l1: self.l1,
+            l2: self.l2,
+            ..Self::NOMINAL
+        }
+    }
+}
+
 /// Summary of one variant's run (one object of `summary.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct VariantSummary {
@@ -149,8 +172,12 @@ pub struct VariantSummary {
     pub form: String,
     /// Whether it drives an SEA.
     pub sea: bool,
-    /// Ran to the end without error, the error within `metrics.bounded_error`.
-    pub bounded: bool,
+    /// Ran to the end without error, and stable ([`Metrics::instability`]): finite, the
+    /// free-space error after the transient within `metrics.divergence_error`, the command
+    /// within its multiple of the actuator's limit, no repeated loss of contact.
+    pub stable: bool,
+    /// Why it is not stable (the early stop, or the divergence), if it is not.
+    pub instability: Option<String>,
     /// The scenario runs this variant to show how it fails (`expected_failure` in its
     /// `[overrides.<variant>]` table): a failure is reported but does not fail the command.
     #[serde(default)]
@@ -161,7 +188,8 @@ pub struct VariantSummary {
     #[serde(flatten)]
     pub metrics: RunMetrics,
     /// NN laws: the free-space RMS error of a replay of the run with the final weights frozen
-    /// (null for model-based laws or when the replay is unbounded).
+    /// (null for model-based laws or when the replay stops early; a replay far off the path is
+    /// reported as it is: it measures how much of the learning the weights kept).
     pub frozen_replay_tracking_rms_free_m: Option<f64>,
     /// Plant right-hand side evaluations.
     pub rhs_evals: u64,
@@ -170,11 +198,11 @@ pub struct VariantSummary {
 }
 
 impl VariantSummary {
-    /// Whether the run failed (stopped early, diverged or left its error bound): the one
+    /// Whether the run failed (not [`stable`](Self::stable)): the one
     /// place that decides it, for the exit status of `sea-sim run` and `sea-sim sweep` and for
     /// their reports.
     pub fn failed(&self) -> bool {
-        !self.bounded
+        !self.stable
     }
 
     /// Whether the run failed although the scenario did not expect it to.
@@ -183,11 +211,13 @@ impl VariantSummary {
     }
 }
 
-/// `summary.json`: the scenario's name and one summary per variant run.
+/// `summary.json`: the scenario's name, what produced it, and one summary per variant run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScenarioSummary {
     /// Scenario name.
     pub scenario: String,
+    /// Version, effective-scenario hash, seeds, duration, command line.
+    pub provenance: crate::provenance::Provenance,
     /// The variants, in run order.
     pub variants: Vec<VariantSummary>,
 }
@@ -280,8 +310,12 @@ impl Scenario {
         let m = &c.metrics;
         for (key, v) in [
             ("metrics.transient", m.transient),
-            ("metrics.first_contact_window", m.first_contact_window),
-            ("metrics.bounded_error", m.bounded_error),
+            ("metrics.impact_window", m.impact_window),
+            ("metrics.divergence_error", m.divergence_error),
+            (
+                "metrics.divergence_command_multiple",
+                m.divergence_command_multiple,
+            ),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(self.invalid(key, "must be finite and >= 0"));
@@ -438,6 +472,32 @@ impl Scenario {
         })
     }
 
+    /// The closest and farthest approach (m) of the desired path to the arm's base over the
+    /// run, from the path at every control sample.
+    pub fn path_radii(&self) -> (f64, f64) {
+        let cfg = self.loop_config();
+        (0..=cfg.steps)
+            .map(|k| {
+                Trajectory::<2>::at(&self.config.trajectory, k as f64 * cfg.period)
+                    .q
+                    .norm()
+            })
+            .fold((f64::INFINITY, 0.0), |(lo, hi), r| (lo.min(r), hi.max(r)))
+    }
+
+    /// Whether the arm drawn with `mismatch` reaches the whole desired path with `margin` (m)
+    /// to spare: a two-link arm reaches the annulus `|l1 − l2| ≤ ‖x‖ ≤ l1 + l2`, so the path
+    /// must lie in `[|l1 − l2| + margin, l1 + l2 − margin]`. A draw that fails this makes the
+    /// task impossible and measures nothing.
+    pub fn reachable(&self, mismatch: &PlantMismatch, margin: f64) -> bool {
+        let (l1, l2) = (
+            self.config.arm.l1 * mismatch.l1,
+            self.config.arm.l2 * mismatch.l2,
+        );
+        let (lo, hi) = self.path_radii();
+        (l1 - l2).abs() + margin <= lo && hi <= l1 + l2 - margin
+    }
+
     /// Runs variant `v` on the plant with `mismatch`, reporting progress in control samples.
     pub fn run_variant(
         &self,
@@ -526,7 +586,7 @@ struct Setup<'a> {
     scenario: &'a Scenario,
     variant: Variant,
     q0: Vector2<f64>,
-    params: Law<2>,
+    params: ValidatedLaw<2>,
     wall: Wall<2>,
     plant_arm: PlanarTwoLink,
     progress: &'a (dyn Fn(usize) + Sync),
@@ -612,10 +672,12 @@ impl Setup<'_> {
             Some(*self.params.target()),
             steps,
         )
+        .against(self.wall)
+        .with_actuator_limit(self.params.output_limit())
     }
 
     /// Free-space RMS error of the run replayed with `compensation` (no trace), `None` when the
-    /// replay fails or is unbounded.
+    /// replay stops early.
     fn replay<P, L>(&self, plant: &P, compensation: L) -> Option<f64>
     where
         P: LoopPlant<2>,
@@ -623,8 +685,8 @@ impl Setup<'_> {
     {
         let mut metrics = self.metrics();
         let (outcome, _) = self.close_loop(plant, compensation, &mut metrics, &|_| {});
-        let clean = outcome.ok()?.error.is_none() && metrics.within_bound();
-        clean
+        let completed = outcome.ok()?.error.is_none();
+        completed
             .then(|| metrics.finish().tracking_rms_free_m)
             .flatten()
     }
@@ -650,7 +712,7 @@ impl Setup<'_> {
             Ok(o) => (o.error.map(|e| e.to_string()), o.rhs_evals),
             Err(e) => (Some(e.to_string()), 0),
         };
-        let bounded = error.is_none() && metrics.within_bound();
+        let instability = error.clone().or_else(|| metrics.instability());
         let frozen_replay_tracking_rms_free_m = controller
             .frozen_compensation()
             .and_then(|frozen| self.replay(plant, frozen));
@@ -662,7 +724,8 @@ impl Setup<'_> {
                 law: v.law_name().to_owned(),
                 form: v.form_name().to_owned(),
                 sea: v.sea(),
-                bounded,
+                stable: instability.is_none(),
+                instability,
                 expected_failure: self.scenario.expects_failure(v),
                 error,
                 metrics: metrics.finish(),
