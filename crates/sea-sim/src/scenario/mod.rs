@@ -11,8 +11,7 @@ use std::time::Instant;
 
 use impedance_ctrl::{
     ActuatorConfig, ControllerConfig, ImpedanceController, JointSpace, Law as ValidatedLaw,
-    LinkCompensation,
-    ModelCompensation, NnCompensation, NnConfig, NnCoordinates,
+    LinkCompensation, ModelCompensation, NnCompensation, NnConfig, NnCoordinates,
 };
 use nalgebra::Vector2;
 use rand::{Rng, SeedableRng};
