@@ -1,32 +1,37 @@
 //! The closed loop: a plant integrated finely between control samples, a controller sampled
 //! at its own rate, its command held constant over each sample interval (zero-order hold).
 //!
-//! With control period `Δ`, at every `t_k = k Δ` the loop measures the plant (optionally with
-//! seeded Gaussian noise), asks the controller for the command `τ_k`, maps it to the plant's
-//! input (`u = τ_k` for the paper plant, a task-level actuator force, and for the joint-SEA
-//! plant, motor torques; `u = J(q_k)ᵀ τ_k` for the rigid arm, whose laws command a task force,
-//! held with `J` of `t_k`), hands the sample to an [`Observer`], and integrates `ẏ = f(y, u)` over
+//! A [`Simulation`] owns everything a run changes: the plant's state, the sensors (a
+//! [`Rig`]), the controller and the integrator (the plant and the trajectory it only reads).
+//! Each [`Simulation::step`] takes one control sample: with control period `Δ`, at `t_k = k Δ`
+//! it measures the plant through the rig's sensors (and optionally the seeded Gaussian
+//! [`NoiseConfig`] on the task-space signals), asks the controller for the command `τ_k`,
+//! passes it through the rig's delay and actuator limits, maps the result to the plant's input (`u = τ_k` for the paper plant, a task-level
+//! actuator force, and for the joint-SEA plant, motor torques; `u = J(q_k)ᵀ τ_k` for the rigid
+//! arm, whose laws command a task force, held with `J` of `t_k`), hands the sample to an
+//! [`Observer`] (metrics, traces, [`Progress`]), and integrates `ẏ = f(y, u)` over
 //! `[t_k, t_{k+1}]` by RK4 in equal substeps or by Dormand–Prince 5(4) with the contact guard.
-//! Nothing is allocated inside the loop; a controller or plant failure ends the run with the
-//! error recorded in the [`LoopOutcome`] (every sample before it has been observed).
+//! Every failure, of the settings, the controller or the plant, is a [`LoopError`]; a run ends
+//! at the first one, every sample before it observed. Nothing is allocated inside the loop.
+
+mod plant;
+
+pub use plant::{ActuatorSignals, ContactGuard, LoopPlant, PlantSignals};
 
 use impedance_ctrl::{
-    ActuatorState, ControlError, Diagnostics, ImpedanceController, LinkCompensation, Measurement,
-    Reference, Transmission,
+    ControlError, Diagnostics, ImpedanceController, LinkCompensation, Measurement, Reference,
 };
 use nalgebra::SVector;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
-use sea_dynamics::{
-    Contact, Environment, FreeSpace, JointSeaPlant, Kinematics, LinkDynamics, ModelError,
-    PaperPlant, Plant, RigidPlant, RigidState, SeaState, Wall,
-};
+use sea_dynamics::{Contact, ModelError, OdeState};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::integrate::{Advance, ConfigError, Dopri5, Dopri5Run, IntegrateError, Rk4};
 use crate::reference::Trajectory;
+use crate::rig::{Actuated, Rig, RigError, RigSettings};
 
 /// A sampled controller: what the loop asks of it. Implemented by every
 /// [`ImpedanceController`]; tests use a zero controller to compare with the open-loop plant.
@@ -76,164 +81,27 @@ impl<L: LinkCompensation<N>, const N: usize> SampledController<N> for ImpedanceC
     }
 }
 
-/// An environment whose contact onset a guard function marks (for event location).
-pub trait ContactGuard<const N: usize>: Environment<N> {
-    /// A function of the end-effector position that changes sign at contact onset.
-    fn guard(&self, x: &SVector<f64, N>) -> f64;
-}
-
-impl<const N: usize> ContactGuard<N> for Wall<N> {
-    /// The penetration depth `n·x − d`.
-    fn guard(&self, x: &SVector<f64, N>) -> f64 {
-        self.penetration(x)
-    }
-}
-
-impl<const N: usize> ContactGuard<N> for FreeSpace {
-    /// Constant −1: never any contact.
-    fn guard(&self, _x: &SVector<f64, N>) -> f64 {
-        -1.0
-    }
-}
-
-/// A plant the closed loop can drive with a task-space controller.
-pub trait LoopPlant<const N: usize>: Plant<N> {
-    /// The exact task-space measurement `x = f(q)`, `ẋ = J q̇`, `τ_f`, and the actuator state
-    /// (with the joint angles and `J` as its [`Transmission`] where the SEAs act on the joints).
-    fn measure(&self, y: &Self::State) -> Measurement<N>;
-
-    /// The plant input that realises the controller's command `τ` at state `y` (a task force
-    /// for the rigid arm's laws, the actuator command itself for the SEA plants).
-    fn input(&self, y: &Self::State, command: &SVector<f64, N>) -> SVector<f64, N>;
-
-    /// The state at rest at joint angles `q`, the actuator (if any) at `actuator`, or with its
-    /// spring relaxed when `None`.
-    fn at_rest(&self, q: &SVector<f64, N>, actuator: Option<SVector<f64, N>>) -> Self::State;
-
-    /// The contact guard at `y` (sign change = contact onset).
-    fn guard(&self, y: &Self::State) -> f64;
-}
-
-/// Task-space measurement of `arm` against `env` at the joint state `(q, q̇)`.
-fn measure_arm<A: Kinematics<N>, E: Environment<N>, const N: usize>(
-    arm: &A,
-    env: &E,
-    q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
-    actuator: Option<ActuatorState<N>>,
-) -> Measurement<N> {
-    let x = arm.forward(q);
-    let xd = arm.jacobian(q) * qd;
-    Measurement {
-        q: x,
-        qd: xd,
-        actuator,
-        force: env.contact(&x, &xd).force,
-    }
-}
-
-/// The measurement of an SEA plant at `y`: the arm's, plus the actuator state with its
-/// `transmission` (`None` for the task-level SEA).
-fn measure_sea<A: Kinematics<N>, E: Environment<N>, const N: usize>(
-    arm: &A,
-    env: &E,
-    y: &SeaState<N>,
-    transmission: Option<Transmission<N>>,
-) -> Measurement<N> {
-    let actuator = ActuatorState {
-        theta: y.theta,
-        theta_dot: y.theta_dot,
-        transmission,
-    };
-    measure_arm(arm, env, &y.q, &y.qd, Some(actuator))
-}
-
-/// The paper plant: the command is the task-level actuator force itself.
-impl<A, E, const N: usize> LoopPlant<N> for PaperPlant<A, E, N>
-where
-    A: LinkDynamics<N> + Kinematics<N>,
-    E: ContactGuard<N>,
-{
-    fn measure(&self, y: &SeaState<N>) -> Measurement<N> {
-        measure_sea(&self.arm, &self.env, y, None)
+impl<C: SampledController<N> + ?Sized, const N: usize> SampledController<N> for &mut C {
+    fn initial_actuator_position(
+        &mut self,
+        m: &Measurement<N>,
+        r: &Reference<N>,
+        dt: f64,
+    ) -> Result<Option<SVector<f64, N>>, ControlError> {
+        (**self).initial_actuator_position(m, r, dt)
     }
 
-    fn input(&self, _y: &SeaState<N>, command: &SVector<f64, N>) -> SVector<f64, N> {
-        *command
+    fn step(
+        &mut self,
+        m: &Measurement<N>,
+        r: &Reference<N>,
+        dt: f64,
+    ) -> Result<SVector<f64, N>, ControlError> {
+        (**self).step(m, r, dt)
     }
 
-    fn at_rest(&self, q: &SVector<f64, N>, actuator: Option<SVector<f64, N>>) -> SeaState<N> {
-        SeaState {
-            q: *q,
-            qd: SVector::zeros(),
-            theta: actuator.unwrap_or_else(|| self.arm.forward(q)),
-            theta_dot: SVector::zeros(),
-        }
-    }
-
-    fn guard(&self, y: &SeaState<N>) -> f64 {
-        self.env.guard(&self.arm.forward(&y.q))
-    }
-}
-
-/// The joint-SEA plant: one SEA per joint; the command is the motor torque itself, and the
-/// measurement carries the joint angles and `J(q)` so that the consistent law asks the springs
-/// for `Jᵀ u_x` (`docs/math.md` §3.2).
-impl<A, E, const N: usize> LoopPlant<N> for JointSeaPlant<A, E, N>
-where
-    A: LinkDynamics<N> + Kinematics<N>,
-    E: ContactGuard<N>,
-{
-    fn measure(&self, y: &SeaState<N>) -> Measurement<N> {
-        let transmission = Transmission {
-            link_position: y.q,
-            jacobian: self.arm.jacobian(&y.q),
-        };
-        measure_sea(&self.arm, &self.env, y, Some(transmission))
-    }
-
-    fn input(&self, _y: &SeaState<N>, command: &SVector<f64, N>) -> SVector<f64, N> {
-        *command
-    }
-
-    /// At rest; the motors at `actuator`, or at the joint angles (springs relaxed).
-    fn at_rest(&self, q: &SVector<f64, N>, actuator: Option<SVector<f64, N>>) -> SeaState<N> {
-        SeaState {
-            q: *q,
-            qd: SVector::zeros(),
-            theta: actuator.unwrap_or(*q),
-            theta_dot: SVector::zeros(),
-        }
-    }
-
-    fn guard(&self, y: &SeaState<N>) -> f64 {
-        self.env.guard(&self.arm.forward(&y.q))
-    }
-}
-
-/// The rigid arm: a task-space command `τ` acts through the joint torques `Jᵀ τ`.
-impl<A, E, const N: usize> LoopPlant<N> for RigidPlant<A, E>
-where
-    A: LinkDynamics<N> + Kinematics<N>,
-    E: ContactGuard<N>,
-{
-    fn measure(&self, y: &RigidState<N>) -> Measurement<N> {
-        measure_arm(&self.arm, &self.env, &y.q, &y.qd, None)
-    }
-
-    fn input(&self, y: &RigidState<N>, command: &SVector<f64, N>) -> SVector<f64, N> {
-        self.arm.jacobian(&y.q).transpose() * command
-    }
-
-    fn at_rest(&self, q: &SVector<f64, N>, _actuator: Option<SVector<f64, N>>) -> RigidState<N> {
-        RigidState {
-            q: *q,
-            qd: SVector::zeros(),
-        }
-    }
-
-    fn guard(&self, y: &RigidState<N>) -> f64 {
-        self.env.guard(&self.arm.forward(&y.q))
+    fn diagnostics(&self) -> Diagnostics<N> {
+        (**self).diagnostics()
     }
 }
 
@@ -302,6 +170,9 @@ pub enum LoopConfigError {
         /// Its value.
         value: f64,
     },
+    /// A rig setting breaks a rule.
+    #[error(transparent)]
+    Rig(#[from] RigError),
     /// The control period is not finite and positive.
     #[error("control period must be finite and > 0, got {0}")]
     Period(f64),
@@ -310,6 +181,9 @@ pub enum LoopConfigError {
 /// Why a run stopped early.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum LoopError {
+    /// The settings cannot run.
+    #[error(transparent)]
+    Config(#[from] LoopConfigError),
     /// The controller refused a sample (e.g. a singular task-space view).
     #[error("controller failed at t = {t} s: {source}")]
     Control {
@@ -324,7 +198,8 @@ pub enum LoopError {
     Plant(#[from] IntegrateError<ModelError>),
 }
 
-/// One control sample as the loop hands it to an [`Observer`]; all plant quantities exact.
+/// One control sample as the loop hands it to an [`Observer`]; `truth` and `contact` are the
+/// plant's exact signals, `measured` what the controller was told.
 #[derive(Debug, Clone, Copy)]
 pub struct LoopSample<'a, const N: usize> {
     /// Sample index `k`.
@@ -333,12 +208,17 @@ pub struct LoopSample<'a, const N: usize> {
     pub t: f64,
     /// The exact (noise-free) measurement.
     pub truth: &'a Measurement<N>,
+    /// The measurement the controller received (after the rig's sensors and any noise).
+    pub measured: &'a Measurement<N>,
     /// The contact at `t_k`.
     pub contact: &'a Contact<N>,
     /// The reference at `t_k`.
     pub reference: &'a Reference<N>,
     /// The controller's task-space command.
     pub command: &'a SVector<f64, N>,
+    /// What the plant receives over `[t_k, t_{k+1})` in the command's units: the command of
+    /// `delay` samples ago, after the actuator's saturation and slew limit.
+    pub actuated: &'a Actuated<N>,
     /// The controller's internal signals of this sample.
     pub diagnostics: &'a Diagnostics<N>,
 }
@@ -347,6 +227,9 @@ pub struct LoopSample<'a, const N: usize> {
 pub trait Observer<const N: usize> {
     /// Called once per control sample, in order.
     fn observe(&mut self, sample: &LoopSample<'_, N>);
+
+    /// Called once when a run ends, with how it ended.
+    fn finish(&mut self, _outcome: &LoopOutcome) {}
 }
 
 impl<A: Observer<N>, B: Observer<N>, const N: usize> Observer<N> for (A, B) {
@@ -354,11 +237,52 @@ impl<A: Observer<N>, B: Observer<N>, const N: usize> Observer<N> for (A, B) {
         self.0.observe(sample);
         self.1.observe(sample);
     }
+
+    fn finish(&mut self, outcome: &LoopOutcome) {
+        self.0.finish(outcome);
+        self.1.finish(outcome);
+    }
 }
 
 impl<O: Observer<N> + ?Sized, const N: usize> Observer<N> for &mut O {
     fn observe(&mut self, sample: &LoopSample<'_, N>) {
         (**self).observe(sample);
+    }
+
+    fn finish(&mut self, outcome: &LoopOutcome) {
+        (**self).finish(outcome);
+    }
+}
+
+/// Progress reporting as an observer: tells `report(n)` of every `n` samples done, in batches
+/// of [`Progress::BATCH`] and the remainder when the run ends.
+pub struct Progress<'a> {
+    report: &'a (dyn Fn(usize) + Sync),
+    pending: usize,
+}
+
+impl<'a> Progress<'a> {
+    /// Samples per report.
+    pub const BATCH: usize = 1000;
+
+    /// Reports to `report`.
+    pub fn new(report: &'a (dyn Fn(usize) + Sync)) -> Self {
+        Self { report, pending: 0 }
+    }
+}
+
+impl<const N: usize> Observer<N> for Progress<'_> {
+    fn observe(&mut self, _sample: &LoopSample<'_, N>) {
+        self.pending += 1;
+        if self.pending == Self::BATCH {
+            (self.report)(self.pending);
+            self.pending = 0;
+        }
+    }
+
+    fn finish(&mut self, _outcome: &LoopOutcome) {
+        (self.report)(self.pending);
+        self.pending = 0;
     }
 }
 
@@ -375,10 +299,71 @@ pub struct LoopOutcome {
     pub error: Option<LoopError>,
 }
 
-/// The plant integrator, built once per run.
+/// The plant integrator of a run.
 enum Stepper<S> {
-    Rk4(Rk4),
+    Rk4 { rk4: Rk4, rhs_evals: u64 },
     Dopri5 { run: Dopri5Run<S>, guard: bool },
+}
+
+impl<S: OdeState> Stepper<S> {
+    /// The integrator `cfg` for control period `dt`, starting at `(0, y0)`.
+    fn new(cfg: &IntegratorConfig, dt: f64, y0: S) -> Result<Self, ConfigError> {
+        Ok(match *cfg {
+            IntegratorConfig::Rk4 { substeps } => Stepper::Rk4 {
+                rk4: Rk4::new(dt / f64::from(substeps))?,
+                rhs_evals: 0,
+            },
+            IntegratorConfig::Dopri5 {
+                rtol,
+                atol,
+                wall_guard,
+            } => Stepper::Dopri5 {
+                run: Dopri5::new(rtol, atol)?.start(0.0, y0),
+                guard: wall_guard,
+            },
+        })
+    }
+
+    /// The state at `t1` from `y` at `t0` under the held input `u` (Dormand–Prince stopping at,
+    /// and passing, every guard crossing).
+    fn advance<P, const N: usize>(
+        &mut self,
+        plant: &P,
+        u: &SVector<f64, N>,
+        t0: f64,
+        y: &S,
+        t1: f64,
+    ) -> Result<S, IntegrateError<ModelError>>
+    where
+        P: LoopPlant<N, State = S>,
+    {
+        let mut f = |_: f64, s: &S| plant.derivative(s, u);
+        match self {
+            Stepper::Rk4 { rk4, rhs_evals } => {
+                let next = rk4.integrate(&mut f, t0, y, t1)?;
+                *rhs_evals += 4 * rk4.substeps(t1 - t0);
+                Ok(next)
+            }
+            Stepper::Dopri5 { run, guard: true } => {
+                while run.advance_with_guard(&mut f, &mut |_, s| plant.guard(s), t1)?
+                    == Advance::Event
+                {}
+                Ok(*run.state())
+            }
+            Stepper::Dopri5 { run, guard: false } => {
+                run.advance(&mut f, t1)?;
+                Ok(*run.state())
+            }
+        }
+    }
+
+    /// `(located events, right-hand side evaluations)` so far.
+    fn work(&self) -> (u64, u64) {
+        match self {
+            Stepper::Rk4 { rhs_evals, .. } => (0, *rhs_evals),
+            Stepper::Dopri5 { run, .. } => (run.stats().events, run.stats().rhs_evals),
+        }
+    }
 }
 
 /// Seeded noise on the measured position, velocity and force.
@@ -432,12 +417,151 @@ impl LoopConfig {
     }
 }
 
+/// One closed-loop run and everything it changes: the plant's state, the sensors, the
+/// controller and the integrator; the plant and the trajectory it reads.
+///
+/// Deterministic: the same inputs give the same samples bit for bit.
+pub struct Simulation<'a, P: LoopPlant<N>, C, R, const N: usize> {
+    plant: &'a P,
+    trajectory: &'a R,
+    state: P::State,
+    rig: Rig<N>,
+    noise: Option<Noise>,
+    controller: C,
+    stepper: Stepper<P::State>,
+    period: f64,
+    steps: usize,
+    k: usize,
+}
+
+impl<'a, P, C, R, const N: usize> Simulation<'a, P, C, R, N>
+where
+    P: LoopPlant<N>,
+    C: SampledController<N>,
+    R: Trajectory<N>,
+{
+    /// A run of `controller` on `plant` through `rig` from rest at joint angles `q0`, tracking
+    /// `trajectory`, for `cfg.steps` control samples. The SEA's actuator starts where the
+    /// controller asks (`initial_actuator_position`, from the first measurement; the rig's
+    /// filters then restart).
+    ///
+    /// Errors: bad settings ([`LoopError::Config`]), or the controller refusing the start
+    /// ([`LoopError::Control`] at `t = 0`).
+    pub fn new(
+        plant: &'a P,
+        mut controller: C,
+        trajectory: &'a R,
+        q0: &SVector<f64, N>,
+        cfg: &LoopConfig,
+        mut rig: Rig<N>,
+    ) -> Result<Self, LoopError> {
+        cfg.validate()?;
+        let dt = cfg.period;
+        let mut noise = cfg.noise.map(|cfg| Noise {
+            cfg,
+            rng: ChaCha8Rng::seed_from_u64(cfg.seed),
+        });
+        let (_, mut m0) = rig.sense(plant, &plant.at_rest(q0, None));
+        if let Some(n) = &mut noise {
+            n.perturb(&mut m0);
+        }
+        let start = controller
+            .initial_actuator_position(&m0, &trajectory.at(0.0), dt)
+            .map_err(|source| LoopError::Control { t: 0.0, source })?;
+        rig.restart();
+        let state = plant.at_rest(q0, start);
+        let stepper = Stepper::new(&cfg.integrator, dt, state).map_err(LoopConfigError::from)?;
+        Ok(Self {
+            plant,
+            trajectory,
+            state,
+            rig,
+            noise,
+            controller,
+            stepper,
+            period: dt,
+            steps: cfg.steps,
+            k: 0,
+        })
+    }
+
+    /// Takes control sample `k` and advances the plant to `t_{k+1}`. On an error the state
+    /// stays at `t_k` (a controller error) or where the integrator failed.
+    pub fn step<O: Observer<N>>(&mut self, observer: &mut O) -> Result<(), LoopError> {
+        let (k, dt) = (self.k, self.period);
+        let t = k as f64 * dt;
+        let (truth, mut m) = self.rig.sense(self.plant, &self.state);
+        if let Some(n) = &mut self.noise {
+            n.perturb(&mut m);
+        }
+        let reference = self.trajectory.at(t);
+        let command = self
+            .controller
+            .step(&m, &reference, dt)
+            .map_err(|source| LoopError::Control { t, source })?;
+        let actuated = self.rig.actuate(&command);
+        observer.observe(&LoopSample {
+            k,
+            t,
+            truth: &truth,
+            measured: &m,
+            contact: &self.plant.contact(&self.state),
+            reference: &reference,
+            command: &command,
+            actuated: &actuated,
+            diagnostics: &self.controller.diagnostics(),
+        });
+        self.k = k + 1;
+        let u = self.plant.input(&self.state, &actuated.applied);
+        let t1 = (k + 1) as f64 * dt;
+        self.state = self.stepper.advance(self.plant, &u, t, &self.state, t1)?;
+        Ok(())
+    }
+
+    /// Steps to the end or the first error, then tells `observer` how the run ended.
+    pub fn run<O: Observer<N>>(&mut self, observer: &mut O) -> LoopOutcome {
+        let mut error = None;
+        while self.k < self.steps {
+            if let Err(e) = self.step(observer) {
+                error = Some(e);
+                break;
+            }
+        }
+        let (events, rhs_evals) = self.stepper.work();
+        let outcome = LoopOutcome {
+            samples: self.k,
+            events,
+            rhs_evals,
+            error,
+        };
+        observer.finish(&outcome);
+        outcome
+    }
+
+    /// Control samples taken.
+    pub fn samples(&self) -> usize {
+        self.k
+    }
+
+    /// The plant's state (at `t_k`, `k` = [`Simulation::samples`]).
+    pub fn state(&self) -> &P::State {
+        &self.state
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &C {
+        &self.controller
+    }
+
+    /// The controller, the run over.
+    pub fn into_controller(self) -> C {
+        self.controller
+    }
+}
+
 /// Runs `controller` on `plant` from rest at joint angles `q0`, tracking `trajectory`, for
 /// `cfg.steps` control samples, handing each to `observer`; `progress(n)` is told of every
-/// `n` samples done (in batches of 1000).
-///
-/// The SEA's actuator starts where the controller asks (`initial_actuator_position`, from the
-/// first measurement). Deterministic: the same inputs give the same samples bit for bit.
+/// `n` samples done (in batches of [`Progress::BATCH`]), on the exact rig. See [`run_on`].
 pub fn run<P, C, R, O, const N: usize>(
     plant: &P,
     controller: &mut C,
@@ -453,112 +577,39 @@ where
     R: Trajectory<N>,
     O: Observer<N>,
 {
-    cfg.validate()?;
-    let dt = cfg.period;
-    let mut outcome = LoopOutcome {
-        samples: 0,
-        events: 0,
-        rhs_evals: 0,
-        error: None,
-    };
-    let mut noise = cfg.noise.map(|cfg| Noise {
-        cfg,
-        rng: ChaCha8Rng::seed_from_u64(cfg.seed),
-    });
-    let mut measure = |y: &P::State| {
-        let truth = plant.measure(y);
-        let mut m = truth;
-        if let Some(n) = &mut noise {
-            n.perturb(&mut m);
-        }
-        (truth, m)
-    };
-    let rest = plant.at_rest(q0, None);
-    let (_, m0) = measure(&rest);
-    let start = match controller.initial_actuator_position(&m0, &trajectory.at(0.0), dt) {
-        Ok(a) => a,
-        Err(source) => {
-            outcome.error = Some(LoopError::Control { t: 0.0, source });
-            return Ok(outcome);
-        }
-    };
-    let mut y = plant.at_rest(q0, start);
-    let mut stepper = match cfg.integrator {
-        IntegratorConfig::Rk4 { substeps } => Stepper::Rk4(Rk4::new(dt / f64::from(substeps))?),
-        IntegratorConfig::Dopri5 {
-            rtol,
-            atol,
-            wall_guard,
-        } => Stepper::Dopri5 {
-            run: Dopri5::new(rtol, atol)?.start(0.0, y),
-            guard: wall_guard,
-        },
-    };
-    for k in 0..cfg.steps {
-        let t = k as f64 * dt;
-        let (truth, m) = measure(&y);
-        let reference = trajectory.at(t);
-        let command = match controller.step(&m, &reference, dt) {
-            Ok(u) => u,
-            Err(source) => {
-                outcome.error = Some(LoopError::Control { t, source });
-                break;
-            }
-        };
-        observer.observe(&LoopSample {
-            k,
-            t,
-            truth: &truth,
-            contact: &plant.contact(&y),
-            reference: &reference,
-            command: &command,
-            diagnostics: &controller.diagnostics(),
-        });
-        outcome.samples = k + 1;
-        let u = plant.input(&y, &command);
-        let t1 = (k + 1) as f64 * dt;
-        let mut f = |_: f64, s: &P::State| plant.derivative(s, &u);
-        let advanced = match &mut stepper {
-            Stepper::Rk4(rk4) => rk4.integrate(&mut f, t, &y, t1).inspect(|_| {
-                outcome.rhs_evals += 4 * rk4.substeps(t1 - t);
-            }),
-            Stepper::Dopri5 { run, guard } => advance_dopri5(plant, run, *guard, &mut f, t1),
-        };
-        match advanced {
-            Ok(next) => y = next,
-            Err(e) => {
-                outcome.error = Some(e.into());
-                break;
-            }
-        }
-        if (k + 1).is_multiple_of(1000) {
-            progress(1000);
-        }
-    }
-    if let Stepper::Dopri5 { run, .. } = &stepper {
-        outcome.events = run.stats().events;
-        outcome.rhs_evals = run.stats().rhs_evals;
-    }
-    progress(outcome.samples % 1000);
-    Ok(outcome)
+    let rig = Rig::new(&RigSettings::exact(), cfg.period)?;
+    run_on(
+        plant, controller, trajectory, q0, cfg, rig, observer, progress,
+    )
 }
 
-/// Advances a Dormand–Prince run to `t1`, stopping at (and passing) every guard crossing.
-fn advance_dopri5<P, F, const N: usize>(
+/// [`run`] through `rig`: a [`Simulation`] run to its end. Bad settings are the `Err`; a
+/// failure during the run (or of the controller at the start) is [`LoopOutcome::error`].
+#[allow(clippy::too_many_arguments)]
+pub fn run_on<P, C, R, O, const N: usize>(
     plant: &P,
-    run: &mut Dopri5Run<P::State>,
-    guard: bool,
-    f: &mut F,
-    t1: f64,
-) -> Result<P::State, IntegrateError<ModelError>>
+    controller: &mut C,
+    trajectory: &R,
+    q0: &SVector<f64, N>,
+    cfg: &LoopConfig,
+    rig: Rig<N>,
+    observer: &mut O,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<LoopOutcome, LoopConfigError>
 where
     P: LoopPlant<N>,
-    F: FnMut(f64, &P::State) -> Result<P::State, ModelError>,
+    C: SampledController<N>,
+    R: Trajectory<N>,
+    O: Observer<N>,
 {
-    if guard {
-        while run.advance_with_guard(f, &mut |_, s| plant.guard(s), t1)? == Advance::Event {}
-    } else {
-        run.advance(f, t1)?;
+    match Simulation::new(plant, controller, trajectory, q0, cfg, rig) {
+        Ok(mut sim) => Ok(sim.run(&mut (observer, Progress::new(progress)))),
+        Err(LoopError::Config(e)) => Err(e),
+        Err(error) => Ok(LoopOutcome {
+            samples: 0,
+            events: 0,
+            rhs_evals: 0,
+            error: Some(error),
+        }),
     }
-    Ok(*run.state())
 }

@@ -30,5 +30,6 @@ pub mod open_loop;
 pub mod output;
 pub mod plot;
 pub mod reference;
+pub mod rig;
 pub mod scenario;
 pub mod trace;

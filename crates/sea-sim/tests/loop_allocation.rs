@@ -1,29 +1,32 @@
 //! The closed loop allocates nothing per step: with the paper's NN law on the SEA plant and on
-//! the joint-SEA plant, a run of 2,000 samples allocates exactly as often as a run of 200 (a
-//! counting global allocator, restricted to this thread).
+//! the joint-SEA plant, exact and with every sensor of the rig on, a run of 2,000 samples
+//! allocates exactly as often as a run of 200 (a counting global allocator, restricted to this
+//! thread).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use impedance_ctrl::{ImpedanceController, NnCompensation};
 use sea_dynamics::{Elbow, InverseKinematics, JointSeaPlant, PaperPlant, PlanarTwoLink, Sea, Wall};
-use sea_sim::closed_loop::{IntegratorConfig, LoopConfig, LoopPlant, LoopSample, Observer, run};
+use sea_sim::closed_loop::{
+    IntegratorConfig, LoopConfig, LoopPlant, LoopSample, NoiseConfig, Observer, run_on,
+};
 use sea_sim::reference::HarmonicTrajectory;
+use sea_sim::rig::{Encoder, Preset, Rig, RigSettings, SensorsConfig, Velocities};
 use sea_sim::scenario::{Scenario, Variant};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
 thread_local! {
     static WATCHED: Cell<bool> = const { Cell::new(false) };
+    // Per thread: the two tests run in parallel.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
 }
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         if WATCHED.with(Cell::get) {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+            ALLOCATIONS.with(|a| a.set(a.get() + 1));
         }
         // SAFETY: forwarded unchanged to the system allocator.
         unsafe { System.alloc(layout) }
@@ -46,9 +49,30 @@ impl Observer<2> for Sum {
     }
 }
 
-/// Allocations of one closed-loop run of `steps` samples of `variant` on `plant`, controller
-/// built beforehand.
-fn allocations_of_run<P: LoopPlant<2>>(plant: &P, variant: &str, steps: usize) -> usize {
+/// Every sensor and actuator stage on, in the units of `variant`'s plant: the harsh preset with
+/// white noise on the encoders, and with measured (noisy) or estimated velocities.
+fn every_sensor(variant: Variant, estimated: bool) -> RigSettings<2> {
+    let harsh = SensorsConfig::preset(Preset::Harsh).values();
+    let mut s = harsh.settings(variant.actuation);
+    s.joints.noise = 1e-5;
+    s.motors = Encoder {
+        noise: 1e-6,
+        ..s.motors
+    };
+    if !estimated {
+        s.velocities = Velocities::Measured { noise: 1e-3 };
+    }
+    s
+}
+
+/// Allocations of one closed-loop run of `steps` samples of `variant` on `plant` through `rig`
+/// (the exact rig when `None`), controller built beforehand.
+fn allocations_of_run<P: LoopPlant<2>>(
+    plant: &P,
+    variant: &str,
+    steps: usize,
+    rig: Option<RigSettings<2>>,
+) -> usize {
     let scenario = Scenario::paper();
     let (ctrl, nn) = scenario
         .variant_configs(Variant::from_name(variant).unwrap())
@@ -64,25 +88,32 @@ fn allocations_of_run<P: LoopPlant<2>>(plant: &P, variant: &str, steps: usize) -
         period: 1e-3,
         steps,
         integrator: IntegratorConfig::Rk4 { substeps: 10 },
-        noise: None,
+        noise: rig.map(|_| NoiseConfig {
+            seed: 3,
+            position: 1e-6,
+            velocity: 1e-5,
+            force: 1e-3,
+        }),
     };
     let trajectory = HarmonicTrajectory::paper();
     let mut sum = Sum(0.0);
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = ALLOCATIONS.with(Cell::get);
     WATCHED.with(|w| w.set(true));
-    let outcome = run(
+    let rig = Rig::new(&rig.unwrap_or_else(RigSettings::exact), cfg.period).unwrap();
+    let outcome = run_on(
         plant,
         &mut controller,
         &trajectory,
         &q0,
         &cfg,
+        rig,
         &mut sum,
         &|_| {},
     );
     WATCHED.with(|w| w.set(false));
     let outcome = outcome.unwrap();
     assert!(outcome.error.is_none() && sum.0.is_finite());
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    ALLOCATIONS.with(Cell::get) - before
 }
 
 #[test]
@@ -93,12 +124,19 @@ fn allocations_do_not_grow_with_the_run() {
         sea: Sea::paper(),
         env: Wall::paper(),
     };
-    let short = allocations_of_run(&paper, "nn-consistent-sea", 200);
-    let long = allocations_of_run(&paper, "nn-consistent-sea", 2_000);
-    assert_eq!(
-        short, long,
-        "paper plant, 200 steps: {short} allocations, 2000 steps: {long}"
-    );
+    let v = Variant::from_name("nn-consistent-sea").unwrap();
+    for rig in [
+        None,
+        Some(every_sensor(v, true)),
+        Some(every_sensor(v, false)),
+    ] {
+        let short = allocations_of_run(&paper, "nn-consistent-sea", 200, rig);
+        let long = allocations_of_run(&paper, "nn-consistent-sea", 2_000, rig);
+        assert_eq!(
+            short, long,
+            "paper plant, rig {rig:?}, 200 steps: {short} allocations, 2000 steps: {long}"
+        );
+    }
 }
 
 #[test]
@@ -112,10 +150,12 @@ fn joint_sea_allocations_do_not_grow_with_the_run() {
         sea,
         env: Wall::paper(),
     };
-    let short = allocations_of_run(&joint, "nn-consistent-joint-sea", 200);
-    let long = allocations_of_run(&joint, "nn-consistent-joint-sea", 2_000);
-    assert_eq!(
-        short, long,
-        "joint-SEA plant, 200 steps: {short} allocations, 2000 steps: {long}"
-    );
+    for rig in [None, Some(every_sensor(v, true))] {
+        let short = allocations_of_run(&joint, "nn-consistent-joint-sea", 200, rig);
+        let long = allocations_of_run(&joint, "nn-consistent-joint-sea", 2_000, rig);
+        assert_eq!(
+            short, long,
+            "joint-SEA plant, rig {rig:?}, 200 steps: {short} allocations, 2000 steps: {long}"
+        );
+    }
 }

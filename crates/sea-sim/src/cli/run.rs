@@ -8,6 +8,7 @@ use clap::Args;
 use rayon::prelude::*;
 use sea_sim::output::write_atomic;
 use sea_sim::plot::Figure;
+use sea_sim::rig::Preset;
 use sea_sim::scenario::{
     Actuation, Law, PlantMismatch, Scenario, ScenarioSummary, Variant, VariantRun,
 };
@@ -28,6 +29,24 @@ pub struct RunArgs {
     /// Simulated time (s), instead of the scenario's.
     #[arg(long, value_name = "S")]
     duration: Option<f64>,
+    /// Run on this rig (`exact`, `lab`, `harsh`; `scenario show` documents them), keeping the
+    /// scenario's other `[sensors]` keys.
+    #[arg(long, value_name = "PRESET")]
+    sensors: Option<String>,
+}
+
+/// Puts `scenario` on the rig `preset`, if one is named.
+pub(super) fn set_sensors(scenario: &mut Scenario, preset: Option<&str>) -> Result<(), CliError> {
+    if let Some(name) = preset {
+        let preset = Preset::from_name(name).ok_or_else(|| {
+            let valid = Preset::ALL.map(Preset::name).join(", ");
+            CliError::Usage(format!(
+                "--sensors `{name}`: unknown preset; valid presets: {valid}"
+            ))
+        })?;
+        scenario.set_sensors(preset);
+    }
+    Ok(())
 }
 
 /// The scenario of `config`, or the embedded paper scenario.
@@ -58,6 +77,7 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if let Some(d) = args.duration {
         scenario.set_duration(d)?;
     }
+    set_sensors(&mut scenario, args.sensors.as_deref())?;
     let variants = select(&args.variants)?;
     std::fs::create_dir_all(&args.out).map_err(|e| CliError::path(&args.out, e))?;
     let steps = scenario.loop_config().steps;

@@ -7,9 +7,11 @@ use std::path::PathBuf;
 use clap::Args;
 use rayon::prelude::*;
 use sea_sim::output::write_atomic;
-use sea_sim::scenario::{PARAMETERS, PlantMismatch, Scenario, ScenarioError, set_parameter};
+use sea_sim::scenario::{
+    FamilyKind, PARAMETERS, PlantMismatch, Scenario, ScenarioError, set_parameter,
+};
 
-use super::run::{load, select};
+use super::run::{load, select, set_sensors};
 use super::{CliError, progress_bar};
 
 /// Arguments of `sea-sim sweep`.
@@ -34,10 +36,29 @@ pub struct SweepArgs {
     /// Simulated time (s), instead of the scenario's.
     #[arg(long, value_name = "S")]
     duration: Option<f64>,
+    /// Run every grid point on each member of a scenario family drawn around it: `gated` (the
+    /// one the laws are judged on) or `tuning` (disjoint from it).
+    #[arg(long, value_name = "FAMILY")]
+    family: Option<String>,
+    /// Run on this rig (`exact`, `lab`, `harsh`).
+    #[arg(long, value_name = "PRESET")]
+    sensors: Option<String>,
     /// Output CSV.
     #[arg(long, value_name = "FILE.csv")]
     out: PathBuf,
 }
+
+/// The family columns of the CSV (prefixed `family_`).
+const FAMILY_COLUMNS: [&str; 8] = [
+    "index",
+    "m1",
+    "m2",
+    "cos_amplitude",
+    "frequency_x",
+    "frequency_y",
+    "wall_offset",
+    "wall_stiffness",
+];
 
 fn parameter_help() -> String {
     let lines: Vec<String> = PARAMETERS
@@ -85,6 +106,16 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if let Some(d) = args.duration {
         base.set_duration(d)?;
     }
+    set_sensors(&mut base, args.sensors.as_deref())?;
+    let family = args
+        .family
+        .as_deref()
+        .map(|name| {
+            FamilyKind::from_name(name).ok_or_else(|| {
+                CliError::Usage(format!("--family `{name}`: expected `gated` or `tuning`"))
+            })
+        })
+        .transpose()?;
     let variants = select(&args.variants)?;
     let params = args
         .params
@@ -98,9 +129,18 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
             for ((name, _), v) in params.iter().zip(&point) {
                 set_parameter(&mut cfg, name, *v)?;
             }
-            Ok((point, Scenario::new(cfg, &base.origin)?))
+            let scenario = Scenario::new(cfg, &base.origin)?;
+            Ok(match family {
+                None => vec![(point, None, scenario)],
+                Some(kind) => scenario
+                    .family(kind)?
+                    .into_iter()
+                    .map(|m| (point.clone(), Some(m.draw), m.scenario))
+                    .collect(),
+            })
         })
-        .collect::<Result<Vec<_>, ScenarioError>>()?;
+        .collect::<Result<Vec<_>, ScenarioError>>()?
+        .concat();
     let mismatches: Vec<(u64, PlantMismatch)> = if args.monte_carlo == 0 {
         vec![(0, PlantMismatch::NOMINAL)]
     } else {
@@ -118,17 +158,20 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let tick = |n: usize| bar.inc(n as u64);
     let rows = jobs
         .par_iter()
-        .map(|((point, scenario), (draw, mismatch), v)| {
+        .map(|((point, member, scenario), (draw, mismatch), v)| {
             let run = scenario.run_variant(*v, mismatch, &tick)?;
-            Ok((point, *draw, *mismatch, run.summary))
+            Ok((point, member, *draw, *mismatch, run.summary))
         })
         .collect::<Result<Vec<_>, ScenarioError>>()?;
     bar.finish_and_clear();
     let mut header: Vec<String> = params.iter().map(|(n, _)| n.clone()).collect();
+    if family.is_some() {
+        header.extend(FAMILY_COLUMNS.map(|n| format!("family_{n}")));
+    }
     header.push("draw".to_owned());
     header.extend(["m1", "m2", "l1", "l2", "wall_stiffness"].map(|n| format!("mismatch_{n}")));
     let mut records = Vec::with_capacity(rows.len());
-    for (point, draw, m, summary) in &rows {
+    for (point, member, draw, m, summary) in &rows {
         let serde_json::Value::Object(map) = serde_json::to_value(summary)? else {
             unreachable!("a summary serialises to an object");
         };
@@ -136,6 +179,15 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
             header.extend(map.keys().cloned());
         }
         let mut record: Vec<String> = point.iter().map(|v| format!("{v:?}")).collect();
+        if let Some(d) = member {
+            record.push(d.index.to_string());
+            record.extend(
+                [d.m1, d.m2, d.cos_amplitude, d.frequency[0], d.frequency[1]]
+                    .into_iter()
+                    .chain([d.wall_offset, d.wall_stiffness])
+                    .map(|v| format!("{v:?}")),
+            );
+        }
         record.push(draw.to_string());
         record.extend([m.m1, m.m2, m.l1, m.l2, m.wall_stiffness].map(|v| format!("{v:?}")));
         record.extend(map.values().map(|v| match v {

@@ -15,4 +15,4 @@ mod rk4;
 pub use control::StepControl;
 pub use dopri5::{Advance, Dopri5, Dopri5Run, MIN_RTOL, Stats};
 pub use error::{ConfigError, IntegrateError};
-pub use rk4::{Rk4, rk4_step};
+pub use rk4::{Rk4, rk4_step, rk4_substeps};

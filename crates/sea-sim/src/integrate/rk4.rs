@@ -60,7 +60,8 @@ impl Rk4 {
         ((span / self.dt) * (1.0 - 1e-12)).ceil() as u64
     }
 
-    /// The state at `t1`, integrating `ẏ = f(t, y)` from `y(t0) = y0`.
+    /// The state at `t1`, integrating `ẏ = f(t, y)` from `y(t0) = y0` in
+    /// [`Rk4::substeps`]`(t1 − t0)` equal substeps.
     ///
     /// Errors: a bad interval, a failing or non-finite right-hand side, or a non-finite state
     /// after any substep.
@@ -75,21 +76,41 @@ impl Rk4 {
         S: OdeState,
         F: FnMut(f64, &S) -> Result<S, E>,
     {
-        check_interval(t0, t1)?;
-        let span = t1 - t0;
-        let n = self.substeps(span);
-        let h = span / n.max(1) as f64;
-        let mut y = *y0;
-        for k in 0..n {
-            let t = t0 + k as f64 * h;
-            y = rk4_step(f, t, &y, h)?;
-            if !y.is_finite() {
-                return Err(IntegrateError::NonFinite {
-                    what: "state",
-                    t: t + h,
-                });
-            }
-        }
-        Ok(y)
+        rk4_substeps(f, t0, y0, t1, self.substeps(t1 - t0))
     }
+}
+
+/// The state at `t1`, integrating `ẏ = f(t, y)` from `y(t0) = y0` in exactly `n` equal RK4
+/// substeps (none for `n = 0`): substep `k` starts at `t0 + k (t1 − t0)/n`. For a caller that
+/// knows its count (a control period cut into a configured number of substeps), so that the
+/// count never depends on the rounding of `t1 − t0`.
+///
+/// Errors: a bad interval, a failing or non-finite right-hand side, or a non-finite state
+/// after any substep.
+pub fn rk4_substeps<S, E, F>(
+    f: &mut F,
+    t0: f64,
+    y0: &S,
+    t1: f64,
+    n: u64,
+) -> Result<S, IntegrateError<E>>
+where
+    S: OdeState,
+    F: FnMut(f64, &S) -> Result<S, E>,
+{
+    check_interval(t0, t1)?;
+    let span = t1 - t0;
+    let h = span / n.max(1) as f64;
+    let mut y = *y0;
+    for k in 0..n {
+        let t = t0 + k as f64 * h;
+        y = rk4_step(f, t, &y, h)?;
+        if !y.is_finite() {
+            return Err(IntegrateError::NonFinite {
+                what: "state",
+                t: t + h,
+            });
+        }
+    }
+    Ok(y)
 }

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 use crate::closed_loop::{IntegratorConfig, NoiseConfig};
 use crate::metrics::MetricsConfig;
 use crate::reference::HarmonicTrajectory;
+use crate::rig::SensorsConfig;
 
 /// A whole scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -39,6 +40,9 @@ pub struct ScenarioConfig {
     pub simulation: SimulationConfig,
     /// Metric settings.
     pub metrics: MetricsConfig,
+    /// The rig's sensors and actuators (`exact` when absent; `crate::rig` lists the presets).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<SensorsConfig>,
     /// The controller of every variant before its switches and overrides.
     pub controller: ControllerConfig,
     /// The network of the NN variants.

@@ -3,6 +3,7 @@
 //! ([`Scenario::paper`], `scenarios/paper.toml`).
 
 mod config;
+mod family;
 mod params;
 mod variants;
 
@@ -24,11 +25,15 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 pub use config::{JointSeaConfig, ScenarioConfig, SimulationConfig, VariantOverride};
+pub use family::{
+    FamilyDraw, FamilyKind, FamilyMember, GATED_SEED, MIN_RADIUS, SIZE as FAMILY_SIZE, TUNING_SEED,
+};
 pub use params::{PARAMETERS, set_parameter};
 pub use variants::{Actuation, Law, Variant};
 
 use crate::closed_loop::{self, LoopConfig, LoopPlant};
 use crate::metrics::{Metrics, RunMetrics};
+use crate::rig::{ActuatorMetrics, ActuatorObserver, Preset, Rig, SensorValues, SensorsConfig};
 use crate::trace::Trace;
 
 /// The paper scenario's TOML text, as shipped in `scenarios/paper.toml`.
@@ -159,6 +164,9 @@ pub struct VariantSummary {
     /// NN laws: the free-space RMS error of a replay of the run with the final weights frozen
     /// (null for model-based laws or when the replay is unbounded).
     pub frozen_replay_tracking_rms_free_m: Option<f64>,
+    /// What the plant's actuator received (absent on the exact rig, where it is the command).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub actuator: Option<ActuatorMetrics>,
     /// Plant right-hand side evaluations.
     pub rhs_evals: u64,
     /// Wall-clock time of the run (s); the one non-deterministic number.
@@ -258,6 +266,12 @@ impl Scenario {
         self.loop_config()
             .validate()
             .map_err(|e| self.invalid("simulation", e))?;
+        for actuation in [Actuation::Sea, Actuation::Rigid, Actuation::JointSea] {
+            self.sensors()
+                .settings(actuation)
+                .validate()
+                .map_err(|e| self.invalid("sensors", e))?;
+        }
         let m = &c.metrics;
         for (key, v) in [
             ("metrics.transient", m.transient),
@@ -363,6 +377,18 @@ impl Scenario {
                 };
             }
         }
+        let sensors = self.sensors();
+        if sensors.tell_controller {
+            let limit = match v.actuation {
+                Actuation::JointSea => {
+                    sensors.joint_actuator_limit[0].min(sensors.joint_actuator_limit[1])
+                }
+                Actuation::Sea | Actuation::Rigid => sensors.actuator_limit,
+            };
+            if limit > 0.0 {
+                ctrl.output_limit = Some(limit);
+            }
+        }
         let mut nn = c.nn.clone();
         if let Some(o) = c.overrides.get(&v.to_string()) {
             let key = |t: &str| format!("overrides.{v}.{t}");
@@ -386,6 +412,20 @@ impl Scenario {
             integrator: sim.integrator,
             noise: sim.noise,
         }
+    }
+
+    /// The rig's values: the `[sensors]` table resolved against its preset.
+    pub fn sensors(&self) -> SensorValues {
+        self.config.sensors.unwrap_or_default().values()
+    }
+
+    /// Runs on the rig `preset`, keeping the `[sensors]` table's other keys.
+    pub fn set_sensors(&mut self, preset: Preset) {
+        let table = self
+            .config
+            .sensors
+            .get_or_insert_with(SensorsConfig::default);
+        table.preset = preset;
     }
 
     /// Sets the simulated duration (s).
@@ -534,15 +574,22 @@ impl Setup<'_> {
     {
         let c = &self.scenario.config;
         let mut controller = ImpedanceController::new(self.params, compensation);
-        let outcome = closed_loop::run(
-            plant,
-            &mut controller,
-            &c.trajectory,
-            &self.q0,
-            &self.scenario.loop_config(),
-            observer,
-            progress,
-        );
+        let cfg = self.scenario.loop_config();
+        let rig = self.scenario.sensors().settings(self.variant.actuation);
+        let outcome = Rig::new(&rig, cfg.period)
+            .map_err(closed_loop::LoopConfigError::from)
+            .and_then(|rig| {
+                closed_loop::run_on(
+                    plant,
+                    &mut controller,
+                    &c.trajectory,
+                    &self.q0,
+                    &cfg,
+                    rig,
+                    observer,
+                    progress,
+                )
+            });
         (outcome, controller)
     }
 
@@ -580,11 +627,13 @@ impl Setup<'_> {
         let c = &self.scenario.config;
         let mut metrics = self.metrics();
         let mut trace = Trace::new(c.simulation.trace_every, self.scenario.loop_config().steps);
+        let cfg = self.scenario.loop_config();
+        let mut actuator = ActuatorObserver::new(cfg.period, cfg.steps);
         let started = Instant::now();
         let (outcome, controller) = self.close_loop(
             plant,
             compensation,
-            &mut (&mut metrics, &mut trace),
+            &mut (&mut metrics, (&mut trace, &mut actuator)),
             self.progress,
         );
         let wall_time_s = started.elapsed().as_secs_f64();
@@ -609,6 +658,8 @@ impl Setup<'_> {
                 error,
                 metrics: metrics.finish(),
                 frozen_replay_tracking_rms_free_m,
+                actuator: (!self.scenario.sensors().settings(v.actuation).is_exact())
+                    .then(|| actuator.finish()),
                 rhs_evals,
                 wall_time_s,
             },
