@@ -10,7 +10,8 @@
 //! actuator force, and for the joint-SEA plant, motor torques; `u = J(q_k)ᵀ τ_k` for the rigid
 //! arm, whose laws command a task force, held with `J` of `t_k`), hands the sample to an
 //! [`Observer`] (metrics, traces, [`Progress`]), and integrates `ẏ = f(y, u)` over
-//! `[t_k, t_{k+1}]` by RK4 in equal substeps or by Dormand–Prince 5(4) with the contact guard.
+//! `[t_k, t_{k+1}]` by RK4 in exactly the configured number of equal substeps or by
+//! Dormand–Prince 5(4) with the contact guard.
 //! Every failure, of the settings, the controller or the plant, is a [`LoopError`]; a run ends
 //! at the first one, every sample before it observed. Nothing is allocated inside the loop.
 
@@ -29,7 +30,9 @@ use sea_dynamics::{Contact, ModelError, OdeState};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::integrate::{Advance, ConfigError, Dopri5, Dopri5Run, IntegrateError, Rk4};
+use crate::integrate::{
+    Advance, ConfigError, Dopri5, Dopri5Run, IntegrateError, Rk4, rk4_substeps,
+};
 use crate::reference::Trajectory;
 use crate::rig::{Actuated, Rig, RigError, RigSettings};
 
@@ -301,7 +304,7 @@ pub struct LoopOutcome {
 
 /// The plant integrator of a run.
 enum Stepper<S> {
-    Rk4 { rk4: Rk4, rhs_evals: u64 },
+    Rk4 { substeps: u64, rhs_evals: u64 },
     Dopri5 { run: Dopri5Run<S>, guard: bool },
 }
 
@@ -309,10 +312,13 @@ impl<S: OdeState> Stepper<S> {
     /// The integrator `cfg` for control period `dt`, starting at `(0, y0)`.
     fn new(cfg: &IntegratorConfig, dt: f64, y0: S) -> Result<Self, ConfigError> {
         Ok(match *cfg {
-            IntegratorConfig::Rk4 { substeps } => Stepper::Rk4 {
-                rk4: Rk4::new(dt / f64::from(substeps))?,
-                rhs_evals: 0,
-            },
+            IntegratorConfig::Rk4 { substeps } => {
+                Rk4::new(dt / f64::from(substeps))?;
+                Stepper::Rk4 {
+                    substeps: u64::from(substeps),
+                    rhs_evals: 0,
+                }
+            }
             IntegratorConfig::Dopri5 {
                 rtol,
                 atol,
@@ -339,9 +345,12 @@ impl<S: OdeState> Stepper<S> {
     {
         let mut f = |_: f64, s: &S| plant.derivative(s, u);
         match self {
-            Stepper::Rk4 { rk4, rhs_evals } => {
-                let next = rk4.integrate(&mut f, t0, y, t1)?;
-                *rhs_evals += 4 * rk4.substeps(t1 - t0);
+            Stepper::Rk4 {
+                substeps,
+                rhs_evals,
+            } => {
+                let next = rk4_substeps(&mut f, t0, y, t1, *substeps)?;
+                *rhs_evals += 4 * *substeps;
                 Ok(next)
             }
             Stepper::Dopri5 { run, guard: true } => {

@@ -308,3 +308,75 @@ fn controller_error_mid_run_is_recorded() {
     let message = outcome.error.expect("the error is recorded").to_string();
     assert!(message.contains("singular"), "{message}");
 }
+
+/// RK4 takes exactly the configured substeps in every control period: over a 40 s run at
+/// 1 kHz with 10 substeps, 4 × 10 × 40 000 right-hand side evaluations, counted at the plant.
+#[test]
+fn rk4_takes_exactly_the_configured_substeps() {
+    use std::cell::Cell;
+
+    /// A plant that counts its right-hand side evaluations.
+    struct Counting<'a> {
+        inner: RigidPlant<PlanarTwoLink, FreeSpace>,
+        calls: &'a Cell<u64>,
+    }
+    impl sea_dynamics::Plant<2> for Counting<'_> {
+        type State = sea_dynamics::RigidState<2>;
+        fn derivative(
+            &self,
+            y: &Self::State,
+            u: &SVector<f64, 2>,
+        ) -> Result<Self::State, sea_dynamics::ModelError> {
+            self.calls.set(self.calls.get() + 1);
+            self.inner.derivative(y, u)
+        }
+        fn energy(&self, y: &Self::State) -> Result<f64, sea_dynamics::ModelError> {
+            self.inner.energy(y)
+        }
+        fn joints(&self, y: &Self::State) -> (SVector<f64, 2>, SVector<f64, 2>) {
+            self.inner.joints(y)
+        }
+        fn contact(&self, y: &Self::State) -> sea_dynamics::Contact<2> {
+            self.inner.contact(y)
+        }
+    }
+    impl LoopPlant<2> for Counting<'_> {
+        fn signals(&self, y: &Self::State) -> sea_sim::closed_loop::PlantSignals<2> {
+            self.inner.signals(y)
+        }
+        fn measurement(&self, s: &sea_sim::closed_loop::PlantSignals<2>) -> Measurement<2> {
+            self.inner.measurement(s)
+        }
+        fn input(&self, y: &Self::State, c: &SVector<f64, 2>) -> SVector<f64, 2> {
+            self.inner.input(y, c)
+        }
+        fn at_rest(&self, q: &SVector<f64, 2>, a: Option<SVector<f64, 2>>) -> Self::State {
+            self.inner.at_rest(q, a)
+        }
+        fn guard(&self, y: &Self::State) -> f64 {
+            self.inner.guard(y)
+        }
+    }
+    let calls = Cell::new(0);
+    let plant = Counting {
+        inner: RigidPlant {
+            arm: PlanarTwoLink::paper(),
+            env: FreeSpace,
+        },
+        calls: &calls,
+    };
+    let steps = 40_000;
+    let outcome = run(
+        &plant,
+        &mut Zero::default(),
+        &HarmonicTrajectory::paper(),
+        &q0(),
+        &cfg(steps),
+        &mut Positions::default(),
+        &|_| {},
+    )
+    .unwrap();
+    assert!(outcome.error.is_none());
+    assert_eq!(calls.get(), 4 * 10 * steps as u64);
+    assert_eq!(outcome.rhs_evals, calls.get());
+}
