@@ -33,5 +33,6 @@ pub mod plot;
 pub mod preflight;
 pub mod provenance;
 pub mod reference;
+pub mod rig;
 pub mod scenario;
 pub mod trace;

@@ -407,22 +407,30 @@ mod tests {
     fn feed(m: &mut Metrics<1>, wall: &Wall<1>, k: usize, t: f64, x: f64, v: f64, x_d: f64) {
         let (q, qd) = (Vector1::new(x), Vector1::new(v));
         let contact: Contact<1> = wall.contact(&q, &qd);
+        let truth = Measurement {
+            x: q,
+            x_dot: qd,
+            actuator: None,
+            force: contact.force,
+        };
+        let command = Vector1::new(1.0);
         m.observe(&LoopSample {
             k,
             t,
-            truth: &Measurement {
-                x: q,
-                x_dot: qd,
-                actuator: None,
-                force: contact.force,
-            },
+            truth: &truth,
+            measured: &truth,
             contact: &contact,
             reference: &Reference {
                 q: Vector1::new(x_d),
                 qd: Vector1::zeros(),
                 qdd: Vector1::zeros(),
             },
-            command: &Vector1::new(1.0),
+            command: &command,
+            actuated: &crate::rig::Actuated {
+                applied: command,
+                saturated: false,
+                slew_limited: false,
+            },
             diagnostics: &Diagnostics::default(),
         });
     }

@@ -9,9 +9,11 @@ use rayon::prelude::*;
 use sea_sim::limits;
 use sea_sim::output::{AtomicFile, check_output_file};
 use sea_sim::provenance::Provenance;
-use sea_sim::scenario::{PARAMETERS, PlantMismatch, Scenario, ScenarioError, set_parameter};
+use sea_sim::scenario::{
+    FamilyKind, PARAMETERS, PlantMismatch, Scenario, ScenarioError, set_parameter,
+};
 
-use super::run::{load, select};
+use super::run::{load, select, set_sensors};
 use super::{CliError, Status, progress_bar};
 
 /// Arguments of `sea-sim sweep`.
@@ -36,6 +38,13 @@ pub struct SweepArgs {
     /// Simulated time (s), instead of the scenario's.
     #[arg(long, value_name = "S")]
     duration: Option<f64>,
+    /// Run every grid point on each member of a scenario family drawn around it: `gated` (the
+    /// one the laws are judged on) or `tuning` (disjoint from it).
+    #[arg(long, value_name = "FAMILY")]
+    family: Option<String>,
+    /// Run on this rig (`exact`, `lab`, `harsh`).
+    #[arg(long, value_name = "PRESET")]
+    sensors: Option<String>,
     /// Output CSV (replaced atomically; never one of the inputs).
     #[arg(long, value_name = "FILE.csv")]
     out: PathBuf,
@@ -43,6 +52,18 @@ pub struct SweepArgs {
     #[arg(long, value_name = "N", default_value_t = limits::MAX_RUNS)]
     max_runs: u64,
 }
+
+/// The family columns of the CSV (prefixed `family_`).
+const FAMILY_COLUMNS: [&str; 8] = [
+    "index",
+    "m1",
+    "m2",
+    "cos_amplitude",
+    "frequency_x",
+    "frequency_y",
+    "wall_offset",
+    "wall_stiffness",
+];
 
 fn parameter_help() -> String {
     let lines: Vec<String> = PARAMETERS
@@ -143,6 +164,16 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
     if let Some(d) = args.duration {
         base.set_duration(d)?;
     }
+    set_sensors(&mut base, args.sensors.as_deref())?;
+    let family = args
+        .family
+        .as_deref()
+        .map(|name| {
+            FamilyKind::from_name(name).ok_or_else(|| {
+                CliError::Usage(format!("--family `{name}`: expected `gated` or `tuning`"))
+            })
+        })
+        .transpose()?;
     let variants = select(&args.variants)?;
     let params = args
         .params
@@ -165,10 +196,23 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
             if args.monte_carlo > 0 {
                 seeds.insert("monte_carlo".to_owned(), args.seed);
             }
-            let provenance = Provenance::of(&scenario, seeds, &command_line);
-            Ok((point, scenario, provenance))
+            Ok(match family {
+                None => {
+                    let provenance = Provenance::of(&scenario, seeds, &command_line);
+                    vec![(point, None, scenario, provenance)]
+                }
+                Some(kind) => scenario
+                    .family(kind)?
+                    .into_iter()
+                    .map(|m| {
+                        let provenance = Provenance::of(&m.scenario, seeds.clone(), &command_line);
+                        (point.clone(), Some(m.draw), m.scenario, provenance)
+                    })
+                    .collect(),
+            })
         })
-        .collect::<Result<Vec<_>, ScenarioError>>()?;
+        .collect::<Result<Vec<_>, ScenarioError>>()?
+        .concat();
     let mismatches: Vec<(u64, PlantMismatch)> = if args.monte_carlo == 0 {
         vec![(0, PlantMismatch::NOMINAL)]
     } else {
@@ -177,12 +221,12 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
             .collect()
     };
     let mut jobs = Vec::new();
-    for (point, scenario, provenance) in &scenarios {
+    for (point, member, scenario, provenance) in &scenarios {
         for m in &mismatches {
             jobs.extend(
                 variants
                     .iter()
-                    .map(|v| ((point, scenario, provenance), m, *v)),
+                    .map(|v| ((point, member, scenario, provenance), m, *v)),
             );
         }
     }
@@ -190,17 +234,22 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
     let tick = |n: usize| bar.inc(n as u64);
     let rows = jobs
         .par_iter()
-        .map(|((point, scenario, provenance), (draw, mismatch), v)| {
-            let run = scenario.run_variant(*v, mismatch, &tick)?;
-            Ok((point, *draw, *mismatch, run.summary, provenance))
-        })
+        .map(
+            |((point, member, scenario, provenance), (draw, mismatch), v)| {
+                let run = scenario.run_variant(*v, mismatch, &tick)?;
+                Ok((point, member, *draw, *mismatch, run.summary, provenance))
+            },
+        )
         .collect::<Result<Vec<_>, ScenarioError>>()?;
     bar.finish_and_clear();
     let mut header: Vec<String> = params.iter().map(|(n, _)| n.clone()).collect();
+    if family.is_some() {
+        header.extend(FAMILY_COLUMNS.map(|n| format!("family_{n}")));
+    }
     header.push("draw".to_owned());
     header.extend(["m1", "m2", "l1", "l2", "wall_stiffness"].map(|n| format!("mismatch_{n}")));
     let mut records = Vec::with_capacity(rows.len());
-    for (point, draw, m, summary, provenance) in &rows {
+    for (point, member, draw, m, summary, provenance) in &rows {
         let serde_json::Value::Object(map) = serde_json::to_value(summary)? else {
             unreachable!("a summary serialises to an object");
         };
@@ -209,6 +258,15 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
             header.extend(PROVENANCE_COLUMNS.map(str::to_owned));
         }
         let mut record: Vec<String> = point.iter().map(|v| format!("{v:?}")).collect();
+        if let Some(d) = member {
+            record.push(d.index.to_string());
+            record.extend(
+                [d.m1, d.m2, d.cos_amplitude, d.frequency[0], d.frequency[1]]
+                    .into_iter()
+                    .chain([d.wall_offset, d.wall_stiffness])
+                    .map(|v| format!("{v:?}")),
+            );
+        }
         record.push(draw.to_string());
         record.extend([m.m1, m.m2, m.l1, m.l2, m.wall_stiffness].map(|v| format!("{v:?}")));
         record.extend(map.values().map(|v| match v {
@@ -234,5 +292,5 @@ pub fn run(args: SweepArgs, out: &mut dyn Write) -> Result<Status, CliError> {
         records.len(),
         args.out.display()
     )?;
-    Ok(Status::of(rows.iter().map(|(_, _, _, s, _)| s)))
+    Ok(Status::of(rows.iter().map(|(_, _, _, _, s, _)| s)))
 }
