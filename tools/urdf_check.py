@@ -23,7 +23,7 @@ import pinocchio as pin
 
 GRAVITY = np.array([0.0, -9.81, 0.0])
 STATES = [
-    ((0.0, 0.0), (0.0, 0.0)),
+    ((0.0, 0.5), (0.0, 0.0)),
     ((0.3, 1.1), (-0.5, 2.0)),
     ((-2.0, -0.7), (1.5, -0.25)),
     ((2.9, 3.0), (-3.0, 0.7)),
@@ -59,7 +59,10 @@ def mujoco_terms(path, q, qd):
     data.qvel[:] = qd
     mujoco.mj_forward(model, data)
     m = np.zeros((2, 2))
-    mujoco.mj_fullM(model, m, data.qM)
+    if hasattr(data, "qM"):  # MuJoCo 3: mj_fullM(model, dst, qM)
+        mujoco.mj_fullM(model, m, data.qM)
+    else:  # MuJoCo 4: mj_fullM(model, data, dst)
+        mujoco.mj_fullM(model, data, m)
     return {"M": m, "Cqd+G": data.qfrc_bias.copy()}
 
 

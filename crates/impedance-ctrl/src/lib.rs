@@ -18,7 +18,7 @@
 //! ```
 //! use impedance_ctrl::{ControllerSpec, ImpedanceController, MeasurementModel, Reference};
 //! use nalgebra::Vector2;
-//! use sea_dynamics::{Elbow, Kinematics, PlanarTwoLink, SeaState};
+//! use sea_dynamics::{Elbow, InverseKinematics, Kinematics, PlanarTwoLink, SeaState};
 //!
 //! let spec = ControllerSpec::default(); // consistent SEA law, the paper's network
 //! let mut controller = ImpedanceController::new(spec.law()?, spec.network::<2, 9>()?);

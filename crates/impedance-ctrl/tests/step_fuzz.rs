@@ -103,21 +103,18 @@ fn fuzz<L: LinkCompensation<2> + Clone>(
         } else {
             1e-3
         };
-        match c.step(&m, &r, dt) {
-            Ok(u) => {
-                assert!(u.iter().all(|v| v.is_finite()), "step {k}: {u}");
-                let twin_u = twin.step(&m, &r, dt).expect("the twin accepts it too");
-                assert_eq!(u.map(f64::to_bits), twin_u.map(f64::to_bits), "step {k}");
-                // Compared as printed: a diagnostic of an extreme sample may be NaN (an
-                // overflowing Lyapunov function), which `==` would call unequal to itself.
-                assert_eq!(
-                    format!("{:?}", c.diagnostics()),
-                    format!("{:?}", twin.diagnostics()),
-                    "step {k}"
-                );
-                accepted += 1;
-            }
-            Err(_) => {}
+        if let Ok(u) = c.step(&m, &r, dt) {
+            assert!(u.iter().all(|v| v.is_finite()), "step {k}: {u}");
+            let twin_u = twin.step(&m, &r, dt).expect("the twin accepts it too");
+            assert_eq!(u.map(f64::to_bits), twin_u.map(f64::to_bits), "step {k}");
+            // Compared as printed: a diagnostic of an extreme sample may be NaN (an
+            // overflowing Lyapunov function), which `==` would call unequal to itself.
+            assert_eq!(
+                format!("{:?}", c.diagnostics()),
+                format!("{:?}", twin.diagnostics()),
+                "step {k}"
+            );
+            accepted += 1;
         }
         if k % 500 == 499 {
             let bits = |w: Vec<f64>| w.into_iter().map(f64::to_bits).collect::<Vec<_>>();

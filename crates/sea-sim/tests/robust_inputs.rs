@@ -210,7 +210,7 @@ fn a_failed_run_fails_the_command_unless_the_scenario_expects_it() {
     // The outputs are complete all the same, and say what failed.
     let summary: serde_json::Value =
         serde_json::from_str(&fs::read_to_string(d.join("out/summary.json")).unwrap()).unwrap();
-    assert_eq!(summary["variants"][0]["bounded"], false);
+    assert_eq!(summary["variants"][0]["stable"], false);
     assert_eq!(summary["variants"][0]["expected_failure"], false);
     // Marked as expected: exit 0, and the table says so.
     let mut marked = huge.to_vec();
