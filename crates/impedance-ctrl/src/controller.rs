@@ -4,8 +4,11 @@
 //! A step is one pipeline, each stage a function of its inputs:
 //!
 //! 1. **check**: the measurement, reference and `dt` are finite and fit the law;
-//! 2. **estimate**: (the place of an estimation stage that turns raw samples into the
-//!    measurement; today the measurement is taken as given);
+//! 2. **estimate**: the [`EstimationStage`] turns the raw sample into the measurement the
+//!    laws take and the force rate `τ̇_f` (and, with a detector, the time in contact); by
+//!    default it passes the measurement through, the rate from [`crate::ForceRate`] with the
+//!    law's `τ_c` ([`EstimationConfig::pass_through`]), so that [`ImpedanceController::step`]
+//!    on exact measurements is the law alone;
 //! 3. **signals**: the reference the law tracks (soft start), the link signals `e, ė, A, Ȧ, z`
 //!    and this sample's link gain;
 //! 4. **compensation**: `h = M Ȧ + C A + G` from the model or the network, changing nothing;
@@ -20,7 +23,7 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::ControlError;
 use crate::compensation::{Adaptation, LinkCompensation, frozen};
-use crate::impedance::ForceRate;
+use crate::estimation::{EstimationConfig, EstimationStage, RawSample};
 use crate::law::{ActuatorLoop, Law, LawStep, LinkSignals, Signals};
 use crate::signals::{Diagnostics, Measurement, Reference, finite};
 use crate::start_blend::StartBlend;
@@ -28,7 +31,8 @@ use crate::start_blend::StartBlend;
 /// The controller's evolving state, replaced as a whole when a step commits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct LoopState<const N: usize> {
-    force_rate: ForceRate<N>,
+    /// The estimation stage (its filters and observers).
+    estimation: EstimationStage<N>,
     /// The soft start, if configured.
     blend: Option<StartBlend<N>>,
     /// Time in contact since the onset ([`crate::ContactOnset::clock`]); `None` out of contact
@@ -52,6 +56,7 @@ pub struct ImpedanceController<L: LinkCompensation<N>, const N: usize> {
 /// The signals stage's output that outlives the law's view of the measurement.
 struct Stage<const N: usize> {
     m: Measurement<N>,
+    estimation: EstimationStage<N>,
     r: Reference<N>,
     link: LinkSignals<N>,
     k1: SMatrix<f64, N, N>,
@@ -72,12 +77,17 @@ impl<const N: usize> Stage<N> {
 }
 
 impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
-    /// A controller running `law` with `compensation`.
+    /// A controller running `law` with `compensation`, taking measurements as given (the
+    /// pass-through estimation stage, [`EstimationConfig::pass_through`] with the law's `τ_c`).
     pub fn new(law: Law<N>, compensation: L) -> Self {
         let link = law.link();
+        let estimation = EstimationStage::new(EstimationConfig::pass_through(
+            link.force_rate_time_constant,
+        ))
+        .expect("the law validated its force-rate time constant");
         Self {
             state: LoopState {
-                force_rate: ForceRate::new(link.force_rate_time_constant),
+                estimation,
                 blend: link.start_blend.map(StartBlend::new),
                 contact_clock: None,
                 actuator: ActuatorLoop::default(),
@@ -88,6 +98,20 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             diagnostics: Diagnostics::default(),
             record_weight_norms: false,
         }
+    }
+
+    /// The same controller with the estimation stage of `config` before its law: raw samples
+    /// in ([`ImpedanceController::step_sample`]), every rate, the filtered force and the time
+    /// in contact estimated ([`docs/math.md`](crate::math) §6). With a contact detector, the
+    /// detector's clock drives the contact-onset schedule in place of its force threshold.
+    pub fn with_estimation(mut self, config: EstimationConfig) -> Result<Self, ControlError> {
+        self.state.estimation = EstimationStage::new(config)?;
+        Ok(self)
+    }
+
+    /// The estimation stage (e.g. its force-bias estimate, [`EstimationStage::bias`]).
+    pub fn estimation(&self) -> &EstimationStage<N> {
+        &self.state.estimation
     }
 
     /// Also records the weight norms of a learning compensation in every step's
@@ -128,10 +152,11 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     }
 
     /// Where the SEA's actuator should start so that `ϑ̃(0) = 0`: the virtual control `ϑ_d(0)`
-    /// at the first sample, in actuator coordinates. Of `m.actuator` only the transmission is
-    /// read (`ϑ`, `ϑ̇` are not; `None` means the task-level SEA). `None` for a rigid law.
-    /// Changes nothing (it evaluates the compensation into scratch of its own, allocated
-    /// here: call it before the loop).
+    /// at the first sample, in actuator coordinates, `m` seen through the estimation stage (an
+    /// observer starts at rest on it, whatever `m.x_dot` says). Of `m.actuator` only the
+    /// transmission is read (`ϑ`, `ϑ̇` are not; `None` means the task-level SEA).
+    /// `None` for a rigid law. Changes nothing (it evaluates the compensation into scratch of
+    /// its own, allocated here: call it before the loop).
     pub fn initial_actuator_position(
         &self,
         m: &Measurement<N>,
@@ -147,7 +172,18 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             Err(ControlError::MissingActuatorState) | Ok(()) => {}
             Err(e) => return Err(e),
         }
-        let stage = self.signals(m, r, dt);
+        let sample = RawSample::of(m, true);
+        let mut estimation = self.state.estimation;
+        let estimate = estimation.step(&sample, dt)?;
+        let m = estimate.measurement(&sample);
+        let stage = self.signals(
+            &m,
+            &estimate.force_rate,
+            estimate.contact,
+            r,
+            dt,
+            estimation,
+        );
         let estimate = self
             .compensation
             .estimate(&stage.link.input, &mut self.compensation.scratch())?;
@@ -156,48 +192,89 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             .initial_actuator_position(&stage.signals(dt), &estimate.h))
     }
 
-    /// One control step: measurement and reference at `t_k`, sample time `dt` → command `τ`
-    /// to hold over `[t_k, t_k + dt)`. Allocates nothing. On error nothing has changed.
+    /// One control step on a measurement: measurement and reference at `t_k`, sample time
+    /// `dt` → command `τ` to hold over `[t_k, t_k + dt)`. The measurement passes through the
+    /// estimation stage with its velocities ([`ImpedanceController::step_sample`]). Allocates
+    /// nothing. On error nothing has changed.
     pub fn step(
         &mut self,
         m: &Measurement<N>,
         r: &Reference<N>,
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError> {
-        // check
         check_inputs(m, r, dt)?;
-        self.check_law(m)?;
-        // estimate: an estimation stage (raw samples → `m`) goes here.
+        self.step_sample(&RawSample::of(m, true), r, dt)
+    }
+
+    /// One control step on a raw sample (positions, and velocities where the rig measures
+    /// them, the force as read): the estimation stage gives the measurement, then the law
+    /// runs as in [`ImpedanceController::step`]. Allocates nothing. On error (a bad sample is
+    /// [`ControlError::Estimation`]) nothing has changed, the estimation stage included.
+    pub fn step_sample(
+        &mut self,
+        sample: &RawSample<N>,
+        r: &Reference<N>,
+        dt: f64,
+    ) -> Result<SVector<f64, N>, ControlError> {
+        // check
+        check_reference(r, dt)?;
+        if let Some(t) = sample.actuator.and_then(|a| a.transmission)
+            && !(finite(&t.link_position) && finite(&t.jacobian))
+        {
+            return Err(ControlError::BadInput {
+                field: "measurement.actuator.transmission",
+            });
+        }
+        // estimate
+        let mut estimation = self.state.estimation;
+        let estimate = estimation.step(sample, dt)?;
+        let m = estimate.measurement(sample);
+        self.law.check(&m)?;
         // signals
-        let stage = self.signals(m, r, dt);
+        let stage = self.signals(
+            &m,
+            &estimate.force_rate,
+            estimate.contact,
+            r,
+            dt,
+            estimation,
+        );
         // compensation
-        let estimate = self
+        let compensation = self
             .compensation
             .estimate(&stage.link.input, &mut self.scratch)?;
         // law
         let signals = stage.signals(dt);
-        let step = self.law.step(&signals, &estimate, &self.state.actuator)?;
+        let step = self
+            .law
+            .step(&signals, &compensation, &self.state.actuator)?;
         // commit
-        self.commit(m, &stage, step, dt)
+        self.commit(&stage, step, dt)
     }
 
-    /// The law's measurement checks ([`Law::check`]).
-    fn check_law(&self, m: &Measurement<N>) -> Result<(), ControlError> {
-        self.law.check(m)
-    }
-
-    /// The signals stage: the measurement as the law sees it (without the force when force
-    /// feedback is off), the reference it tracks (soft start, if configured), the link
-    /// signals and this sample's link gain.
-    fn signals(&self, m: &Measurement<N>, r: &Reference<N>, dt: f64) -> Stage<N> {
+    /// The signals stage: the measurement as the law sees it (without the force and its rate
+    /// when force feedback is off), the reference it tracks (soft start, if configured), the
+    /// link signals and this sample's link gain `K_1(t)`: on a contact-onset schedule, timed
+    /// by the estimation stage's detector where it has one (`detected`), else by the
+    /// schedule's own force threshold.
+    fn signals(
+        &self,
+        m: &Measurement<N>,
+        rate: &SVector<f64, N>,
+        detected: Option<f64>,
+        r: &Reference<N>,
+        dt: f64,
+        estimation: EstimationStage<N>,
+    ) -> Stage<N> {
         let link = self.law.link();
-        let m = if link.force_feedback {
-            *m
+        let (m, rate) = if link.force_feedback {
+            (*m, *rate)
         } else {
-            Measurement {
+            let m = Measurement {
                 force: SVector::zeros(),
                 ..*m
-            }
+            };
+            (m, SVector::zeros())
         };
         let (r, blend) = match self.state.blend {
             Some(b) => {
@@ -206,10 +283,17 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             }
             None => (*r, None),
         };
-        let signals = link.signals(&m, &r, &self.state.force_rate, dt);
-        let (k1, contact_clock) = self.law.link_gain(&m.force, self.state.contact_clock, dt);
+        let signals = link.signals(&m, &r, &rate);
+        let onset = self.law.contact_onset();
+        let contact_clock = match onset {
+            None => None,
+            Some(_) if estimation.detects_contact() => detected,
+            Some(o) => o.clock(&m.force, self.state.contact_clock, dt),
+        };
+        let k1 = onset.map_or(link.k1, |o| o.gain(&link.k1, contact_clock));
         Stage {
             m,
+            estimation,
             r,
             link: signals,
             k1,
@@ -219,11 +303,10 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     }
 
     /// The commit stage: the output check and limit, then (only if those pass) the
-    /// adaptation, which fails without changing the weights, then the new state. `m` is the
-    /// measurement as given (the impedance residual uses the measured force).
+    /// adaptation, which fails without changing the weights, then the new state. The
+    /// impedance residual uses the force the law acted on.
     fn commit(
         &mut self,
-        m: &Measurement<N>,
         stage: &Stage<N>,
         step: LawStep<N>,
         dt: f64,
@@ -251,7 +334,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             e: d.e,
             e_dot: d.e_dot,
             z: d.z,
-            impedance_residual: link.target.residual(&d.e, &d.e_dot, &m.force),
+            impedance_residual: link.target.residual(&d.e, &d.e_dot, &stage.m.force),
             weight_norms: self
                 .compensation
                 .learning()
@@ -262,7 +345,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             ..step.diagnostics
         };
         self.state = LoopState {
-            force_rate: d.force_rate,
+            estimation: stage.estimation,
             blend: stage.blend,
             contact_clock: stage.contact_clock,
             actuator: step.actuator,
@@ -271,7 +354,8 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     }
 }
 
-/// Rejects non-finite measurements and references and a non-positive or non-finite `dt`.
+/// Rejects non-finite measurements and references and a non-positive or non-finite `dt`
+/// (each failure named by its field in the measurement).
 fn check_inputs<const N: usize>(
     m: &Measurement<N>,
     r: &Reference<N>,
@@ -291,6 +375,16 @@ fn check_inputs<const N: usize>(
                 .is_none_or(|t| finite(&t.link_position) && finite(&t.jacobian)),
             "measurement.actuator.transmission",
         ),
+    ];
+    match checks.iter().find(|(ok, _)| !ok) {
+        Some((_, field)) => Err(ControlError::BadInput { field }),
+        None => check_reference(r, dt),
+    }
+}
+
+/// Rejects a non-finite reference and a non-positive or non-finite `dt`.
+fn check_reference<const N: usize>(r: &Reference<N>, dt: f64) -> Result<(), ControlError> {
+    let checks = [
         (finite(&r.q), "reference.q"),
         (finite(&r.qd), "reference.qd"),
         (finite(&r.qdd), "reference.qdd"),

@@ -37,6 +37,10 @@ pub enum ControlError {
     /// The link model failed (e.g. a task-space view near a singularity).
     #[error("link model: {0}")]
     Model(#[from] ModelError),
+    /// The estimation stage refused its configuration or a sample (the controller state is
+    /// left untouched).
+    #[error("estimation: {0}")]
+    Estimation(#[from] crate::estimation::EstimationError),
     /// The neural network failed.
     #[error("neural network: {0}")]
     Network(#[from] rbfnn::RbfError),

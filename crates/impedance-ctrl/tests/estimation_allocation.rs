@@ -74,6 +74,7 @@ fn stage_step_allocates_nothing() {
             actuator: Some(RawActuator {
                 position: Vector2::new(t, 0.0),
                 velocity: None,
+                transmission: None,
             }),
             force: Vector2::new(0.0, if (k / 30) % 2 == 1 { 2.0 } else { 0.0 }),
         }

@@ -23,6 +23,7 @@ fn sample(k: usize) -> RawSample<2> {
         actuator: Some(RawActuator {
             position: Vector2::new(1.1 * t.cos(), 0.3),
             velocity: Some(Vector2::new(-1.1 * t.sin(), 0.0)),
+            transmission: None,
         }),
         force: Vector2::new(0.0, (3.0 * t).sin().max(0.0) * 7.0),
     }
@@ -207,7 +208,11 @@ proptest! {
             let s = RawSample {
                 position: v(),
                 velocity: None,
-                actuator: Some(RawActuator { position: v(), velocity: None }),
+                actuator: Some(RawActuator {
+                    position: v(),
+                    velocity: None,
+                    transmission: None,
+                }),
                 force: v(),
             };
             match stage.step(&s, dt) {

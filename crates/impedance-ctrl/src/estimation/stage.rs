@@ -9,6 +9,7 @@ use super::error::{EstimationError, finite, period};
 use super::observer::{AlphaBeta, AlphaBetaGamma};
 use super::tare::BiasTare;
 use crate::ForceRate;
+use crate::signals::{ActuatorState, Measurement, Transmission};
 
 /// Where the velocities `ẋ`, `ϑ̇` come from.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -16,6 +17,11 @@ use crate::ForceRate;
 pub enum VelocitySource {
     /// The sample's measured velocities, passed through unchanged (and the positions too).
     Measured,
+    /// The backward difference `ẏ_k = (y_k − y_{k−1})/dt` of each position (0 at the first
+    /// sample, the robot starting at rest), positions passed through: the baseline a lab
+    /// starts with, not the answer. On an encoder of step `δ` its noise is a count per period
+    /// (`δ/dt`), and it lags by half a period ([`docs/math.md`](crate::math) §6.1).
+    BackwardDifference,
     /// Estimated from the positions by the α-β-γ observer, which also filters the positions
     /// ([`docs/math.md`](crate::math) §6.1; 100 rad/s suits the `lab` link encoders, 50 rad/s the `harsh`).
     Observed {
@@ -76,13 +82,17 @@ impl EstimationConfig {
     }
 }
 
-/// The actuator part of a raw sample: `ϑ` and, if measured, `ϑ̇`.
+/// The actuator part of a raw sample: `ϑ`, if measured `ϑ̇`, and for SEAs on the joints the
+/// joint angles and Jacobian as read ([`Transmission`], passed to the law as given).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RawActuator<const N: usize> {
     /// Actuator position `ϑ` as read (quantised).
     pub position: SVector<f64, N>,
     /// Measured `ϑ̇`, when the rig measures it.
     pub velocity: Option<SVector<f64, N>>,
+    /// Where the SEAs act on the joints: the measured joint angles and `J` at them; `None`
+    /// for the task-level SEA.
+    pub transmission: Option<Transmission<N>>,
 }
 
 /// One raw sample: what the rig reads.
@@ -96,6 +106,23 @@ pub struct RawSample<const N: usize> {
     pub actuator: Option<RawActuator<N>>,
     /// The force sensor's reading.
     pub force: SVector<f64, N>,
+}
+
+impl<const N: usize> RawSample<N> {
+    /// The sample of a measurement: its positions, force and actuator, with its velocities
+    /// when `with_velocities` (a rig that measures them), else none (positions only).
+    pub fn of(m: &Measurement<N>, with_velocities: bool) -> Self {
+        Self {
+            position: m.x,
+            velocity: with_velocities.then_some(m.x_dot),
+            actuator: m.actuator.map(|a| RawActuator {
+                position: a.theta,
+                velocity: with_velocities.then_some(a.theta_dot),
+                transmission: a.transmission,
+            }),
+            force: m.force,
+        }
+    }
 }
 
 /// The estimated actuator state `ϑ`, `ϑ̇`.
@@ -125,10 +152,29 @@ pub struct Estimate<const N: usize> {
     pub contact: Option<f64>,
 }
 
+impl<const N: usize> Estimate<N> {
+    /// The measurement the laws take: the estimated positions, rates and force, with the
+    /// transmission of the sample it was estimated from.
+    pub fn measurement(&self, sample: &RawSample<N>) -> Measurement<N> {
+        Measurement {
+            x: self.position,
+            x_dot: self.velocity,
+            actuator: self.actuator.map(|a| ActuatorState {
+                theta: a.position,
+                theta_dot: a.velocity,
+                transmission: sample.actuator.and_then(|r| r.transmission),
+            }),
+            force: self.force,
+        }
+    }
+}
+
 /// How one position channel (link or actuator) is estimated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum PositionChannel<const N: usize> {
     Measured,
+    /// The previous position (`None` before the first sample).
+    Differenced(Option<SVector<f64, N>>),
     Observed(AlphaBetaGamma<N>),
 }
 
@@ -145,6 +191,9 @@ impl<const N: usize> PositionChannel<N> {
         };
         Ok(match source {
             VelocitySource::Measured => (Self::Measured, Self::Measured),
+            VelocitySource::BackwardDifference => {
+                (Self::Differenced(None), Self::Differenced(None))
+            }
             VelocitySource::Observed {
                 bandwidth,
                 actuator_bandwidth,
@@ -170,6 +219,10 @@ impl<const N: usize> PositionChannel<N> {
             Self::Measured => {
                 let v = velocity.ok_or(EstimationError::MissingVelocity { field })?;
                 Ok(((*position, *v), *self))
+            }
+            Self::Differenced(last) => {
+                let rate = last.map_or_else(SVector::zeros, |l| (position - l) / dt);
+                Ok(((*position, rate), Self::Differenced(Some(*position))))
             }
             Self::Observed(o) => {
                 let (x, next) = o.update(position, dt)?;
@@ -255,6 +308,12 @@ impl<const N: usize> EstimationStage<N> {
     /// The configuration.
     pub fn config(&self) -> &EstimationConfig {
         &self.config
+    }
+
+    /// Whether the stage detects contact ([`Estimate::contact`] then comes from its
+    /// [`ContactDetector`]).
+    pub fn detects_contact(&self) -> bool {
+        self.contact.is_some()
     }
 
     /// The force sensor's bias estimate so far (`None` without a tare or before the first

@@ -2,10 +2,8 @@
 //! the command of the consistent SEA law's virtual control; NN weights adapt on `z`. With a
 //! contact-onset schedule `K_1(t)` replaces `K_1` ([`docs/math.md`](crate::math) §3.5).
 
-use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
-use super::consistent_sea::scheduled_gain;
 use super::sea::ActuatorLoop;
 use super::{LawStep, LinkSettings, LinkTerms, RigidGains, Signals, rigid_lyapunov};
 use crate::compensation::Estimate;
@@ -73,14 +71,9 @@ impl ConsistentRigidConfig {
 }
 
 impl<const N: usize> ConsistentRigid<N> {
-    /// `K_1` at this sample and the contact clock after it.
-    pub(crate) fn link_gain(
-        &self,
-        force: &SVector<f64, N>,
-        clock: Option<f64>,
-        dt: f64,
-    ) -> (SMatrix<f64, N, N>, Option<f64>) {
-        scheduled_gain(self.contact_onset.as_ref(), &self.link.k1, force, clock, dt)
+    /// The contact-onset schedule, if any.
+    pub fn contact_onset(&self) -> Option<&ContactOnset<N>> {
+        self.contact_onset.as_ref()
     }
 
     /// One step of the law.

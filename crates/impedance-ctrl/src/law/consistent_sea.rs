@@ -224,17 +224,6 @@ impl<const N: usize> ConsistentSea<N> {
             - self.p * a.theta_tilde
     }
 
-    /// `K_1` at this sample and the contact clock after it: `K_1(t)` with a schedule
-    /// ([`ContactOnset`]), else `K_1`.
-    pub(crate) fn link_gain(
-        &self,
-        force: &SVector<f64, N>,
-        clock: Option<f64>,
-        dt: f64,
-    ) -> (SMatrix<f64, N, N>, Option<f64>) {
-        scheduled_gain(self.contact_onset.as_ref(), &self.link.k1, force, clock, dt)
-    }
-
     /// One step of the law.
     pub(crate) fn step(
         &self,
@@ -303,21 +292,4 @@ pub(crate) fn initial_position<const N: usize>(
         &m.sea_link_position(),
         &m.sea_actuator_force(&(h + m.force - s.k1 * s.link.z)),
     )
-}
-
-/// `K_1(t)` of an optional schedule and the contact clock after this sample.
-pub(crate) fn scheduled_gain<const N: usize>(
-    onset: Option<&ContactOnset<N>>,
-    k1: &SMatrix<f64, N, N>,
-    force: &SVector<f64, N>,
-    clock: Option<f64>,
-    dt: f64,
-) -> (SMatrix<f64, N, N>, Option<f64>) {
-    match onset {
-        Some(onset) => {
-            let clock = onset.clock(force, clock, dt);
-            (onset.gain(k1, clock), clock)
-        }
-        None => (*k1, None),
-    }
 }

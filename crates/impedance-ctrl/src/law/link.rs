@@ -6,7 +6,7 @@ use nalgebra::{SMatrix, SVector};
 use crate::ControlError;
 use crate::compensation::CompensationInput;
 use crate::config::{ImpedanceConfig, RobustConfig, RobustShape};
-use crate::impedance::{ForceRate, ImpedanceTarget};
+use crate::impedance::ImpedanceTarget;
 use crate::matrix_spec::{MatrixSpec, non_negative, positive};
 use crate::signals::{Measurement, Reference};
 
@@ -83,26 +83,22 @@ pub(crate) struct LinkSignals<const N: usize> {
     pub(crate) z: SVector<f64, N>,
     /// `Z = [x, ẋ, A, Ȧ]`, where the compensation is evaluated.
     pub(crate) input: CompensationInput<N>,
-    /// The force-rate filter after this step.
-    pub(crate) force_rate: ForceRate<N>,
 }
 
 impl<const N: usize> LinkTerms<N> {
     /// `e, ė`, `A = ẋ_d − T e + τ_rl`, `Ȧ = ẍ_d − T ė + τ̇_rl`, `z = ẋ − A`, with `τ̇_rl`
-    /// from the force-rate filter `force_rate`.
+    /// from the force rate `rate` (the estimation stage's `τ̇_f`).
     pub(crate) fn signals(
         &self,
         m: &Measurement<N>,
         r: &Reference<N>,
-        force_rate: &ForceRate<N>,
-        dt: f64,
+        rate: &SVector<f64, N>,
     ) -> LinkSignals<N> {
         let target = &self.target;
         let e = m.x - r.q;
         let e_dot = m.x_dot - r.qd;
-        let (rate, force_rate) = force_rate.estimate(&m.force, dt);
         let a = r.qd - target.t * e + target.tau_rl(&m.force);
-        let a_dot = r.qdd - target.t * e_dot + target.tau_rl(&rate);
+        let a_dot = r.qdd - target.t * e_dot + target.tau_rl(rate);
         LinkSignals {
             e,
             e_dot,
@@ -113,7 +109,6 @@ impl<const N: usize> LinkTerms<N> {
                 a,
                 a_dot,
             },
-            force_rate,
         }
     }
 

@@ -38,6 +38,7 @@ use serde::{Deserialize, Serialize};
 use crate::ControlError;
 use crate::compensation::Estimate;
 use crate::config::Form;
+use crate::contact_onset::ContactOnset;
 use crate::impedance::ImpedanceTarget;
 use crate::matrix_spec::MatrixSpec;
 use crate::signals::{Diagnostics, Measurement, Reference};
@@ -172,19 +173,13 @@ impl<const N: usize> Law<N> {
         }
     }
 
-    /// `K_1` at this sample and the contact clock after it (a schedule applies to the
-    /// consistent laws only).
-    pub(crate) fn link_gain(
-        &self,
-        force: &SVector<f64, N>,
-        clock: Option<f64>,
-        dt: f64,
-    ) -> (SMatrix<f64, N, N>, Option<f64>) {
+    /// The contact-onset schedule of `K_1` (the consistent laws only: the literal laws keep
+    /// A9 and A15 as printed).
+    pub fn contact_onset(&self) -> Option<&ContactOnset<N>> {
         match self {
-            Self::ConsistentSea(l) => l.link_gain(force, clock, dt),
-            Self::ConsistentRigid(l) => l.link_gain(force, clock, dt),
-            Self::LiteralSea(l) => (l.link.k1, None),
-            Self::LiteralRigid(l) => (l.link.k1, None),
+            Self::ConsistentSea(l) => l.contact_onset(),
+            Self::ConsistentRigid(l) => l.contact_onset(),
+            Self::LiteralSea(_) | Self::LiteralRigid(_) => None,
         }
     }
 
