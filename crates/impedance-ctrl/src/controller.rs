@@ -104,9 +104,15 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     /// in ([`ImpedanceController::step_sample`]), every rate, the filtered force and the time
     /// in contact estimated ([`docs/math.md`](crate::math) §6). With a contact detector, the
     /// detector's clock drives the contact-onset schedule in place of its force threshold.
-    pub fn with_estimation(mut self, config: EstimationConfig) -> Result<Self, ControlError> {
-        self.state.estimation = EstimationStage::new(config)?;
-        Ok(self)
+    pub fn with_estimation(self, config: EstimationConfig) -> Result<Self, ControlError> {
+        Ok(self.with_estimation_stage(EstimationStage::new(config)?))
+    }
+
+    /// The same controller with the (validated, not yet started) estimation stage `stage`
+    /// ([`ImpedanceController::with_estimation`]).
+    pub fn with_estimation_stage(mut self, stage: EstimationStage<N>) -> Self {
+        self.state.estimation = stage;
+        self
     }
 
     /// The estimation stage (e.g. its force-bias estimate, [`EstimationStage::bias`]).

@@ -19,6 +19,7 @@ mod plant;
 
 pub use plant::{ActuatorSignals, ContactGuard, LoopPlant, PlantSignals};
 
+use impedance_ctrl::estimation::RawSample;
 use impedance_ctrl::{
     ControlError, Diagnostics, ImpedanceController, LinkCompensation, Measurement, Reference,
 };
@@ -48,10 +49,11 @@ pub trait SampledController<const N: usize> {
         dt: f64,
     ) -> Result<Option<SVector<f64, N>>, ControlError>;
 
-    /// The command to hold over `[t_k, t_k + dt)`.
+    /// The command to hold over `[t_k, t_k + dt)` from the sensors' raw sample (positions,
+    /// velocities where the rig measures them, the force as read).
     fn step(
         &mut self,
-        m: &Measurement<N>,
+        s: &RawSample<N>,
         r: &Reference<N>,
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError>;
@@ -72,11 +74,11 @@ impl<L: LinkCompensation<N>, const N: usize> SampledController<N> for ImpedanceC
 
     fn step(
         &mut self,
-        m: &Measurement<N>,
+        s: &RawSample<N>,
         r: &Reference<N>,
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError> {
-        ImpedanceController::step(self, m, r, dt)
+        ImpedanceController::step_sample(self, s, r, dt)
     }
 
     fn diagnostics(&self) -> Diagnostics<N> {
@@ -96,11 +98,11 @@ impl<C: SampledController<N> + ?Sized, const N: usize> SampledController<N> for 
 
     fn step(
         &mut self,
-        m: &Measurement<N>,
+        s: &RawSample<N>,
         r: &Reference<N>,
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError> {
-        (**self).step(m, r, dt)
+        (**self).step(s, r, dt)
     }
 
     fn diagnostics(&self) -> Diagnostics<N> {
@@ -211,8 +213,8 @@ pub struct LoopSample<'a, const N: usize> {
     pub t: f64,
     /// The exact (noise-free) measurement.
     pub truth: &'a Measurement<N>,
-    /// The measurement the controller received (after the rig's sensors and any noise).
-    pub measured: &'a Measurement<N>,
+    /// The sample the controller received (after the rig's sensors and any noise).
+    pub measured: &'a RawSample<N>,
     /// The contact at `t_k`.
     pub contact: &'a Contact<N>,
     /// The reference at `t_k`.
@@ -382,7 +384,7 @@ struct Noise {
 }
 
 impl Noise {
-    fn perturb<const N: usize>(&mut self, m: &mut Measurement<N>) {
+    fn perturb<const N: usize>(&mut self, m: &mut RawSample<N>) {
         let rng = &mut self.rng;
         let mut add = |v: &mut SVector<f64, N>, sd: f64| {
             if sd > 0.0 {
@@ -391,8 +393,10 @@ impl Noise {
                 });
             }
         };
-        add(&mut m.x, self.cfg.position);
-        add(&mut m.x_dot, self.cfg.velocity);
+        add(&mut m.position, self.cfg.position);
+        if let Some(v) = &mut m.velocity {
+            add(v, self.cfg.velocity);
+        }
         add(&mut m.force, self.cfg.force);
     }
 }
@@ -470,12 +474,12 @@ where
             cfg,
             rng: ChaCha8Rng::seed_from_u64(cfg.seed),
         });
-        let (_, mut m0) = rig.sense(plant, &plant.at_rest(q0, None));
+        let (_, mut s0) = rig.sense(plant, &plant.at_rest(q0, None));
         if let Some(n) = &mut noise {
-            n.perturb(&mut m0);
+            n.perturb(&mut s0);
         }
         let start = controller
-            .initial_actuator_position(&m0, &trajectory.at(0.0), dt)
+            .initial_actuator_position(&at_rest(&s0), &trajectory.at(0.0), dt)
             .map_err(|source| LoopError::Control { t: 0.0, source })?;
         rig.restart();
         let state = plant.at_rest(q0, start);
@@ -499,21 +503,21 @@ where
     pub fn step<O: Observer<N>>(&mut self, observer: &mut O) -> Result<(), LoopError> {
         let (k, dt) = (self.k, self.period);
         let t = k as f64 * dt;
-        let (truth, mut m) = self.rig.sense(self.plant, &self.state);
+        let (truth, mut sample) = self.rig.sense(self.plant, &self.state);
         if let Some(n) = &mut self.noise {
-            n.perturb(&mut m);
+            n.perturb(&mut sample);
         }
         let reference = self.trajectory.at(t);
         let command = self
             .controller
-            .step(&m, &reference, dt)
+            .step(&sample, &reference, dt)
             .map_err(|source| LoopError::Control { t, source })?;
         let actuated = self.rig.actuate(&command);
         observer.observe(&LoopSample {
             k,
             t,
             truth: &truth,
-            measured: &m,
+            measured: &sample,
             contact: &self.plant.contact(&self.state),
             reference: &reference,
             command: &command,
@@ -565,6 +569,21 @@ where
     /// The controller, the run over.
     pub fn into_controller(self) -> C {
         self.controller
+    }
+}
+
+/// The measurement of the first sample `s`, the robot at rest: its velocities, where it
+/// has none, are 0.
+fn at_rest<const N: usize>(s: &RawSample<N>) -> Measurement<N> {
+    Measurement {
+        x: s.position,
+        x_dot: s.velocity.unwrap_or_else(SVector::zeros),
+        actuator: s.actuator.map(|a| impedance_ctrl::ActuatorState {
+            theta: a.position,
+            theta_dot: a.velocity.unwrap_or_else(SVector::zeros),
+            transmission: a.transmission,
+        }),
+        force: s.force,
     }
 }
 

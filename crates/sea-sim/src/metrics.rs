@@ -418,7 +418,7 @@ mod tests {
             k,
             t,
             truth: &truth,
-            measured: &truth,
+            measured: &impedance_ctrl::estimation::RawSample::of(&truth, true),
             contact: &contact,
             reference: &Reference {
                 q: Vector1::new(x_d),

@@ -1,5 +1,6 @@
 //! The closed loop against the open-loop plant, and its determinism.
 
+use impedance_ctrl::estimation::RawSample;
 use impedance_ctrl::{ControlError, Diagnostics, Measurement, Reference};
 use impedance_ctrl::{ImpedanceController, ModelCompensation};
 use nalgebra::{SVector, Vector2};
@@ -34,7 +35,7 @@ impl SampledController<2> for Zero {
     }
     fn step(
         &mut self,
-        _: &Measurement<2>,
+        _: &RawSample<2>,
         _: &Reference<2>,
         _: f64,
     ) -> Result<SVector<f64, 2>, ControlError> {

@@ -2,6 +2,7 @@
 //! loop written out here (measure the plant exactly, command, hold, integrate the period in
 //! RK4 substeps) against `closed_loop::run` and a scenario run on `preset = "exact"`.
 
+use impedance_ctrl::estimation::RawSample;
 use impedance_ctrl::{
     ActuatorState, ImpedanceController, Measurement, ModelCompensation, NnCompensation,
     Transmission,
@@ -78,7 +79,9 @@ where
     for k in 0..steps {
         let t = k as f64 * dt;
         let m = measure(&arm, &wall, &y, joint);
-        let u = controller.step(&m, &traj.at(t), dt).unwrap();
+        let u = controller
+            .step(&RawSample::of(&m, true), &traj.at(t), dt)
+            .unwrap();
         out.0.push((m.x, m.x_dot, u));
         let t1 = (k + 1) as f64 * dt;
         y = rk4_substeps(&mut |_, s| plant.derivative(s, &u), t, &y, t1, 10).unwrap();

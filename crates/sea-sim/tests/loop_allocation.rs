@@ -6,6 +6,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+use impedance_ctrl::estimation::{ContactConfig, EstimationConfig, ForceSource, VelocitySource};
 use impedance_ctrl::{ImpedanceController, NnCompensation};
 use sea_dynamics::{Elbow, InverseKinematics, JointSeaPlant, PaperPlant, PlanarTwoLink, Sea, Wall};
 use sea_sim::closed_loop::{
@@ -79,7 +80,24 @@ fn allocations_of_run<P: LoopPlant<2>>(
         .unwrap();
     let params = ctrl.validate::<2>().unwrap();
     let nn = NnCompensation::<2, 9>::new(&nn).unwrap();
-    let mut controller = ImpedanceController::new(params, nn);
+    // On a rig, every part of the estimation stage is on: observers, tare and detector.
+    let estimation = match rig {
+        None => EstimationConfig::pass_through(ctrl.force_rate_time_constant),
+        Some(_) => EstimationConfig {
+            velocities: VelocitySource::Observed {
+                bandwidth: 300.0,
+                actuator_bandwidth: Some(3000.0),
+            },
+            force: ForceSource::Raw {
+                rate_time_constant: ctrl.force_rate_time_constant,
+            },
+            tare_window: Some(0.05),
+            contact: Some(ContactConfig::above_noise(1e-3, 0.005, 1e-3)),
+        },
+    };
+    let mut controller = ImpedanceController::new(params, nn)
+        .with_estimation(estimation)
+        .unwrap();
     let arm = PlanarTwoLink::paper();
     let q0 = arm
         .inverse(&nalgebra::Vector2::new(0.85, 0.1), Elbow::Positive)

@@ -1,5 +1,6 @@
 //! The rig against the definitions of its sensors and actuator, through the closed loop.
 
+use impedance_ctrl::estimation::RawSample;
 use impedance_ctrl::{ControlError, Diagnostics, Measurement, Reference};
 use nalgebra::{SVector, Vector2};
 use rand::SeedableRng;
@@ -15,8 +16,8 @@ use sea_sim::integrate::Rk4;
 use sea_sim::open_loop::{Solver, simulate};
 use sea_sim::reference::HarmonicTrajectory;
 use sea_sim::rig::{
-    ActuatorLimits, BackwardDifference, Delay, Encoder, Estimator, ForceSensor, ForceSensorConfig,
-    Preset, RawSample, Rig, RigSettings, SensorsConfig, Velocities,
+    ActuatorLimits, Delay, Encoder, ForceSensor, ForceSensorConfig, Preset, Rig, RigSettings,
+    SensorsConfig, Velocities,
 };
 use sea_sim::scenario::{PlantMismatch, Scenario, Variant};
 
@@ -145,30 +146,6 @@ fn force_sensor_bias_noise_and_resolution_follow_their_definitions() {
 }
 
 #[test]
-fn backward_difference_is_exact_on_a_ramp() {
-    let mut est = BackwardDifference::<2>::default();
-    let period = 1e-3;
-    let sample = |k: usize| RawSample {
-        joints: Vector2::new(0.5, -0.25) * (k as f64 * period),
-        actuator: Some(Vector2::new(2.0, 1.0) * (k as f64 * period)),
-        force: Vector2::new(1.0, 2.0),
-    };
-    let first = est.estimate(&sample(0), period);
-    assert_eq!(first.joint_rates, Vector2::zeros());
-    for k in 1..10 {
-        let e = est.estimate(&sample(k), period);
-        assert!((e.joint_rates - Vector2::new(0.5, -0.25)).amax() < 1e-9);
-        assert!((e.actuator_rates.unwrap() - Vector2::new(2.0, 1.0)).amax() < 1e-9);
-        assert_eq!(e.force, Vector2::new(1.0, 2.0));
-    }
-    est.reset();
-    assert_eq!(
-        est.estimate(&sample(20), period).joint_rates,
-        Vector2::zeros()
-    );
-}
-
-#[test]
 fn delay_queue_returns_the_command_of_k_samples_ago() {
     for d in 0..4 {
         let mut delay = Delay::<1>::new(d);
@@ -198,7 +175,7 @@ impl SampledController<2> for StepCommand {
     }
     fn step(
         &mut self,
-        _: &Measurement<2>,
+        _: &RawSample<2>,
         _: &Reference<2>,
         _: f64,
     ) -> Result<SVector<f64, 2>, ControlError> {
@@ -219,7 +196,7 @@ impl SampledController<2> for StepCommand {
 struct Applied {
     applied: Vec<Vector2<f64>>,
     saturated: Vec<bool>,
-    measured: Vec<Measurement<2>>,
+    measured: Vec<RawSample<2>>,
     truth: Vec<Measurement<2>>,
 }
 
@@ -375,13 +352,15 @@ fn task_position_is_the_kinematics_of_the_quantised_joint_angles() {
         let q = arm.inverse(&truth.x, Elbow::Positive).unwrap();
         let measured_q = q.map(|v| delta * (v / delta).round());
         let x = sea_dynamics::Kinematics::forward(&arm, &measured_q);
-        assert!((m.x - x).amax() < 1e-12, "{} vs {}", m.x, x);
-        assert_ne!(m.x, truth.x);
+        assert!((m.position - x).amax() < 1e-12, "{} vs {}", m.position, x);
+        assert_ne!(m.position, truth.x);
     }
 }
 
+/// A rig without tachometers hands the controller positions only: no velocity, link or
+/// actuator, and the actuator position in whole counts of its encoder.
 #[test]
-fn estimated_velocities_are_the_differences_of_the_measured_positions() {
+fn an_estimating_rig_samples_positions_only() {
     let settings = RigSettings {
         joints: Encoder::rotary(1 << 17, 0.0),
         motors: Encoder {
@@ -392,24 +371,19 @@ fn estimated_velocities_are_the_differences_of_the_measured_positions() {
         ..RigSettings::exact()
     };
     let seen = run_step(&paper_plant(), &settings, 0, Vector2::zeros(), 200);
-    let arm = PlanarTwoLink::paper();
-    for k in 1..seen.measured.len() {
-        let (now, before) = (&seen.measured[k], &seen.measured[k - 1]);
-        let qj = |m: &Measurement<2>| arm.inverse(&m.x, Elbow::Positive).unwrap();
-        let rates = (qj(now) - qj(before)) / 1e-3;
-        let xd = sea_dynamics::Kinematics::jacobian(&arm, &qj(now)) * rates;
-        assert!(
-            (now.x_dot - xd).amax() < 1e-6,
-            "sample {k}: {} vs {}",
-            now.x_dot,
-            xd
-        );
-        let a = (now.actuator.unwrap(), before.actuator.unwrap());
-        let theta_rate = (a.0.theta - a.1.theta) / 1e-3;
-        assert!((a.0.theta_dot - theta_rate).amax() < 1e-9);
-        let counts = a.0.theta / 1e-6;
+    for s in &seen.measured {
+        assert_eq!(s.velocity, None);
+        let a = s.actuator.unwrap();
+        assert_eq!(a.velocity, None);
+        let counts = a.position / 1e-6;
         assert!((counts - counts.map(f64::round)).amax() < 1e-6);
     }
+    let measured = RigSettings {
+        velocities: Velocities::Measured { noise: 0.0 },
+        ..settings
+    };
+    let seen = run_step(&paper_plant(), &measured, 0, Vector2::zeros(), 10);
+    assert!(seen.measured.iter().all(|s| s.velocity.is_some()));
 }
 
 /// The paper scenario on `preset` for `duration` s.

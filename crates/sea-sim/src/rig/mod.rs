@@ -4,9 +4,10 @@
 //! Sensing ([`Rig::sense`]): link-side joint encoders ([`Encoder`], counts per revolution,
 //! optional white noise), the task-space position being the forward kinematics of the
 //! *measured* joint angles; motor-side encoders on the actuator position `ϑ`; velocities either
-//! measured (the exact rates plus white noise) or estimated from the positions alone by an
-//! [`Estimator`] (the [`BackwardDifference`] baseline by default); a [`ForceSensor`] with a
-//! first-order bandwidth, a constant bias, white noise and a resolution. Actuation
+//! measured (the exact rates plus white noise) or not at all (the controller's estimation
+//! stage then estimates them from the positions, `impedance_ctrl::estimation`); a
+//! [`ForceSensor`] with a first-order bandwidth, a constant bias, white noise and a
+//! resolution. Actuation
 //! ([`Rig::actuate`]): a [`Delay`] of whole control periods between sampling and the command
 //! reaching the plant, then an [`Actuator`] that saturates and slews.
 //!
@@ -19,11 +20,11 @@ mod actuator;
 mod config;
 mod delay;
 mod encoder;
-mod estimate;
 mod force;
 mod report;
 
 use impedance_ctrl::Measurement;
+use impedance_ctrl::estimation::RawSample;
 use nalgebra::SVector;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -33,7 +34,6 @@ pub use actuator::{Actuated, Actuator, ActuatorLimits};
 pub use config::{Preset, SensorValues, SensorsConfig, VelocitySource};
 pub use delay::Delay;
 pub use encoder::{Encoder, quantise};
-pub use estimate::{BackwardDifference, Estimate, Estimator, RawSample};
 pub use force::{ForceSensor, ForceSensorConfig};
 pub use report::{ActuatorMetrics, ActuatorObserver, RigRow, rig_rows, rig_table};
 
@@ -49,7 +49,7 @@ pub enum Velocities {
         /// The noise (0 = exact).
         noise: f64,
     },
-    /// Estimated from the positions alone.
+    /// Not measured: the controller receives positions only and estimates the rates.
     Estimated,
 }
 
@@ -164,34 +164,20 @@ impl<const N: usize> RigSettings<N> {
 /// A rig at work: its settings and everything they keep between samples.
 pub struct Rig<const N: usize> {
     settings: RigSettings<N>,
-    period: f64,
     rng: ChaCha8Rng,
     force: ForceSensor<N>,
-    estimator: Box<dyn Estimator<N>>,
     delay: Delay<N>,
     actuator: Actuator<N>,
 }
 
 impl<const N: usize> Rig<N> {
-    /// The rig of `settings` sampled every `period` (s), estimating rates (where it does) with
-    /// the [`BackwardDifference`] baseline.
+    /// The rig of `settings` sampled every `period` (s).
     pub fn new(settings: &RigSettings<N>, period: f64) -> Result<Self, RigError> {
-        Self::with_estimator(settings, period, Box::new(BackwardDifference::default()))
-    }
-
-    /// The rig of `settings` with `estimator` between the raw samples and the measurement.
-    pub fn with_estimator(
-        settings: &RigSettings<N>,
-        period: f64,
-        estimator: Box<dyn Estimator<N>>,
-    ) -> Result<Self, RigError> {
         settings.validate()?;
         Ok(Self {
             settings: *settings,
-            period,
             rng: ChaCha8Rng::seed_from_u64(settings.seed),
             force: ForceSensor::new(settings.force, period),
-            estimator,
             delay: Delay::new(settings.delay),
             actuator: Actuator::new(settings.actuator, period),
         })
@@ -202,26 +188,28 @@ impl<const N: usize> Rig<N> {
         &self.settings
     }
 
-    /// Forgets the history of the sensors' filters and the estimator (the noise stream goes
-    /// on): the next sample is treated as the first.
+    /// Forgets the history of the sensors' filters (the noise stream goes on): the next
+    /// sample is treated as the first.
     pub fn restart(&mut self) {
         self.force.reset();
-        self.estimator.reset();
     }
 
-    /// `(exact, measured)` of `plant` at `y`. The exact rig hands the exact measurement on
-    /// untouched.
+    /// `(exact, sampled)` of `plant` at `y`: the exact measurement, and the raw sample the
+    /// controller receives (without velocities when the rig estimates them). The exact rig
+    /// hands the exact measurement on untouched.
     pub fn sense<P: LoopPlant<N>>(
         &mut self,
         plant: &P,
         y: &P::State,
-    ) -> (Measurement<N>, Measurement<N>) {
+    ) -> (Measurement<N>, RawSample<N>) {
         let exact = plant.signals(y);
         let truth = plant.measurement(&exact);
         if self.settings.senses_exactly() {
-            return (truth, truth);
+            return (truth, RawSample::of(&truth, true));
         }
-        (truth, plant.measurement(&self.read(&exact)))
+        let measured = plant.measurement(&self.read(&exact));
+        let rates_measured = matches!(self.settings.velocities, Velocities::Measured { .. });
+        (truth, RawSample::of(&measured, rates_measured))
     }
 
     /// The sensors' readings of the exact signals `s`.
@@ -244,19 +232,6 @@ impl<const N: usize> Rig<N> {
             }
         }
         out.force = self.force.read(&s.force, rng);
-        if rates_noise.is_none() {
-            let raw = RawSample {
-                joints: out.joints,
-                actuator: out.actuator.map(|a| a.theta),
-                force: out.force,
-            };
-            let estimate = self.estimator.estimate(&raw, self.period);
-            out.joint_rates = estimate.joint_rates;
-            if let (Some(a), Some(rates)) = (&mut out.actuator, estimate.actuator_rates) {
-                a.theta_dot = rates;
-            }
-            out.force = estimate.force;
-        }
         out
     }
 

@@ -46,6 +46,10 @@ pub struct ScenarioConfig {
     pub sensors: Option<SensorsConfig>,
     /// The controller of every variant before its switches and overrides.
     pub controller: ControllerConfig,
+    /// Keys merged into the controller's estimation stage, which is matched to the sensors
+    /// otherwise (`crate::scenario::estimation`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimation: Option<toml::Table>,
     /// The network of the NN variants.
     pub nn: NnConfig,
     /// The joint SEAs of the `-joint-sea` variants (plant and law).
@@ -97,6 +101,9 @@ pub struct VariantOverride {
     /// Merged into `[nn]`.
     #[serde(default)]
     pub nn: Option<toml::Table>,
+    /// Merged into the estimation stage (after `[estimation]`).
+    #[serde(default)]
+    pub estimation: Option<toml::Table>,
     /// The variant is run to show how it fails: its failure does not fail the command
     /// (`sea-sim run` exits 0), and the table says it was expected.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
@@ -104,10 +111,18 @@ pub struct VariantOverride {
 }
 
 /// Merges `patch` into `base` key by key (tables recursively, other values replaced).
+///
+/// A patch table whose `kind` differs from the base's names another variant of a tagged enum
+/// (`actuator = { kind = "rigid" }`, `force = { kind = "raw", … }`): it replaces the base
+/// table whole, since the old variant's keys do not apply to the new one.
 pub(crate) fn merge(base: &mut toml::Table, patch: &toml::Table) {
     for (key, value) in patch {
         match (base.get_mut(key), value) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(p)) => merge(b, p),
+            (Some(toml::Value::Table(b)), toml::Value::Table(p))
+                if p.get("kind").is_none_or(|k| b.get("kind") == Some(k)) =>
+            {
+                merge(b, p)
+            }
             _ => {
                 base.insert(key.clone(), value.clone());
             }

@@ -3,6 +3,7 @@
 //! ([`Scenario::paper`], `scenarios/paper.toml`).
 
 mod config;
+pub mod estimation;
 mod family;
 mod params;
 mod variants;
@@ -10,6 +11,7 @@ mod variants;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use impedance_ctrl::estimation::{EstimationConfig, EstimationStage};
 use impedance_ctrl::{
     ActuatorConfig, ControllerConfig, ImpedanceController, JointSpace, Law as ValidatedLaw,
     LinkCompensation, ModelCompensation, NnCompensation, NnConfig, NnCoordinates,
@@ -357,6 +359,8 @@ impl Scenario {
             let (ctrl, nn) = self.variant_configs(v)?;
             ctrl.validate::<2>()
                 .map_err(|e| self.control_error(v, "controller", e))?;
+            EstimationStage::<2>::new(self.variant_estimation(v, &ctrl)?)
+                .map_err(|e| self.control_error(v, "estimation", e.into()))?;
             if v.law == Law::Nn {
                 NnCompensation::<2, 9>::new(&nn).map_err(|e| self.control_error(v, "nn", e))?;
             }
@@ -455,6 +459,46 @@ impl Scenario {
             }
         }
         Ok((ctrl, nn))
+    }
+
+    /// The estimation stage of variant `v` with the controller `ctrl`: matched to the sensors
+    /// ([`estimation::matched`]; `base = "pass-through"` in `[estimation]` starts from the
+    /// pass-through stage instead), then `[estimation]` and the variant's
+    /// `[overrides.<variant>.estimation]` merged into it key by key.
+    pub fn variant_estimation(
+        &self,
+        v: Variant,
+        ctrl: &ControllerConfig,
+    ) -> Result<EstimationConfig, ScenarioError> {
+        let c = &self.config;
+        let tau_c = ctrl.force_rate_time_constant;
+        let mut cfg = estimation::matched(&self.sensors(), tau_c, self.loop_config().period);
+        if let Some(table) = &c.estimation {
+            let mut patch = table.clone();
+            match patch.remove("base") {
+                None => {}
+                Some(toml::Value::String(b)) if b == "matched" => {}
+                Some(toml::Value::String(b)) if b == "pass-through" => {
+                    cfg = EstimationConfig::pass_through(tau_c);
+                }
+                Some(other) => {
+                    return Err(self.invalid(
+                        "estimation.base",
+                        format!("must be \"matched\" or \"pass-through\", got {other}"),
+                    ));
+                }
+            }
+            cfg = patched(&cfg, &patch).map_err(|e| self.invalid("estimation", e))?;
+        }
+        if let Some(patch) = c
+            .overrides
+            .get(&v.to_string())
+            .and_then(|o| o.estimation.as_ref())
+        {
+            cfg = patched(&cfg, patch)
+                .map_err(|e| self.invalid(format!("overrides.{v}.estimation"), e))?;
+        }
+        Ok(cfg)
     }
 
     /// Whether the scenario runs variant `v` to show how it fails (`expected_failure`).
@@ -566,11 +610,14 @@ impl Scenario {
         let params = ctrl
             .validate::<2>()
             .map_err(|e| self.control_error(v, "controller", e))?;
+        let estimation = EstimationStage::new(self.variant_estimation(v, &ctrl)?)
+            .map_err(|e| self.control_error(v, "estimation", e.into()))?;
         let setup = Setup {
             scenario: self,
             variant: v,
             q0,
             params,
+            estimation,
             wall,
             plant_arm,
             progress,
@@ -626,6 +673,7 @@ struct Setup<'a> {
     variant: Variant,
     q0: Vector2<f64>,
     params: ValidatedLaw<2>,
+    estimation: EstimationStage<2>,
     wall: Wall<2>,
     plant_arm: PlanarTwoLink,
     progress: &'a (dyn Fn(usize) + Sync),
@@ -689,8 +737,9 @@ impl Setup<'_> {
         O: closed_loop::Observer<2>,
     {
         let c = &self.scenario.config;
-        let mut controller =
-            ImpedanceController::new(self.params, compensation).record_weight_norms(true);
+        let mut controller = ImpedanceController::new(self.params, compensation)
+            .record_weight_norms(true)
+            .with_estimation_stage(self.estimation);
         let cfg = self.scenario.loop_config();
         let rig = self.scenario.sensors().settings(self.variant.actuation);
         let outcome = Rig::new(&rig, cfg.period)
