@@ -37,7 +37,7 @@ pub fn run(root: &Path, quick: bool, strict: bool, self_check: bool) -> Result<b
         Kind::Report => true,
     });
     report::print(&claims);
-    let extra = families::tables(&results, &root.join("docs/figures"))?;
+    let extra = families::tables(&settings, &results, &root.join("docs/figures"))?;
     report::write(
         root,
         &claims,

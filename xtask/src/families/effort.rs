@@ -389,7 +389,7 @@ fn effort_row(o: &Outcome, r: &Run, params: [&str; 2]) -> String {
 const HEAD: &str =
     "| free RMS (mm) | residual (%) | peak abs τ (N) | p99 abs τ (N) | p99 in contact (N) |\n";
 
-fn tables(r: &Results, dir: &Path) -> Result<String, Error> {
+fn tables(_: &Settings, r: &Results, dir: &Path) -> Result<String, Error> {
     let get = |id| {
         r.outcome(id)
             .ok_or_else(|| format!("experiment `{id}` did not run"))

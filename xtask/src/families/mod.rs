@@ -6,6 +6,7 @@ mod accuracy;
 mod adaptation;
 mod effort;
 mod impact;
+mod rig;
 mod robustness;
 mod sensing;
 
@@ -34,7 +35,7 @@ pub struct Family {
     pub claims: fn(&Settings) -> Vec<ClaimDef>,
     /// Markdown tables (and figures, written into the folder given) it adds after the claim
     /// table (may be empty).
-    pub tables: fn(&Results, &Path) -> Result<String, Error>,
+    pub tables: fn(&Settings, &Results, &Path) -> Result<String, Error>,
 }
 
 /// Every family, in report order.
@@ -45,6 +46,7 @@ pub const FAMILIES: &[Family] = &[
     robustness::FAMILY,
     effort::FAMILY,
     sensing::FAMILY,
+    rig::FAMILY,
 ];
 
 /// Every experiment of every family.
@@ -58,8 +60,8 @@ pub fn claims(s: &Settings) -> Vec<ClaimDef> {
 }
 
 /// Every family's tables, its figures written into `figures`.
-pub fn tables(r: &Results, figures: &Path) -> Result<String, Error> {
-    FAMILIES.iter().map(|f| (f.tables)(r, figures)).collect()
+pub fn tables(s: &Settings, r: &Results, figures: &Path) -> Result<String, Error> {
+    FAMILIES.iter().map(|f| (f.tables)(s, r, figures)).collect()
 }
 
 /// A metric of the stable nominal run of `variant` in experiment `exp` at `point`.
@@ -74,7 +76,7 @@ pub fn of(
 }
 
 /// No tables.
-fn no_tables(_: &Results, _: &Path) -> Result<String, Error> {
+fn no_tables(_: &Settings, _: &Results, _: &Path) -> Result<String, Error> {
     Ok(String::new())
 }
 

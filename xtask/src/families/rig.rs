@@ -1,0 +1,162 @@
+//! The lab rig (`[sensors]` presets of the scenario, `crate::rig` in sea-sim): every consistent
+//! variant on the paper run under `lab` and `harsh`, its controller's estimation stage matched
+//! to the sensors (`sea_sim::scenario::estimation`), every metric on the plant's true signals.
+//!
+//! The accuracy thresholds on `lab` are those the laws must meet there; they are targets, not
+//! gates: none of today's SEA laws meets them, and the estimation settings that let the rigid
+//! law meet its own were chosen on this very run, so it could not count as a gate. Without
+//! `--quick` the report also tabulates the baseline across the gated scenario family.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use sea_sim::rig::{Preset, rig_rows, rig_table};
+use sea_sim::scenario::{FamilyKind, Scenario};
+
+use super::{Family, Settings};
+use crate::Error;
+use crate::claims::{Bound, ClaimDef};
+use crate::experiment::{Experiment, Results};
+
+pub const FAMILY: Family = Family {
+    name: "rig",
+    experiments,
+    claims,
+    tables,
+};
+
+const LAB: &str = "paper-lab";
+const HARSH: &str = "paper-harsh";
+
+/// The consistent variants and their `lab` thresholds: free-space RMS (mm), impedance
+/// residual (%).
+const LAB_LIMITS: &[(&str, f64, f64)] = &[
+    ("model-consistent-sea", 10.0, 2.0),
+    ("model-consistent-rigid", 5.0, 1.0),
+    ("nn-consistent-rigid", 10.0, 2.0),
+    ("nn-consistent-sea", 20.0, 5.0),
+    ("model-consistent-joint-sea", 10.0, 2.0),
+    ("nn-consistent-joint-sea", 20.0, 5.0),
+];
+
+const LAB_WHY: &str = "Target: on a well-built lab rig (17-bit encoders, rates estimated, 0.1 N of \
+force noise with a 0.05 N bias, one period of delay, a 350 N actuator slewing at 50 kN/s) each law \
+should keep the accuracy it has with exact sensing, within 2-3x (the SEA laws a looser bound than \
+the rigid ones); a target, not a gate, since today's SEA laws do not meet it and the estimation \
+settings were chosen on this run.";
+
+const HARSH_WHY: &str = "Target: on a worn rig (14-bit encoders, 0.3 N of noise, 0.2 N of bias, \
+two periods of delay, 250 N) every law should at least stay stable; its accuracy is reported.";
+
+const SATURATION_WHY: &str = "Reported: the time an actuator axis spent at its limit on the rig \
+(the plant's true input), where the law's command asked for more than the actuator gives.";
+
+fn experiments(_: &Settings) -> Vec<Experiment> {
+    let variants: Vec<&'static str> = LAB_LIMITS.iter().map(|l| l.0).collect();
+    [(LAB, "lab"), (HARSH, "harsh")]
+        .into_iter()
+        .map(|(id, preset)| Experiment::new(id, &variants).set("sensors.preset", preset))
+        .collect()
+}
+
+/// 1 for a stable run of `variant` in `exp`, 0 for an unstable one.
+fn stable(exp: &'static str, variant: &'static str) -> impl Fn(&Results) -> Option<f64> {
+    move |r: &Results| {
+        r.run(exp, variant, &[])
+            .map(|run| f64::from(u8::from(run.summary.stable)))
+    }
+}
+
+fn claims(_: &Settings) -> Vec<ClaimDef> {
+    let mut out = Vec::new();
+    for &(variant, free_mm, res_pct) in LAB_LIMITS {
+        out.push(
+            ClaimDef::new(
+                "rig: stable on lab",
+                variant,
+                "",
+                LAB_WHY,
+                stable(LAB, variant),
+            )
+            .target(Bound::AtLeast(1.0)),
+        );
+        out.push(
+            ClaimDef::new(
+                "rig: free-space RMS on lab",
+                variant,
+                "mm",
+                LAB_WHY,
+                super::of(LAB, variant, vec![], |s| {
+                    s.metrics.tracking_rms_free_m.map(|m| m * 1e3)
+                }),
+            )
+            .target(Bound::AtMost(free_mm)),
+        );
+        out.push(
+            ClaimDef::new(
+                "rig: impedance residual on lab",
+                variant,
+                "%",
+                LAB_WHY,
+                super::of(LAB, variant, vec![], |s| {
+                    s.metrics.impedance_residual_rel.map(|m| m * 1e2)
+                }),
+            )
+            .target(Bound::AtMost(res_pct)),
+        );
+        out.push(ClaimDef::new(
+            "rig: time in saturation on lab",
+            variant,
+            "s",
+            SATURATION_WHY,
+            move |r: &Results| {
+                r.run(LAB, variant, &[])
+                    .and_then(|run| run.summary.actuator)
+                    .map(|a| a.saturated_s)
+            },
+        ));
+        out.push(
+            ClaimDef::new(
+                "rig: stable on harsh",
+                variant,
+                "",
+                HARSH_WHY,
+                stable(HARSH, variant),
+            )
+            .target(Bound::AtLeast(1.0)),
+        );
+        out.push(ClaimDef::new(
+            "rig: free-space RMS on harsh",
+            variant,
+            "mm",
+            HARSH_WHY,
+            super::of(HARSH, variant, vec![], |s| {
+                s.metrics.tracking_rms_free_m.map(|m| m * 1e3)
+            }),
+        ));
+    }
+    out
+}
+
+/// The baseline across the gated scenario family on every rig (without `--quick`; its 450
+/// runs take minutes).
+fn tables(s: &Settings, _: &Results, _: &Path) -> Result<String, Error> {
+    if s.quick {
+        return Ok(String::new());
+    }
+    let paper = Scenario::paper();
+    let rows = rig_rows(&paper, &Preset::ALL, Some(FamilyKind::Gated), &|_| {})?;
+    let mut md = String::from("\n## The laws on the rigs, across the gated family\n\n");
+    writeln!(
+        md,
+        "Every consistent variant on the paper run and on the {} members of the gated \
+         scenario family (seed {}), on each `[sensors]` preset, the estimation stage matched \
+         to the sensors. Medians over the stable runs; peak and p99 of the plant's true input \
+         `max_i |u_i|` (N, or N·m for the joint SEAs). Reported, not gated: the baseline the \
+         laws on the rig are measured against.\n",
+        sea_sim::scenario::FAMILY_SIZE,
+        sea_sim::scenario::GATED_SEED
+    )?;
+    md.push_str(&rig_table(&rows, &paper.config.name));
+    Ok(md)
+}
