@@ -64,6 +64,7 @@ fn stage_step_allocates_nothing() {
             dwell: 0.002,
             time_constant: 0.005,
         }),
+        gate_force: false,
     })
     .unwrap();
     let sample = |k: usize| {

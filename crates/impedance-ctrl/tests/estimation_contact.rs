@@ -79,6 +79,7 @@ fn detect(config: ContactConfig, seed: u64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         },
         tare_window: Some(0.5),
         contact: Some(config),
+        gate_force: false,
     })
     .unwrap();
     let onset = ContactOnset {

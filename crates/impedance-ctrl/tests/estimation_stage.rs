@@ -96,6 +96,7 @@ fn full_stage() -> EstimationStage<2> {
         contact: Some(impedance_ctrl::estimation::ContactConfig::above_noise(
             0.1, 0.005, DT,
         )),
+        gate_force: true,
     })
     .unwrap()
 }
@@ -226,6 +227,46 @@ proptest! {
                 Err(EstimationError::NonFiniteOutput { .. }) => {}
                 Err(other) => prop_assert!(false, "unexpected error {other}"),
             }
+        }
+    }
+}
+
+/// With `gate_force` the laws get a zero force and rate while the detector reports free space
+/// (noise below `f_on`), and the force itself once it reports contact; without the gate, the
+/// noise passes.
+#[test]
+fn a_gated_force_is_zero_in_free_space_and_passes_in_contact() {
+    let gated = |gate_force| EstimationConfig {
+        contact: Some(impedance_ctrl::estimation::ContactConfig {
+            on: 1.0,
+            off: 0.5,
+            dwell: 0.0,
+            time_constant: 1e-3,
+        }),
+        gate_force,
+        ..EstimationConfig::pass_through(0.2)
+    };
+    let noise = Normal::new(0.0, 0.1).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let (mut on, mut off) = (
+        EstimationStage::<2>::new(gated(true)).unwrap(),
+        EstimationStage::<2>::new(gated(false)).unwrap(),
+    );
+    let mut s = sample(0);
+    for k in 0..400 {
+        // 200 samples of noise alone, then a 5 N push with the same noise.
+        let push = if k < 200 { 0.0 } else { 5.0 };
+        s.force = Vector2::new(noise.sample(&mut rng), push + noise.sample(&mut rng));
+        let (g, u) = (on.step(&s, DT).unwrap(), off.step(&s, DT).unwrap());
+        if k < 200 {
+            assert_eq!(
+                (g.contact, g.force, g.force_rate),
+                (None, Vector2::zeros(), Vector2::zeros())
+            );
+            assert_eq!(u.force, s.force);
+        } else if k > 210 {
+            assert!(g.contact.is_some(), "sample {k}");
+            assert_eq!(g.force, s.force);
         }
     }
 }

@@ -93,6 +93,7 @@ fn allocations_of_run<P: LoopPlant<2>>(
             },
             tare_window: Some(0.05),
             contact: Some(ContactConfig::above_noise(1e-3, 0.005, 1e-3)),
+            gate_force: false,
         },
     };
     let mut controller = ImpedanceController::new(params, nn)

@@ -66,6 +66,11 @@ pub struct EstimationConfig {
     /// Contact detection on the tared force ([`ContactDetector`]); `None`: none.
     #[serde(default)]
     pub contact: Option<ContactConfig>,
+    /// With a contact detector: hand the laws a zero force (and rate) while it reports free
+    /// space, so that the sensor's noise does not drive them there ([`docs/math.md`](crate::math)
+    /// §6.5); `false` by default.
+    #[serde(default)]
+    pub gate_force: bool,
 }
 
 impl EstimationConfig {
@@ -78,6 +83,7 @@ impl EstimationConfig {
             force: ForceSource::Raw { rate_time_constant },
             tare_window: None,
             contact: None,
+            gate_force: false,
         }
     }
 }
@@ -352,6 +358,11 @@ impl<const N: usize> EstimationStage<N> {
                 (clock, Some(next))
             }
             None => (None, None),
+        };
+        let force = if self.config.gate_force && detector.is_some() && contact.is_none() {
+            SVector::zeros()
+        } else {
+            force
         };
         let ((force, force_rate), force_channel) = self.force.update(&force, dt)?;
         let ((position, velocity), link) =

@@ -48,5 +48,6 @@ pub fn matched(sensors: &SensorValues, tau_c: f64, period: f64) -> EstimationCon
         force,
         tare_window: (sensors.force_bias != 0.0).then_some(TARE_WINDOW),
         contact: noisy.then(|| ContactConfig::above_noise(floor, CONTACT_TIME_CONSTANT, period)),
+        gate_force: false,
     }
 }
