@@ -178,18 +178,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             Err(ControlError::MissingActuatorState) | Ok(()) => {}
             Err(e) => return Err(e),
         }
-        let sample = RawSample::of(m, true);
-        let mut estimation = self.state.estimation;
-        let estimate = estimation.step(&sample, dt)?;
-        let m = estimate.measurement(&sample);
-        let stage = self.signals(
-            &m,
-            &estimate.force_rate,
-            estimate.contact,
-            r,
-            dt,
-            estimation,
-        );
+        let stage = self.sensed(&RawSample::of(m, true), r, dt)?;
         let estimate = self
             .compensation
             .estimate(&stage.link.input, &mut self.compensation.scratch())?;
@@ -231,20 +220,9 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
                 field: "measurement.actuator.transmission",
             });
         }
-        // estimate
-        let mut estimation = self.state.estimation;
-        let estimate = estimation.step(sample, dt)?;
-        let m = estimate.measurement(sample);
-        self.law.check(&m)?;
-        // signals
-        let stage = self.signals(
-            &m,
-            &estimate.force_rate,
-            estimate.contact,
-            r,
-            dt,
-            estimation,
-        );
+        // estimate, signals
+        let stage = self.sensed(sample, r, dt)?;
+        self.law.check(&stage.m)?;
         // compensation
         let compensation = self
             .compensation
@@ -256,6 +234,27 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             .step(&signals, &compensation, &self.state.actuator)?;
         // commit
         self.commit(&stage, step, dt)
+    }
+
+    /// The estimate and signals stages of `sample`: the estimation stage stepped on a copy
+    /// (committed with the step), the measurement it gives, and the law's signals.
+    fn sensed(
+        &self,
+        sample: &RawSample<N>,
+        r: &Reference<N>,
+        dt: f64,
+    ) -> Result<Stage<N>, ControlError> {
+        let mut estimation = self.state.estimation;
+        let estimate = estimation.step(sample, dt)?;
+        let m = estimate.measurement(sample);
+        Ok(self.signals(
+            &m,
+            &estimate.force_rate,
+            estimate.contact,
+            r,
+            dt,
+            estimation,
+        ))
     }
 
     /// The signals stage: the measurement as the law sees it (without the force and its rate

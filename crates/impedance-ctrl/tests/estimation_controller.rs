@@ -9,31 +9,19 @@ use impedance_ctrl::estimation::{
     ContactConfig, EstimationConfig, EstimationError, ForceSource, RawSample, VelocitySource,
 };
 use impedance_ctrl::{
-    ContactOnsetConfig, ControlError, Form, ImpedanceController, ModelCompensation, PlantKind,
-    Reference,
+    ContactOnsetConfig, ControlError, Form, ImpedanceController, ModelCompensation, Reference,
 };
 use nalgebra::Vector2;
-use sea_dynamics::{Elbow, InverseKinematics, PlanarTwoLink, TaskSpace};
+use sea_dynamics::{PlanarTwoLink, TaskSpace};
 
-/// The rigid arm's end effector moving along a line at `(−0.1, 0.2)` m/s (its measured rate,
-/// `J q̇` of a fixed `q̇`, is another: only a law that reads it sees it), pressed by `force`.
+/// [`common::rigid_line_sample`] pressed by `force` along `y`, and a reference.
 fn sample(k: usize, force: f64) -> (impedance_ctrl::Measurement<2>, Reference<2>) {
-    let arm = PlanarTwoLink::paper();
-    let t = k as f64 * 1e-3;
-    let q = arm
-        .inverse(
-            &Vector2::new(0.85 - 0.1 * t, 0.1 + 0.2 * t),
-            Elbow::Positive,
-        )
-        .unwrap();
-    let q_dot = Vector2::new(0.2, -0.1);
-    let m = PlantKind::Rigid.measure(&arm, &q, &q_dot, None, |_, _| Vector2::new(0.0, force));
     let r = Reference {
         q: Vector2::new(0.8, 0.1),
         qd: Vector2::new(-0.1, 0.2),
         qdd: Vector2::zeros(),
     };
-    (m, r)
+    (common::rigid_line_sample(k, Vector2::new(0.0, force)), r)
 }
 
 fn controller() -> ImpedanceController<ModelCompensation<TaskSpace<PlanarTwoLink, 2>>, 2> {

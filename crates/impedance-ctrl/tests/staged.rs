@@ -7,23 +7,13 @@ mod common;
 
 use impedance_ctrl::{
     Adaptation, ControlError, Form, ImpedanceController, Learning, LinkCompensation, Measurement,
-    NnCompensation, PlantKind, Reference,
+    NnCompensation, Reference,
 };
 use nalgebra::Vector2;
 use rbfnn::BlockStep;
-use sea_dynamics::{Elbow, InverseKinematics, PlanarTwoLink};
 
 fn sample(k: usize) -> (Measurement<2>, Reference<2>) {
-    let arm = PlanarTwoLink::paper();
-    let t = k as f64 * 1e-3;
-    let q = arm
-        .inverse(
-            &Vector2::new(0.85 - 0.1 * t, 0.1 + 0.2 * t),
-            Elbow::Positive,
-        )
-        .unwrap();
-    let q_dot = Vector2::new(0.2, -0.1);
-    let m = PlantKind::Rigid.measure(&arm, &q, &q_dot, None, |_, _| Vector2::new(0.0, 1.0));
+    let m = common::rigid_line_sample(k, Vector2::new(0.0, 1.0));
     let r = Reference {
         q: Vector2::new(1.0, 0.0),
         qd: Vector2::new(0.1, 0.2),

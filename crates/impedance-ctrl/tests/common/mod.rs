@@ -187,3 +187,18 @@ pub fn lyapunov_rate(
         + r.eta.dot(&(sea.sea.inertia() * r.eta_dot))
         + r.theta_tilde.dot(&(p * r.theta_tilde_dot))
 }
+
+/// Sample `k` (1 ms apart) of the rigid paper arm whose end effector moves along a line at
+/// `(−0.1, 0.2)` m/s from `[0.85; 0.1]` m, with the measured rate `J q̇` of a fixed joint rate
+/// (not the line's: only a law that reads the rate sees it), pressed by `force`.
+pub fn rigid_line_sample(k: usize, force: Vector2<f64>) -> Measurement<2> {
+    let arm = PlanarTwoLink::paper();
+    let t = k as f64 * 1e-3;
+    let q = arm
+        .inverse(
+            &Vector2::new(0.85 - 0.1 * t, 0.1 + 0.2 * t),
+            Elbow::Positive,
+        )
+        .unwrap();
+    impedance_ctrl::PlantKind::Rigid.measure(&arm, &q, &Vector2::new(0.2, -0.1), None, |_, _| force)
+}
