@@ -1,20 +1,25 @@
 //! The σ-modified adaptation law `ẇ_i = −Γ(φ s_i + σ w_i)` and its discretisation.
 
-use serde::{Deserialize, Serialize};
+#[cfg(feature = "alloc")]
+use alloc::vec::Vec;
 
 use crate::RbfError;
+use crate::math;
 
 /// The adaptation gain Γ (positive definite, diagonal).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Gain {
     /// Γ = γ·I.
     Scalar(f64),
-    /// Γ = diag(γ_0, …, γ_{L−1}), one entry per node.
+    /// Γ = diag(γ_0, …, γ_{L−1}), one entry per node (feature `alloc`).
+    #[cfg(feature = "alloc")]
     Diagonal(Vec<f64>),
 }
 
 /// How one step of length `dt` is taken.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Discretisation {
     /// Forward Euler: `w ← (1 − Γσ dt)·w − Γ dt·φ s`.
     Euler,
@@ -27,7 +32,8 @@ pub enum Discretisation {
 /// The law (17) of the paper for one weight block: `ẇ_i = −Γ(φ(Z)·s_i + σ·w_i)`, where
 /// `s_i` is the block's scalar signal for output `i` (e.g. `Ȧ_j η_i` for entry `(i, j)` of
 /// M̂), σ ≥ 0 the σ-modification.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AdaptLaw {
     /// Γ.
     pub gain: Gain,
@@ -67,6 +73,10 @@ impl AdaptLaw {
     /// # Errors
     /// As [`AdaptLaw::new`], plus [`RbfError::LengthMismatch`] for a diagonal of the wrong
     /// length.
+    #[cfg_attr(
+        not(feature = "alloc"),
+        allow(unused_variables, reason = "diagonal gains need alloc")
+    )]
     pub fn validate(&self, nodes: Option<usize>) -> Result<(), RbfError> {
         if !(self.sigma >= 0.0 && self.sigma.is_finite()) {
             return Err(RbfError::InvalidParameter {
@@ -88,6 +98,7 @@ impl AdaptLaw {
         };
         match &self.gain {
             Gain::Scalar(g) => check(*g),
+            #[cfg(feature = "alloc")]
             Gain::Diagonal(g) => {
                 if let Some(nodes) = nodes {
                     crate::check_len("gain diagonal", nodes, g.len())?;
@@ -99,11 +110,16 @@ impl AdaptLaw {
 
     /// Whether [`AdaptLaw::validate`] passes for `nodes` nodes (no error built).
     #[inline]
+    #[cfg_attr(
+        not(feature = "alloc"),
+        allow(unused_variables, reason = "diagonal gains need alloc")
+    )]
     pub(crate) fn is_valid(&self, nodes: usize) -> bool {
         match &self.gain {
             Gain::Scalar(g) => {
                 self.sigma >= 0.0 && self.sigma.is_finite() && *g > 0.0 && g.is_finite()
             }
+            #[cfg(feature = "alloc")]
             Gain::Diagonal(_) => self.validate(Some(nodes)).is_ok(),
         }
     }
@@ -114,6 +130,7 @@ impl AdaptLaw {
     pub(crate) fn step(&self, dt: f64) -> Step<'_> {
         match &self.gain {
             Gain::Scalar(gamma) => Step::Uniform(self.coefficients(*gamma, dt)),
+            #[cfg(feature = "alloc")]
             Gain::Diagonal(gamma) => Step::PerNode {
                 law: self,
                 gamma,
@@ -137,14 +154,14 @@ impl AdaptLaw {
             // `|e^{−r} − 1| < ½`). Larger rates: `e^{−r}` itself, and `1 − e^{−r} ≥ ½` has no
             // cancellation.
             Discretisation::ExactDecay if self.sigma > 0.0 && rate < core::f64::consts::LN_2 => {
-                let decrement = (-rate).exp_m1();
+                let decrement = math::exp_m1(-rate);
                 StepCoefficients {
                     decay: 1.0 + decrement,
                     step: -decrement / self.sigma,
                 }
             }
             Discretisation::ExactDecay if self.sigma > 0.0 => {
-                let decay = (-rate).exp();
+                let decay = math::exp(-rate);
                 StepCoefficients {
                     decay,
                     step: (1.0 - decay) / self.sigma,
@@ -164,6 +181,10 @@ pub(crate) enum Step<'a> {
     /// Scalar gain: the same coefficients for every node.
     Uniform(StepCoefficients),
     /// Diagonal gain: coefficients per node, computed chunk by chunk as they are applied.
+    #[cfg_attr(
+        not(feature = "alloc"),
+        expect(dead_code, reason = "diagonal gains need alloc")
+    )]
     PerNode {
         law: &'a AdaptLaw,
         gamma: &'a [f64],

@@ -1,4 +1,7 @@
-//! `f64` buffers that start on a 64-byte boundary.
+//! `f64` buffers that start on a 64-byte boundary (heap storage: feature `alloc`).
+
+use alloc::vec;
+use alloc::vec::Vec;
 
 use crate::RbfError;
 
@@ -16,8 +19,10 @@ const ALIGN_SLACK: usize = ALIGN_BYTES / core::mem::size_of::<f64>() - 1;
 ///
 /// Safe code only: `ALIGN_SLACK` spare values and the offset of the first aligned one,
 /// recomputed for every new allocation (a clone is one).
+///
+/// The default [`Storage`](crate::Storage) of centres, networks and weight blocks.
 #[derive(Debug)]
-pub(crate) struct AlignedVec {
+pub struct AlignedVec {
     buf: Vec<f64>,
     start: usize,
     len: usize,
@@ -70,14 +75,31 @@ impl AlignedVec {
         Self { buf, start, len }
     }
 
+    /// The values.
     #[inline]
-    pub(crate) fn as_slice(&self) -> &[f64] {
+    #[must_use]
+    pub fn as_slice(&self) -> &[f64] {
         &self.buf[self.start..self.start + self.len]
     }
 
+    /// The values, mutable.
     #[inline]
-    pub(crate) fn as_mut_slice(&mut self) -> &mut [f64] {
+    pub fn as_mut_slice(&mut self) -> &mut [f64] {
         &mut self.buf[self.start..self.start + self.len]
+    }
+}
+
+impl AsRef<[f64]> for AlignedVec {
+    #[inline]
+    fn as_ref(&self) -> &[f64] {
+        self.as_slice()
+    }
+}
+
+impl AsMut<[f64]> for AlignedVec {
+    #[inline]
+    fn as_mut(&mut self) -> &mut [f64] {
+        self.as_mut_slice()
     }
 }
 

@@ -1,10 +1,8 @@
 //! Node centres `c_k ∈ ℝ^D` in a structure-of-arrays layout.
 
-use serde::{Deserialize, Serialize};
-
-use crate::RbfError;
-use crate::aligned::AlignedVec;
-use crate::kernel::ops::MAX_LANES;
+#[cfg(feature = "alloc")]
+use crate::AlignedVec;
+use crate::{RbfError, Storage, centres_len, padded_nodes};
 
 /// The most nodes a set of centres may have: 2²⁰ = 1,048,576. Every builder checks its node
 /// count against it before allocating anything (a grid's count is the product of its axes'
@@ -25,66 +23,94 @@ pub(crate) fn check_nodes(what: &'static str, n: u128) -> Result<usize, RbfError
     }
 }
 
-/// The centres `c_0 … c_{L−1}` of an RBF network over `ℝ^D` (at most [`MAX_NODES`]).
+/// The caller's storage of the given length, or [`RbfError::LengthMismatch`] naming `what`.
+pub(crate) fn provided<S: Storage>(
+    what: &'static str,
+    storage: S,
+) -> impl FnOnce(usize) -> Result<S, RbfError> {
+    move |len| crate::check_len(what, len, storage.as_ref().len()).map(|()| storage)
+}
+
+/// The centres `c_0 … c_{L−1}` of an RBF network over `ℝ^D` (at most [`MAX_NODES`]), their
+/// values in `S` ([`Storage`]: with `alloc`, a heap [`AlignedVec`] by default).
 ///
 /// # Layout
 /// Structure of arrays: axis `a` of every node is one contiguous array, padded with zeros to
 /// a multiple of the widest vector (8 lanes), so the kernel loads `c_{k..k+8}[a]` as one
-/// vector. Node `k`'s axis `a` sits at flat index `a·stride + k`.
+/// vector. Node `k`'s axis `a` sits at flat index `a·stride + k`; the storage holds
+/// [`centres_len`]`(D, L)` values.
 ///
 /// # Builders
 /// [`Centres::grid`] (tensor grid; see there for the node ordering), [`Centres::from_points`]
-/// (an explicit list), [`Centres::latin_hypercube`] (seeded, reproducible).
+/// (an explicit list), [`Centres::latin_hypercube`] (seeded, reproducible), each allocating
+/// (feature `alloc`); [`Centres::grid_in`] and [`Centres::from_points_in`] into the
+/// caller's storage (no allocation).
 ///
 /// # Serde
 /// A grid serialises as its per-axis levels (`{"kind":"Grid","levels":[[..],..]}`), any other
 /// set as its axes (`{"kind":"Points","axes":[[..],..]}`); loading validates both.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "CentresRepr", into = "CentresRepr")]
-pub struct Centres<const D: usize> {
+#[derive(Debug, Clone, PartialEq)]
+pub struct Centres<
+    const D: usize,
+    #[cfg(feature = "alloc")] S: Storage = AlignedVec,
+    #[cfg(not(feature = "alloc"))] S: Storage,
+> {
     len: usize,
     stride: usize,
-    /// 64-byte aligned, so each vector load of 8 nodes' coordinates is one cache line.
-    coords: AlignedVec,
-    grid: Option<Vec<Vec<f64>>>,
+    /// 64-byte aligned (heap storage), so each vector load of 8 nodes' coordinates is one
+    /// cache line.
+    coords: S,
+    /// The levels per axis if the centres are a tensor grid; level `j` of axis `a` is the
+    /// coordinate `a` of node `j·Π_{b<a} m_b`.
+    grid: Option<[usize; D]>,
 }
 
-impl<const D: usize> Centres<D> {
-    /// Centres at the given points, in the given order.
+impl<const D: usize, S: Storage> Centres<D, S> {
+    /// Centres at the given points, in the given order, in `storage` ([`centres_len`]`(D,
+    /// points.len())` values, overwritten).
     ///
     /// # Errors
-    /// [`RbfError::NodeCount`] for an empty list, [`RbfError::TooLarge`] for more than
-    /// [`MAX_NODES`] points, [`RbfError::NonFinite`] for a non-finite coordinate (index
-    /// `k·D + a`), [`RbfError::OutOfMemory`] if the centres cannot be allocated.
-    pub fn from_points(points: &[[f64; D]]) -> Result<Self, RbfError> {
+    /// As [`Centres::from_points`], and [`RbfError::LengthMismatch`] for storage of the
+    /// wrong length.
+    pub fn from_points_in(points: &[[f64; D]], storage: S) -> Result<Self, RbfError> {
+        Self::points_with(points, provided("centre storage", storage))
+    }
+
+    /// [`Centres::from_points_in`] with the storage made by `storage(len)`.
+    pub(crate) fn points_with(
+        points: &[[f64; D]],
+        storage: impl FnOnce(usize) -> Result<S, RbfError>,
+    ) -> Result<Self, RbfError> {
         if let Some(index) = points.as_flattened().iter().position(|v| !v.is_finite()) {
             return Err(RbfError::NonFinite {
                 what: "centre coordinate",
                 index,
             });
         }
-        Self::from_axes_fn(points.len(), None, |a, k| points[k][a])
+        Self::from_axes_fn(points.len(), None, |a, k| points[k][a], storage)
     }
 
-    /// Builds the padded arrays from `coord(axis, node)`; inputs already validated finite.
-    /// Checks `len` against [`MAX_NODES`] before allocating.
+    /// Builds the padded arrays from `coord(axis, node)` (inputs already validated finite)
+    /// in the storage `storage(centres_len(D, len))`, called only after `len` has been
+    /// checked against [`MAX_NODES`], so nothing is allocated for a refused size.
     pub(crate) fn from_axes_fn(
         len: usize,
-        grid: Option<Vec<Vec<f64>>>,
+        grid: Option<[usize; D]>,
         coord: impl Fn(usize, usize) -> f64,
+        storage: impl FnOnce(usize) -> Result<S, RbfError>,
     ) -> Result<Self, RbfError> {
         if len == 0 || D == 0 {
             return Err(RbfError::NodeCount { what: "is zero" });
         }
         check_nodes("centres", len as u128)?;
-        let stride = len.div_ceil(MAX_LANES) * MAX_LANES;
-        // `stride ≤ MAX_NODES`: `D` would have to exceed 2⁴⁴ to overflow.
-        let total = stride.saturating_mul(D);
-        let mut coords = AlignedVec::try_zeros(total, "centre coordinates")?;
-        for (a, axis) in coords.as_mut_slice().chunks_exact_mut(stride).enumerate() {
-            for (k, c) in axis[..len].iter_mut().enumerate() {
+        let stride = padded_nodes(len);
+        let mut coords = storage(centres_len(D, len))?;
+        for (a, axis) in coords.as_mut().chunks_exact_mut(stride).enumerate() {
+            let (values, padding) = axis.split_at_mut(len);
+            for (k, c) in values.iter_mut().enumerate() {
                 *c = coord(a, k);
             }
+            padding.fill(0.0);
         }
         Ok(Self {
             len,
@@ -109,55 +135,107 @@ impl<const D: usize> Centres<D> {
     /// Axis `a` of every node, `[c_0[a], …, c_{L−1}[a]]` (unpadded); `None` if `a ≥ D`.
     #[must_use]
     pub fn axis(&self, a: usize) -> Option<&[f64]> {
-        (a < D).then(|| &self.coords.as_slice()[a * self.stride..a * self.stride + self.len])
+        (a < D).then(|| &self.coords.as_ref()[a * self.stride..a * self.stride + self.len])
     }
 
     /// Centre `c_k`; `None` if `k ≥ L`.
     #[must_use]
     pub fn point(&self, k: usize) -> Option<[f64; D]> {
-        (k < self.len)
-            .then(|| core::array::from_fn(|a| self.coords.as_slice()[a * self.stride + k]))
+        (k < self.len).then(|| core::array::from_fn(|a| self.coords.as_ref()[a * self.stride + k]))
     }
 
-    /// The per-axis levels if these centres are a tensor grid (see [`Centres::grid`]).
+    /// The number of levels of each axis if these centres are a tensor grid (see
+    /// [`Centres::grid`]).
     #[must_use]
-    pub fn grid_levels(&self) -> Option<&[Vec<f64>]> {
-        self.grid.as_deref()
+    pub fn grid_shape(&self) -> Option<[usize; D]> {
+        self.grid
+    }
+
+    /// Level `j` of axis `a` if these centres are a tensor grid and it has one; `None`
+    /// otherwise.
+    #[must_use]
+    pub fn grid_level(&self, a: usize, j: usize) -> Option<f64> {
+        let shape = self.grid?;
+        if a >= D || j >= shape[a] {
+            return None;
+        }
+        let below: usize = shape[..a].iter().product();
+        Some(self.coords.as_ref()[a * self.stride + j * below])
     }
 
     /// The padded SoA array (`D·stride` values) and its stride.
     pub(crate) fn padded(&self) -> (&[f64], usize) {
-        (self.coords.as_slice(), self.stride)
+        (self.coords.as_ref(), self.stride)
     }
 }
 
-/// Serialised form of [`Centres`].
-#[derive(Serialize, Deserialize)]
-#[serde(tag = "kind")]
-enum CentresRepr {
-    /// Tensor grid: the levels of each axis.
-    Grid { levels: Vec<Vec<f64>> },
-    /// Explicit: axis `a` of node `k` is `axes[a][k]`.
-    Points { axes: Vec<Vec<f64>> },
+#[cfg(feature = "alloc")]
+impl<const D: usize> Centres<D> {
+    /// Centres at the given points, in the given order.
+    ///
+    /// # Errors
+    /// [`RbfError::NodeCount`] for an empty list, [`RbfError::TooLarge`] for more than
+    /// [`MAX_NODES`] points, [`RbfError::NonFinite`] for a non-finite coordinate (index
+    /// `k·D + a`), [`RbfError::OutOfMemory`] if the centres cannot be allocated.
+    pub fn from_points(points: &[[f64; D]]) -> Result<Self, RbfError> {
+        Self::points_with(points, heap)
+    }
 }
 
-impl<const D: usize> From<Centres<D>> for CentresRepr {
-    fn from(c: Centres<D>) -> Self {
-        match c.grid {
-            Some(levels) => CentresRepr::Grid { levels },
-            None => CentresRepr::Points {
-                axes: (0..D)
-                    .filter_map(|a| c.axis(a).map(<[f64]>::to_vec))
-                    .collect(),
-            },
+/// Heap storage of `len` values for centre coordinates.
+#[cfg(feature = "alloc")]
+pub(crate) fn heap(len: usize) -> Result<AlignedVec, RbfError> {
+    AlignedVec::try_zeros(len, "centre coordinates")
+}
+
+#[cfg(feature = "serde")]
+mod serde_impl {
+    use alloc::vec::Vec;
+
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::{Centres, heap};
+    use crate::{RbfError, Storage};
+
+    /// Serialised form of [`Centres`].
+    #[derive(Serialize, Deserialize)]
+    #[serde(tag = "kind")]
+    enum CentresRepr {
+        /// Tensor grid: the levels of each axis.
+        Grid { levels: Vec<Vec<f64>> },
+        /// Explicit: axis `a` of node `k` is `axes[a][k]`.
+        Points { axes: Vec<Vec<f64>> },
+    }
+
+    impl<const D: usize, S: Storage> Serialize for Centres<D, S> {
+        fn serialize<Z: Serializer>(&self, serializer: Z) -> Result<Z::Ok, Z::Error> {
+            let repr = match self.grid {
+                Some(shape) => CentresRepr::Grid {
+                    levels: (0..D)
+                        .map(|a| {
+                            (0..shape[a])
+                                .filter_map(|j| self.grid_level(a, j))
+                                .collect()
+                        })
+                        .collect(),
+                },
+                None => CentresRepr::Points {
+                    axes: (0..D)
+                        .filter_map(|a| self.axis(a).map(<[f64]>::to_vec))
+                        .collect(),
+                },
+            };
+            repr.serialize(serializer)
         }
     }
-}
 
-impl<const D: usize> TryFrom<CentresRepr> for Centres<D> {
-    type Error = RbfError;
+    impl<'de, const D: usize> Deserialize<'de> for Centres<D> {
+        fn deserialize<Z: Deserializer<'de>>(deserializer: Z) -> Result<Self, Z::Error> {
+            from_repr(CentresRepr::deserialize(deserializer)?).map_err(serde::de::Error::custom)
+        }
+    }
 
-    fn try_from(repr: CentresRepr) -> Result<Self, RbfError> {
+    fn from_repr<const D: usize>(repr: CentresRepr) -> Result<Centres<D>, RbfError> {
         let check_dim = |n: usize| crate::check_len("centre axes", D, n);
         match repr {
             CentresRepr::Grid { levels } => {
@@ -172,7 +250,7 @@ impl<const D: usize> TryFrom<CentresRepr> for Centres<D> {
                     crate::check_len("centre axis", len, axis.len())?;
                 }
                 crate::check_finite("centre coordinate", axes.concat().as_slice())?;
-                Centres::from_axes_fn(len, None, |a, k| axes[a][k])
+                Centres::from_axes_fn(len, None, |a, k| axes[a][k], heap)
             }
         }
     }

@@ -1,13 +1,15 @@
 //! Least-squares (ridge) fitting of a weight block to samples.
 
+use alloc::vec::Vec;
 use faer::linalg::solvers::{Solve, SolveLstsq};
+
 use faer::{Mat, MatRef, Side};
-use serde::{Deserialize, Serialize};
 
 use crate::{RbfError, RbfNet, WeightBlock, check_len};
 
 /// How the ridge problem is solved.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Solver {
     /// Cholesky of the normal equations `(ΦᵀΦ + λI) W = ΦᵀY`: fastest; squares the condition
     /// number, so it needs λ > 0 for a badly conditioned basis.
@@ -18,7 +20,8 @@ pub enum Solver {
 }
 
 /// Error of a block's estimates against samples, over all outputs and samples.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ErrorStats {
     /// `max |ŷ − y|`.
     pub max_abs: f64,

@@ -1,16 +1,22 @@
 //! The hot path of the NN law: one basis evaluation shared by several weight blocks.
 
+#[cfg(feature = "alloc")]
+use crate::AlignedVec;
 use crate::adapt::{Step, check_dt};
 use crate::kernel::dispatch;
 use crate::weights::NodeChunk;
-use crate::{AdaptLaw, RbfError, RbfNet, WeightBlock, check_finite, check_len};
+use crate::{AdaptLaw, RbfError, RbfNet, Storage, WeightBlock, check_finite, check_len};
 
 /// One block's part of a fused step: its weights, law, per-output signals `s_i`, and where
 /// its predictions `ŷ_i = w_iᵀ φ` (pre-update) go.
 #[derive(Debug)]
-pub struct BlockStep<'a> {
+pub struct BlockStep<
+    'a,
+    #[cfg(feature = "alloc")] B: Storage = AlignedVec,
+    #[cfg(not(feature = "alloc"))] B: Storage,
+> {
     /// The weights, updated in place.
-    pub block: &'a mut WeightBlock,
+    pub block: &'a mut WeightBlock<B>,
     /// The adaptation law of this block.
     pub law: &'a AdaptLaw,
     /// `s_i`, one per output.
@@ -19,7 +25,7 @@ pub struct BlockStep<'a> {
     pub out: &'a mut [f64],
 }
 
-impl<const D: usize> RbfNet<D> {
+impl<const D: usize, S: Storage> RbfNet<D, S> {
     /// The NN law's step, allocation-free: `φ = φ(z)` once into `phi` (length L), then for
     /// every block, `out_i = w_iᵀ φ` and one step of `ẇ_i = −Γ(φ s_i + σ w_i)` over `dt`,
     /// each in a single pass over the weights (a block's rows in groups of five on AVX-512,
@@ -38,12 +44,12 @@ impl<const D: usize> RbfNet<D> {
     /// [`RbfNet::basis_into`] and [`WeightBlock::predict_adapt`], and
     /// [`RbfError::LengthMismatch`] for a block whose node count is not L. On error no
     /// weight has changed.
-    pub fn predict_adapt(
+    pub fn predict_adapt<B: Storage>(
         &self,
         z: &[f64; D],
         dt: f64,
         phi: &mut [f64],
-        steps: &mut [BlockStep<'_>],
+        steps: &mut [BlockStep<'_, B>],
     ) -> Result<(), RbfError> {
         if !self.arguments_valid(z, dt, phi, steps) {
             self.check_arguments(z, dt, phi, steps)?;
@@ -102,7 +108,13 @@ impl<const D: usize> RbfNet<D> {
     /// for finite `x`, NaN otherwise). This is the common case of the control loop; it cost
     /// ≈ 4 % of the paper's grid step as a chain of checks, each with its own branch.
     #[inline]
-    fn arguments_valid(&self, z: &[f64; D], dt: f64, phi: &[f64], steps: &[BlockStep<'_>]) -> bool {
+    fn arguments_valid<B: Storage>(
+        &self,
+        z: &[f64; D],
+        dt: f64,
+        phi: &[f64],
+        steps: &[BlockStep<'_, B>],
+    ) -> bool {
         let nodes = self.nodes();
         let finite = |x: &[f64]| x.iter().fold(0.0, |acc, &x| acc + x * 0.0);
         let mut zero = finite(z);
@@ -126,12 +138,12 @@ impl<const D: usize> RbfNet<D> {
     /// blocks once, and a law shared by consecutive blocks once, in this order: the first
     /// failure is the error.
     #[cold]
-    fn check_arguments(
+    fn check_arguments<B: Storage>(
         &self,
         z: &[f64; D],
         dt: f64,
         phi: &[f64],
-        steps: &[BlockStep<'_>],
+        steps: &[BlockStep<'_, B>],
     ) -> Result<(), RbfError> {
         check_dt(dt)?;
         check_len("phi", self.nodes(), phi.len())?;

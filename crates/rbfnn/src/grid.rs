@@ -1,15 +1,17 @@
 //! Tensor-grid centres.
 
-use serde::{Deserialize, Serialize};
+#[cfg(feature = "alloc")]
+use alloc::vec::Vec;
 
-use crate::centres::check_nodes;
-use crate::{Centres, RbfError};
+use crate::centres::{check_nodes, provided};
+use crate::{Centres, RbfError, Storage};
 
 /// One axis of a tensor grid: `levels` equally spaced values over `[lo, hi]`.
 ///
 /// Level `j` is `lo + j·(hi − lo)/(levels − 1)` for `levels ≥ 2` (both ends included);
 /// `levels == 1` gives the single midpoint `(lo + hi)/2` (e.g. a constant bias input).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GridAxis {
     /// Lower end.
     pub lo: f64,
@@ -26,32 +28,64 @@ impl GridAxis {
         Self { lo, hi, levels }
     }
 
-    /// The level values, or why there are none.
-    fn values(&self, axis: usize) -> Result<Vec<f64>, RbfError> {
+    /// Why axis number `axis` has no levels, if it has none.
+    fn check(&self, axis: usize) -> Result<(), RbfError> {
         let fail = |reason| Err(RbfError::InvalidGridAxis { axis, reason });
         if !(self.lo.is_finite() && self.hi.is_finite()) {
             return fail("bounds must be finite");
         }
         match self.levels {
             0 => fail("levels must be >= 1"),
-            1 => Ok(vec![0.5 * (self.lo + self.hi)]),
+            1 => Ok(()),
             _ if self.lo >= self.hi => fail("lo < hi is required for 2 or more levels"),
+            _ => Ok(()),
+        }
+    }
+
+    /// Level `j < levels` of a checked axis.
+    fn level(&self, j: usize) -> f64 {
+        match self.levels {
+            1 => 0.5 * (self.lo + self.hi),
+            m if j + 1 == m => self.hi,
             m => {
                 let step = (self.hi - self.lo) / (m - 1) as f64;
-                Ok((0..m)
-                    .map(|j| {
-                        if j + 1 == m {
-                            self.hi
-                        } else {
-                            self.lo + j as f64 * step
-                        }
-                    })
-                    .collect())
+                self.lo + j as f64 * step
             }
         }
     }
 }
 
+impl<const D: usize, S: Storage> Centres<D, S> {
+    /// [`Centres::grid`] into `storage` ([`centres_len`](crate::centres_len)`(D, L)`
+    /// values, overwritten): no allocation.
+    ///
+    /// # Errors
+    /// As [`Centres::grid`], and [`RbfError::LengthMismatch`] for storage of the wrong
+    /// length.
+    pub fn grid_in(axes: [GridAxis; D], storage: S) -> Result<Self, RbfError> {
+        Self::grid_with(axes, provided("centre storage", storage))
+    }
+
+    /// The grid of `axes` in the storage `storage(len)`.
+    fn grid_with(
+        axes: [GridAxis; D],
+        storage: impl FnOnce(usize) -> Result<S, RbfError>,
+    ) -> Result<Self, RbfError> {
+        // The count first, so a huge `levels` is an error rather than an allocation failure.
+        let len = grid_nodes(axes.iter().map(|axis| axis.levels))?;
+        for (a, axis) in axes.iter().enumerate() {
+            axis.check(a)?;
+        }
+        let shape = axes.map(|axis| axis.levels);
+        let coord = |a: usize, k: usize| {
+            let below: usize = shape[..a].iter().product();
+            axes[a].level((k / below) % shape[a])
+        };
+        Self::from_axes_fn(len, Some(shape), coord, storage)
+    }
+}
+
+#[cfg(feature = "alloc")]
 impl<const D: usize> Centres<D> {
     /// The tensor grid `levels_0 × … × levels_{D−1}`; L = Π_a levels_a.
     ///
@@ -67,15 +101,9 @@ impl<const D: usize> Centres<D> {
     /// # Errors
     /// [`RbfError::InvalidGridAxis`] for a malformed axis, [`RbfError::TooLarge`] if the
     /// product of the levels exceeds [`MAX_NODES`](crate::MAX_NODES) (checked before
-    /// anything is allocated).
+    /// anything is allocated), [`RbfError::OutOfMemory`] if the centres cannot be allocated.
     pub fn grid(axes: [GridAxis; D]) -> Result<Self, RbfError> {
-        // The count first, so a huge `levels` is an error rather than an allocation failure.
-        grid_nodes(axes.iter().map(|axis| axis.levels))?;
-        let mut levels: [Vec<f64>; D] = core::array::from_fn(|_| Vec::new());
-        for (a, (axis, out)) in axes.iter().zip(&mut levels).enumerate() {
-            *out = axis.values(a)?;
-        }
-        Self::grid_from_levels(levels)
+        Self::grid_with(axes, crate::centres::heap)
     }
 
     /// The tensor grid of arbitrary (finite, strictly increasing) level values per axis, with
@@ -96,14 +124,14 @@ impl<const D: usize> Centres<D> {
                 return fail("levels must be strictly increasing");
             }
         }
+        let shape = core::array::from_fn(|a| levels[a].len());
         let coord = |a: usize, k: usize| {
             let below: usize = levels[..a].iter().map(Vec::len).product();
             levels[a][(k / below) % levels[a].len()]
         };
-        Self::from_axes_fn(len, Some(levels.to_vec()), coord)
+        Self::from_axes_fn(len, Some(shape), coord, crate::centres::heap)
     }
 }
-
 /// The node count of a grid with `levels` per axis: an axis without levels is
 /// [`RbfError::InvalidGridAxis`], a product above [`MAX_NODES`](crate::MAX_NODES)
 /// [`RbfError::TooLarge`] (the product in `u128`, saturating, so any `usize` levels are

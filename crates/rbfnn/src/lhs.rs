@@ -1,6 +1,8 @@
 //! Latin-hypercube centres.
 
-use crate::centres::check_nodes;
+use alloc::vec::Vec;
+
+use crate::centres::{check_nodes, heap};
 use crate::{Centres, RbfError};
 
 /// SplitMix64 (Steele, Lea, Flood 2014): a tiny, fixed generator, so a seed gives the same
@@ -64,6 +66,6 @@ impl<const D: usize> Centres<D> {
                 .collect();
             axes.push(axis);
         }
-        Self::from_axes_fn(n, None, |a, k| axes[a][k])
+        Self::from_axes_fn(n, None, |a, k| axes[a][k], heap)
     }
 }

@@ -39,29 +39,48 @@
 //! # Ok::<(), rbfnn::RbfError>(())
 //! ```
 
+#![cfg_attr(not(feature = "std"), no_std)]
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!("rbfnn needs its `std` feature (the default) or, without std, its `libm` feature");
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
+// The unit tests run on the host, with std, whatever the features.
+#[cfg(all(test, not(feature = "std")))]
+extern crate std;
+
 mod adapt;
+#[cfg(feature = "alloc")]
 mod aligned;
 mod centres;
 mod error;
 pub mod exp;
+#[cfg(feature = "fit")]
 mod fit;
 mod fused;
 mod grid;
 pub mod kernel;
+#[cfg(feature = "alloc")]
 mod lhs;
+mod math;
 mod net;
+mod storage;
 mod weights;
 mod widths;
 
 pub use adapt::{AdaptLaw, Discretisation, Gain};
-pub use aligned::BasisBuffer;
+#[cfg(feature = "alloc")]
+pub use aligned::{AlignedVec, BasisBuffer};
 pub use centres::{Centres, MAX_NODES};
 pub use error::RbfError;
+#[cfg(feature = "fit")]
 pub use fit::{ErrorStats, Solver};
 pub use fused::BlockStep;
 pub use grid::GridAxis;
 pub use kernel::{Isa, Kernel};
 pub use net::{MAX_GRID_LEVELS, RbfNet};
+pub use storage::{Storage, centres_len, padded_nodes};
 pub use weights::WeightBlock;
 pub use widths::Widths;
 

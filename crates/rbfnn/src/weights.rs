@@ -1,11 +1,13 @@
 //! Weight blocks in the Ge–Lee layout: one weight vector of length L per output entry.
 
-use serde::{Deserialize, Serialize};
+#[cfg(feature = "alloc")]
+use alloc::vec::Vec;
 
+#[cfg(feature = "alloc")]
+use crate::AlignedVec;
 use crate::adapt::{AdaptLaw, Step, StepCoefficients, check_dt};
-use crate::aligned::AlignedVec;
 use crate::kernel::{Kernel, Simd, dispatch, ops};
-use crate::{RbfError, check_finite, check_len};
+use crate::{RbfError, Storage, check_finite, check_len, math};
 
 /// Node chunk for per-node (diagonal-gain) coefficients, kept on the stack.
 const COEFF_CHUNK: usize = 64;
@@ -29,27 +31,33 @@ const SCALE_RANGE: core::ops::RangeInclusive<f64> = (1.0 / 65_536.0)..=65_536.0;
 /// the weight pass is bound by them and by its loads and stores. Every value this type
 /// reports is a weight (`scale · v`, one rounding), never a stored value.
 ///
+/// The stored vectors live in `S` ([`Storage`]: with `alloc`, a heap [`AlignedVec`] by
+/// default; [`WeightBlock::from_storage`] takes the caller's, `outputs × nodes` values).
+///
 /// Serialises as `{outputs, nodes, weights}` with the flat row-major weights; the
 /// instruction set is chosen again on loading.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(try_from = "BlockRepr", into = "BlockRepr")]
-pub struct WeightBlock {
+#[derive(Debug, Clone)]
+pub struct WeightBlock<
+    #[cfg(feature = "alloc")] S: Storage = AlignedVec,
+    #[cfg(not(feature = "alloc"))] S: Storage,
+> {
     outputs: usize,
     nodes: usize,
     /// `w = scale · v`; `|scale|` in [`SCALE_RANGE`].
     scale: f64,
-    v: AlignedVec,
+    v: S,
     kernel: Kernel,
 }
 
-/// Equal shapes and weights (the instruction set, and how the weights are split into scale
-/// and vectors, are not compared).
-impl PartialEq for WeightBlock {
-    fn eq(&self, other: &Self) -> bool {
+/// Equal shapes and weights (the instruction set, the storage, and how the weights are split
+/// into scale and vectors, are not compared).
+impl<S: Storage, T: Storage> PartialEq<WeightBlock<T>> for WeightBlock<S> {
+    fn eq(&self, other: &WeightBlock<T>) -> bool {
         (self.outputs, self.nodes) == (other.outputs, other.nodes) && self.iter().eq(other.iter())
     }
 }
 
+#[cfg(feature = "alloc")]
 impl WeightBlock {
     /// All weights zero (the paper's initial condition).
     ///
@@ -73,18 +81,41 @@ impl WeightBlock {
     /// [`RbfError::TooLarge`] if that product overflows `usize`, [`RbfError::NonFinite`] for
     /// a non-finite weight, [`RbfError::OutOfMemory`] if the block cannot be allocated.
     pub fn from_weights(outputs: usize, nodes: usize, weights: Vec<f64>) -> Result<Self, RbfError> {
-        let expected = outputs.checked_mul(nodes).ok_or(RbfError::TooLarge {
-            what: "outputs × nodes",
-            value: outputs as u128 * nodes as u128,
-            limit: usize::MAX as u128,
-        })?;
-        check_len("weights", expected, weights.len())?;
+        check_len("weights", block_len(outputs, nodes)?, weights.len())?;
         check_finite("weights", &weights)?;
         Ok(Self {
             outputs,
             nodes,
             scale: 1.0,
             v: AlignedVec::try_from_slice(&weights, "weights")?,
+            kernel: Kernel::detect(),
+        })
+    }
+
+    /// All weights, row-major, as a new vector.
+    #[must_use]
+    pub fn to_vec(&self) -> Vec<f64> {
+        self.iter().collect()
+    }
+}
+
+impl<S: Storage> WeightBlock<S> {
+    /// A block whose row-major weights are the values in `storage` (`storage[i·nodes + k]` =
+    /// `w_i[k]`; zeros for the paper's initial condition): no allocation.
+    ///
+    /// # Errors
+    /// [`RbfError::LengthMismatch`] if `storage` does not hold `outputs·nodes` values,
+    /// [`RbfError::TooLarge`] if that product overflows `usize`, [`RbfError::NonFinite`] for
+    /// a non-finite weight.
+    pub fn from_storage(outputs: usize, nodes: usize, storage: S) -> Result<Self, RbfError> {
+        let expected = block_len(outputs, nodes)?;
+        check_len("weights", expected, storage.as_ref().len())?;
+        check_finite("weights", storage.as_ref())?;
+        Ok(Self {
+            outputs,
+            nodes,
+            scale: 1.0,
+            v: storage,
             kernel: Kernel::detect(),
         })
     }
@@ -118,7 +149,7 @@ impl WeightBlock {
     #[must_use]
     pub fn weight(&self, output: usize, node: usize) -> Option<f64> {
         (output < self.outputs && node < self.nodes)
-            .then(|| self.scale * self.v.as_slice()[output * self.nodes + node])
+            .then(|| self.scale * self.v.as_ref()[output * self.nodes + node])
     }
 
     /// The weights of `w_output`, node by node.
@@ -127,7 +158,7 @@ impl WeightBlock {
     /// If `output >= outputs()` (an index, like slice indexing).
     pub fn weights(&self, output: usize) -> impl ExactSizeIterator<Item = f64> + '_ {
         let scale = self.scale;
-        self.v.as_slice()[output * self.nodes..(output + 1) * self.nodes]
+        self.v.as_ref()[output * self.nodes..(output + 1) * self.nodes]
             .iter()
             .map(move |v| scale * v)
     }
@@ -135,19 +166,13 @@ impl WeightBlock {
     /// All weights, row-major (`w_i[k]` at `i·nodes + k`).
     pub fn iter(&self) -> impl ExactSizeIterator<Item = f64> + '_ {
         let scale = self.scale;
-        self.v.as_slice().iter().map(move |v| scale * v)
-    }
-
-    /// All weights, row-major, as a new vector.
-    #[must_use]
-    pub fn to_vec(&self) -> Vec<f64> {
-        self.iter().collect()
+        self.v.as_ref().iter().map(move |v| scale * v)
     }
 
     /// `‖W‖_F = (Σ_i Σ_k w_i[k]²)^½`.
     #[must_use]
     pub fn norm(&self) -> f64 {
-        self.scale.abs() * self.v.as_slice().iter().map(|v| v * v).sum::<f64>().sqrt()
+        self.scale.abs() * math::sqrt(self.v.as_ref().iter().map(|v| v * v).sum::<f64>())
     }
 
     /// `out[i] = w_iᵀ φ`.
@@ -161,7 +186,7 @@ impl WeightBlock {
         self.check_phi(phi)?;
         let nodes = self.nodes.max(1);
         dispatch!(self.kernel, |s| {
-            for (o, v) in out.iter_mut().zip(self.v.as_slice().chunks_exact(nodes)) {
+            for (o, v) in out.iter_mut().zip(self.v.as_ref().chunks_exact(nodes)) {
                 *o = self.scale * ops::dot(s, v, phi);
             }
         });
@@ -252,9 +277,9 @@ impl WeightBlock {
     /// [`WeightBlock::step_unchecked`] with the vector operations of `s`, for callers
     /// already inside [`dispatch!`] (the fused step of [`crate::RbfNet::predict_adapt`]).
     #[inline(always)]
-    pub(crate) fn step_with<S: Simd>(
+    pub(crate) fn step_with<V: Simd>(
         &mut self,
-        s: S,
+        s: V,
         phi: &[f64],
         signals: &[f64],
         step: &Step<'_>,
@@ -284,9 +309,9 @@ impl WeightBlock {
     /// scale is folded in, `v_i ← scale'·v_i − h s_i·φ` with `scale ← 1` (also the path for
     /// `d ≤ 0`, which forward Euler gives when `Γσ dt ≥ 1`).
     #[inline(always)]
-    fn uniform_step<S: Simd>(
+    fn uniform_step<V: Simd>(
         &mut self,
-        s: S,
+        s: V,
         phi: &[f64],
         signals: &[f64],
         c: StepCoefficients,
@@ -295,7 +320,7 @@ impl WeightBlock {
         let before = self.scale;
         let after = c.decay * before;
         // `max(1)`: a block of zero nodes has no weights to visit (`chunks` needs a size).
-        let rows = self.v.as_mut_slice().chunks_exact_mut(self.nodes.max(1));
+        let rows = self.v.as_mut().chunks_exact_mut(self.nodes.max(1));
         let mut emit = |i, y| {
             if let Some(out) = out.as_deref_mut() {
                 out[i] = before * y;
@@ -336,9 +361,9 @@ impl WeightBlock {
     /// `out` (zeroed by the caller before the first chunk). The decay differs per node, so
     /// the scale stays and the drive is divided by it: `v_ik ← d_k·v_ik − h_k φ_k (s_i / scale)`.
     #[inline(always)]
-    pub(crate) fn chunk_step<S: Simd>(
+    pub(crate) fn chunk_step<V: Simd>(
         &mut self,
-        s: S,
+        s: V,
         chunk: &NodeChunk,
         phi: &[f64],
         signals: &[f64],
@@ -349,13 +374,10 @@ impl WeightBlock {
         let scale = self.scale;
         ops::weight_pass(
             s,
-            self.v
-                .as_mut_slice()
-                .chunks_exact_mut(self.nodes.max(1))
-                .map(
-                    #[inline(always)]
-                    |v| &mut v[start..end],
-                ),
+            self.v.as_mut().chunks_exact_mut(self.nodes.max(1)).map(
+                #[inline(always)]
+                |v| &mut v[start..end],
+            ),
             &phi[start..end],
             [&chunk.decay[..n], &chunk.g[..n]],
             #[inline(always)]
@@ -419,28 +441,48 @@ impl NodeChunk {
     }
 }
 
-/// Serialised form of [`WeightBlock`].
-#[derive(Serialize, Deserialize)]
-struct BlockRepr {
-    outputs: usize,
-    nodes: usize,
-    weights: Vec<f64>,
+/// `outputs·nodes`, or [`RbfError::TooLarge`] if it overflows `usize`.
+fn block_len(outputs: usize, nodes: usize) -> Result<usize, RbfError> {
+    outputs.checked_mul(nodes).ok_or(RbfError::TooLarge {
+        what: "outputs × nodes",
+        value: outputs as u128 * nodes as u128,
+        limit: usize::MAX as u128,
+    })
 }
 
-impl From<WeightBlock> for BlockRepr {
-    fn from(b: WeightBlock) -> Self {
-        Self {
-            outputs: b.outputs,
-            nodes: b.nodes,
-            weights: b.to_vec(),
+#[cfg(feature = "serde")]
+mod serde_impl {
+    use alloc::vec::Vec;
+
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::WeightBlock;
+    use crate::Storage;
+
+    /// Serialised form of [`WeightBlock`].
+    #[derive(Serialize, Deserialize)]
+    struct BlockRepr {
+        outputs: usize,
+        nodes: usize,
+        weights: Vec<f64>,
+    }
+
+    impl<S: Storage> Serialize for WeightBlock<S> {
+        fn serialize<Z: Serializer>(&self, serializer: Z) -> Result<Z::Ok, Z::Error> {
+            BlockRepr {
+                outputs: self.outputs,
+                nodes: self.nodes,
+                weights: self.iter().collect(),
+            }
+            .serialize(serializer)
         }
     }
-}
 
-impl TryFrom<BlockRepr> for WeightBlock {
-    type Error = RbfError;
-
-    fn try_from(r: BlockRepr) -> Result<Self, RbfError> {
-        WeightBlock::from_weights(r.outputs, r.nodes, r.weights)
+    impl<'de> Deserialize<'de> for WeightBlock {
+        fn deserialize<Z: Deserializer<'de>>(deserializer: Z) -> Result<Self, Z::Error> {
+            let r = BlockRepr::deserialize(deserializer)?;
+            WeightBlock::from_weights(r.outputs, r.nodes, r.weights)
+                .map_err(serde::de::Error::custom)
+        }
     }
 }

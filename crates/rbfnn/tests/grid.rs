@@ -33,7 +33,16 @@ fn uneven_levels_and_midpoint() {
     assert_eq!(c.axis(0).unwrap(), &[0.0, 0.5, 1.0, 0.0, 0.5, 1.0]);
     assert_eq!(c.axis(1).unwrap(), &[0.0; 6]);
     assert_eq!(c.axis(2).unwrap(), &[10.0, 10.0, 10.0, 11.0, 11.0, 11.0]);
-    assert_eq!(c.grid_levels().unwrap()[0], vec![0.0, 0.5, 1.0]);
+    assert_eq!(c.grid_shape(), Some([3, 1, 2]));
+    let levels = |a, m| {
+        (0..m)
+            .map(|j| c.grid_level(a, j).unwrap())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(levels(0, 3), vec![0.0, 0.5, 1.0]);
+    assert_eq!(levels(1, 1), vec![0.0]);
+    assert_eq!(levels(2, 2), vec![10.0, 11.0]);
+    assert_eq!((c.grid_level(0, 3), c.grid_level(3, 0)), (None, None));
     assert!(c.axis(3).is_none());
 }
 
@@ -87,7 +96,8 @@ fn from_points_keeps_order_and_rejects_bad_input() {
     assert_eq!(c.len(), 3);
     assert_eq!(c.point(2), Some([5.0, 6.0]));
     assert_eq!(c.axis(1).unwrap(), &[2.0, 4.0, 6.0]);
-    assert!(c.grid_levels().is_none());
+    assert!(c.grid_shape().is_none());
+    assert!(c.grid_level(0, 0).is_none());
     assert_eq!(
         Centres::<2>::from_points(&[]).unwrap_err(),
         RbfError::NodeCount { what: "is zero" }

@@ -9,9 +9,18 @@ use super::simd::{POW2_SHIFTER, Simd};
 pub(crate) struct Avx2(());
 
 impl Avx2 {
-    /// The token, if this CPU has AVX2 and FMA.
+    /// The token, if this CPU has (without std: if the build enables) AVX2 and FMA.
     pub(crate) fn try_new() -> Option<Self> {
-        (is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")).then_some(Self(()))
+        #[cfg(feature = "std")]
+        {
+            (is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"))
+                .then_some(Self(()))
+        }
+        // Without std, no run-time detection: the build's own target features.
+        #[cfg(not(feature = "std"))]
+        {
+            (cfg!(target_feature = "avx2") && cfg!(target_feature = "fma")).then_some(Self(()))
+        }
     }
 }
 

@@ -9,9 +9,17 @@ use super::simd::{POW2_SHIFTER, Simd};
 pub(crate) struct Avx512(());
 
 impl Avx512 {
-    /// The token, if this CPU has AVX-512F.
+    /// The token, if this CPU has (without std: if the build enables) AVX-512F.
     pub(crate) fn try_new() -> Option<Self> {
-        is_x86_feature_detected!("avx512f").then_some(Self(()))
+        #[cfg(feature = "std")]
+        {
+            is_x86_feature_detected!("avx512f").then_some(Self(()))
+        }
+        // Without std, no run-time detection: the build's own target features.
+        #[cfg(not(feature = "std"))]
+        {
+            cfg!(target_feature = "avx512f").then_some(Self(()))
+        }
     }
 }
 

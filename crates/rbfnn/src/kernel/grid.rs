@@ -2,10 +2,21 @@
 //! `φ_k(Z) = Π_a exp(−(Z_a − level_a[j_a(k)])²/b²)` (the Gaussian of `‖Z − c_k‖²` factorises
 //! over the axes), so `Σ_a m_a` exps and about 2L products replace L exps and L·D flops.
 
+use arrayvec::ArrayVec;
+
 use super::Simd;
 use super::ops::MAX_LANES;
 use crate::exp::exp_v;
 use crate::net::MAX_GRID_LEVELS;
+use crate::{Centres, Storage};
+
+/// Runs spreading `z` over the levels: one per axis and widest vector its levels touch, each
+/// holding at least one level, so at most one per level.
+type SpreadRuns = ArrayVec<Masked, MAX_GRID_LEVELS>;
+
+/// Runs selecting the factors of a table of at most `MAX_LANES` nodes: one per level of its
+/// axes (each of two or more levels, so at most 6 of them for 8 nodes).
+type SelectRuns = ArrayVec<Masked, MAX_LANES>;
 
 /// Largest outer table `U` (nodes): the one stage that multiplies `T` by `U` replaces
 /// several doubling stages, each of which waits for the stores of the one before.
@@ -25,7 +36,7 @@ pub(crate) struct GridPlan<const D: usize> {
     neg_q: f64,
     /// `z_a` spread over the levels of axis `a`, one widest vector of levels at a time:
     /// `src` is the axis, a run per vector.
-    spread: Vec<Masked>,
+    spread: SpreadRuns,
     /// Where the factors of the single-level axes are (they multiply every node); the first
     /// `constants` entries are used.
     constant: [usize; D],
@@ -33,13 +44,13 @@ pub(crate) struct GridPlan<const D: usize> {
     /// The first axes of two or more levels with at most `MAX_LANES` nodes together (the
     /// vector `T`), one run per axis selecting its factor per lane: `src` is the index of
     /// the factor.
-    select: Vec<Masked>,
+    select: SelectRuns,
     /// Nodes of `T`.
     table: usize,
     /// If `T` fills a widest vector, the next axes of two or more levels with at most
     /// [`MAX_OUTER`] nodes together make the outer table `U`: its first axes (at most
     /// `MAX_LANES` nodes, the vector `A`) selected per lane like `T`, ...
-    outer: Vec<Masked>,
+    outer: SelectRuns,
     /// ... (nodes of `A`) ...
     outer_table: usize,
     /// ... and `(offset, m_a)` of the other axes of `U`, as stages on `A`; the first
@@ -68,7 +79,13 @@ struct Masked {
 /// Appends a 1 at lane `lane` of vector `at` of run `(src, at)`: to the last term if it is
 /// that run's, else as a new term (ending the previous run if it was another vector's or
 /// `new_run`).
-fn mark(terms: &mut Vec<Masked>, src: usize, at: usize, lane: usize, new_run: bool) {
+fn mark<const N: usize>(
+    terms: &mut ArrayVec<Masked, N>,
+    src: usize,
+    at: usize,
+    lane: usize,
+    new_run: bool,
+) {
     match terms.last_mut() {
         Some(t) if (t.src, t.at) == (src, at) => t.mask[lane] = 1.0,
         last => {
@@ -88,10 +105,11 @@ fn mark(terms: &mut Vec<Masked>, src: usize, at: usize, lane: usize, new_run: bo
 }
 
 impl<const D: usize> GridPlan<D> {
-    /// The plan for the grid of `levels` (one list per axis) and width `b`, if the levels
-    /// fit the separable path (`Σ_a m_a ≤ MAX_GRID_LEVELS`).
-    pub(crate) fn new(levels: &[Vec<f64>], b: f64) -> Option<Self> {
-        if levels.iter().map(Vec::len).sum::<usize>() > MAX_GRID_LEVELS {
+    /// The plan for `centres` with width `b`, if they are a grid whose levels fit the
+    /// separable path (`Σ_a m_a ≤ MAX_GRID_LEVELS`).
+    pub(crate) fn new<S: Storage>(centres: &Centres<D, S>, b: f64) -> Option<Self> {
+        let shape = centres.grid_shape()?;
+        if shape.iter().sum::<usize>() > MAX_GRID_LEVELS {
             return None;
         }
         let mut plan = Self {
@@ -99,12 +117,12 @@ impl<const D: usize> GridPlan<D> {
             levels: 0,
             axis: [(0, 0); D],
             neg_q: -1.0 / (b * b),
-            spread: Vec::new(),
+            spread: ArrayVec::new(),
             constant: [0; D],
             constants: 0,
-            select: Vec::new(),
+            select: ArrayVec::new(),
             table: 1,
-            outer: Vec::new(),
+            outer: ArrayVec::new(),
             outer_table: 1,
             outer_stage: [(0, 0); D],
             outer_stages: 0,
@@ -114,9 +132,11 @@ impl<const D: usize> GridPlan<D> {
         };
         let (mut select, mut selected) = ([(0, 0); D], 0);
         let (mut outer, mut outers) = ([(0, 0); D], 0);
-        for (a, values) in levels.iter().enumerate() {
-            let (at, m) = (plan.levels, values.len());
-            plan.level[at..at + m].copy_from_slice(values);
+        for (a, &m) in shape.iter().enumerate() {
+            let at = plan.levels;
+            for (j, level) in plan.level[at..at + m].iter_mut().enumerate() {
+                *level = centres.grid_level(a, j).unwrap_or(f64::NAN);
+            }
             plan.axis[a] = (at, m);
             for j in at..at + m {
                 mark(&mut plan.spread, a, j - j % MAX_LANES, j % MAX_LANES, false);
@@ -154,6 +174,8 @@ impl<const D: usize> GridPlan<D> {
     }
 }
 
+/// What the batch basis reads of the plan.
+#[cfg(feature = "batch")]
 impl<const D: usize> GridPlan<D> {
     /// The levels of all axes, concatenated (see [`GridPlan::axes`]).
     pub(crate) fn level_values(&self) -> &[f64] {
@@ -174,8 +196,8 @@ impl<const D: usize> GridPlan<D> {
 /// The runs that select, in lane `i < nodes ≤ MAX_LANES`, the factor of node `i` of the
 /// table of `axes` (`(offset, m)` each, first axis fastest): its level on the k-th axis is
 /// `(i / stride) mod m`, `stride` = Π of the levels of the axes before. One run per axis.
-fn select_runs(axes: &[(usize, usize)], nodes: usize) -> Vec<Masked> {
-    let mut terms = Vec::new();
+fn select_runs(axes: &[(usize, usize)], nodes: usize) -> SelectRuns {
+    let mut terms = ArrayVec::new();
     let mut stride = 1;
     for &(at, m) in axes {
         for j in 0..m {

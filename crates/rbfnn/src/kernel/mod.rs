@@ -1,8 +1,12 @@
 //! Run-time selection of the SIMD instruction set.
 //!
-//! One binary runs on any x86-64 or aarch64 CPU: [`Kernel::detect`] picks the widest
-//! instruction set the CPU has (AVX-512F, then AVX2+FMA, on x86-64; NEON on aarch64; the
-//! scalar fallback elsewhere). [`Kernel::new`] forces one, which is how the tests run every
+//! With std, one binary runs on any x86-64 or aarch64 CPU: [`Kernel::detect`] picks the
+//! widest instruction set the CPU has (AVX-512F, then AVX2+FMA, on x86-64; NEON on aarch64;
+//! the scalar fallback elsewhere). Without std there is no run-time detection: an
+//! instruction set is available when the build enables it (`-C target-feature=+avx2,+fma`,
+//! a `target-cpu`, or a target whose baseline has it, such as NEON on aarch64), and the
+//! portable scalar path always is; it computes the same bits as the std build's scalar
+//! path. [`Kernel::new`] forces one, which is how the tests run every
 //! path the machine has. All paths execute the same routines (written once, generic over the
 //! instruction set), differing only in vector width and in whether `a·b + c` is fused, so they
 //! agree to the bounds stated on [`crate::exp`] and
@@ -12,6 +16,7 @@
 mod avx2;
 #[cfg(target_arch = "x86_64")]
 mod avx512;
+#[cfg(feature = "batch")]
 pub(crate) mod batch;
 pub(crate) mod grid;
 #[cfg(target_arch = "aarch64")]
@@ -55,7 +60,8 @@ macro_rules! dispatch {
 pub(crate) use dispatch;
 
 /// An instruction set the kernels are written for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Isa {
     /// Portable scalar code without FMA: the reference.
     Scalar,
@@ -71,7 +77,7 @@ impl Isa {
     /// Every instruction set, widest first.
     pub const ALL: [Isa; 4] = [Isa::Avx512, Isa::Avx2, Isa::Neon, Isa::Scalar];
 
-    /// Whether this CPU can run it.
+    /// Whether this CPU can run it (without std: whether the build enables it).
     #[must_use]
     pub fn is_available(self) -> bool {
         self.token().is_some()
@@ -123,7 +129,8 @@ impl Default for Kernel {
 }
 
 impl Kernel {
-    /// The widest instruction set this CPU supports.
+    /// The widest instruction set this CPU supports (without std: the widest the build
+    /// enables; see the module documentation).
     #[must_use]
     pub fn detect() -> Self {
         Self::available().next().unwrap_or(Self {

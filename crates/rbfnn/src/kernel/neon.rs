@@ -9,9 +9,17 @@ use super::simd::{POW2_SHIFTER, Simd};
 pub(crate) struct Neon(());
 
 impl Neon {
-    /// The token, if this CPU has NEON (every aarch64 CPU running std does).
+    /// The token, if this CPU has (without std: if the build enables) NEON (every aarch64 CPU running std does).
     pub(crate) fn try_new() -> Option<Self> {
-        std::arch::is_aarch64_feature_detected!("neon").then_some(Self(()))
+        #[cfg(feature = "std")]
+        {
+            std::arch::is_aarch64_feature_detected!("neon").then_some(Self(()))
+        }
+        // Without std, no run-time detection: the build's own target features.
+        #[cfg(not(feature = "std"))]
+        {
+            cfg!(target_feature = "neon").then_some(Self(()))
+        }
     }
 }
 
