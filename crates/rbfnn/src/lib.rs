@@ -5,17 +5,37 @@
 //!
 //! * [`Centres`] (structure of arrays; [`Centres::grid`], [`Centres::from_points`],
 //!   [`Centres::latin_hypercube`]) and [`Widths`] make an [`RbfNet`];
-//! * [`RbfNet::basis_into`] evaluates one point allocation-free;
-//!   [`RbfNet::basis_batch_into`] a batch into the caller's `faer` matrix, vectorised across
-//!   points and in parallel ([`RbfNet::basis_batch`] allocates the matrix);
+//! * [`RbfNet::basis_into`] evaluates one point allocation-free; `RbfNet::basis_batch_into`
+//!   (feature `batch`) a batch into the caller's `faer` matrix, vectorised across points and
+//!   in parallel (feature `parallel`; `RbfNet::basis_batch` allocates the matrix);
 //! * [`WeightBlock`] holds one weight vector per output; [`WeightBlock::predict_adapt`]
 //!   predicts and takes one [`AdaptLaw`] step in one pass; [`RbfNet::predict_adapt`] shares
 //!   one basis evaluation among several blocks (the NN law's hot path);
-//! * [`WeightBlock::fit_ridge`] fits weights by ridge least squares.
+//! * `WeightBlock::fit_ridge` (feature `fit`) fits weights by ridge least squares.
 //!
-//! The SIMD kernel ([`Kernel`]) picks AVX-512F, AVX2+FMA, NEON or scalar code at run time;
-//! its `exp` ([`exp`]) is within 1 ulp of `f64::exp`. See the README for the layout, error
-//! bounds and measured speed.
+//! The SIMD kernel ([`Kernel`]) picks AVX-512F, AVX2+FMA, NEON or scalar code at run time
+//! (with std); its `exp` ([`exp`]) is within 1 ulp of `f64::exp`. See the README for the
+//! layout, error bounds and measured speed.
+//!
+//! # Features
+//!
+//! | feature | default | what it gives |
+//! |---|---|---|
+//! | `std` | yes | run-time CPU detection ([`Kernel::detect`]); std's `f64` functions; implies `alloc` |
+//! | `alloc` | with `std` | heap [`Storage`] ([`AlignedVec`], the default): the allocating builders ([`Centres::grid`], [`RbfNet::new`], [`WeightBlock::zeros`], …), [`BasisBuffer`], [`Widths::PerNode`], [`Gain::Diagonal`] |
+//! | `libm` | no | the `f64` functions from the `libm` crate when `std` is off: the crate is then `#![no_std]` |
+//! | `libm-force` | no | `libm`'s functions even with `std`, so that a std build gives the `no_std` build's numbers bit for bit |
+//! | `serde` | yes | `Serialize`/`Deserialize`, validated on loading (needs `alloc`) |
+//! | `batch` | with `parallel`, `fit` | the batch basis into `faer` matrices (needs `std`) |
+//! | `parallel` | yes | the batch over rayon's thread pool |
+//! | `fit` | yes | ridge least-squares fitting through `faer` |
+//!
+//! Without std, depend on it with `default-features = false, features = ["libm"]`: the
+//! single-point basis, the fused step, [`WeightBlock`], [`AdaptLaw`] (scalar gain) and the
+//! grid builders work on the caller's buffers ([`Centres::grid_in`], [`RbfNet::new_in`],
+//! [`WeightBlock::from_storage`]; lengths [`centres_len`], [`padded_nodes`]), nothing
+//! allocates, and the portable scalar kernel (or an instruction set the build enables)
+//! computes the std build's scalar bits.
 //!
 //! ```
 //! use rbfnn::{AdaptLaw, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock, Widths};

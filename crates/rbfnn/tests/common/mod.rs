@@ -2,6 +2,7 @@
 #![allow(dead_code, reason = "each test file uses a subset")]
 
 /// The paper's grid: 2 levels on `[−1, 1]` on 8 axes, a constant bias axis at 1.
+#[cfg(feature = "alloc")]
 pub fn paper_grid() -> rbfnn::Centres<9> {
     let mut axes = [rbfnn::GridAxis::new(-1.0, 1.0, 2); 9];
     axes[8] = rbfnn::GridAxis::new(1.0, 1.0, 1);

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# The cores without std (sea-dynamics and rbfnn): each built for a target that has no std at
+# all, no `std` feature anywhere in its graph, its tests against the no_std build, and its
+# numbers those of a std build that takes the same functions (libm-force) bit for bit.
+# Only what the checks need is built: no faer or rayon (rbfnn's std runs take `std` alone).
+# Called by .ci/run; runs on its own too (from any folder).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+target=thumbv7em-none-eabihf
+rustup target add "$target"
+bits="${CARGO_TARGET_DIR:-target}/nostd_bits"
+mkdir -p "$bits"
+
+# `cargo tree` of a no_std build: fails naming the crate if any dependency has `std` on.
+no_std_in_graph() {
+    local crate=$1
+    shift
+    if cargo tree -p "$crate" "$@" --target "$target" -e normal,features,no-proc-macro \
+        | grep 'feature "std"'; then
+        echo "$crate: a dependency has std on in the no_std build" >&2
+        exit 1
+    fi
+}
+
+# sea-dynamics: its numbers within 512 ε of std's own functions.
+nostd=(-p sea-dynamics --no-default-features --features libm)
+cargo build "${nostd[@]}" --target "$target"
+cargo build "${nostd[@]}" --features alloc,serde --target "$target"
+no_std_in_graph sea-dynamics --no-default-features --features libm,alloc,serde
+cargo test "${nostd[@]}" --features alloc,serde
+cargo run -q "${nostd[@]}" --example terms_bits >"$bits/sea-no-std-libm.txt"
+cargo run -q -p sea-dynamics --features libm-force --example terms_bits >"$bits/sea-std-libm.txt"
+cargo run -q -p sea-dynamics --example terms_bits >"$bits/sea-std.txt"
+cargo run -q -p sea-dynamics --example terms_bits -- compare "$bits/sea-std-libm.txt" "$bits/sea-no-std-libm.txt"
+cargo run -q -p sea-dynamics --example terms_bits -- compare "$bits/sea-std.txt" "$bits/sea-no-std-libm.txt" 512
+
+# rbfnn: without alloc (the paper's network in caller buffers: the check crate
+# crates/rbfnn/embedded, whose graph is rbfnn's no_std graph, built for the target and its
+# test run on the host) and with alloc and serde; its tests against both; the scalar
+# kernel's numbers (basis, fused steps, norms) those of a std build bit for bit, with
+# libm-force and with std's own functions alike.
+embedded=crates/rbfnn/embedded/Cargo.toml
+nostd=(-p rbfnn --no-default-features --features libm)
+cargo build --manifest-path "$embedded" --target "$target"
+cargo test --manifest-path "$embedded"
+cargo build "${nostd[@]}" --features alloc,serde --target "$target"
+no_std_in_graph rbfnn-embedded-check --manifest-path "$embedded"
+no_std_in_graph rbfnn --no-default-features --features libm,alloc,serde
+cargo test "${nostd[@]}" --test no_alloc --test exp
+cargo test "${nostd[@]}" --features alloc,serde
+cargo run -q "${nostd[@]}" --example step_bits >"$bits/rbf-no-std-libm.txt"
+cargo run -q -p rbfnn --no-default-features --features std,libm-force --example step_bits >"$bits/rbf-std-libm.txt"
+cargo run -q -p rbfnn --no-default-features --features std --example step_bits >"$bits/rbf-std.txt"
+cargo run -q -p rbfnn --no-default-features --features std --example step_bits -- compare "$bits/rbf-std-libm.txt" "$bits/rbf-no-std-libm.txt"
+cargo run -q -p rbfnn --no-default-features --features std --example step_bits -- compare "$bits/rbf-std.txt" "$bits/rbf-no-std-libm.txt"
