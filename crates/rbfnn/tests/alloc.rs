@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rbfnn::{
     AdaptLaw, BlockStep, Centres, Discretisation, Gain, GridAxis, Kernel, RbfNet, WeightBlock,
-    Widths,
+    Widths, centres_len, padded_nodes,
 };
 
 struct Counting;
@@ -102,6 +102,28 @@ fn single_point_and_fused_paths_do_not_allocate() {
             assert!(m.norm() > 0.0);
         }
     }
+    // In caller buffers (the storage without `alloc`), building the paper's network and
+    // block allocates nothing either, nor does its fused step.
+    let (mut coords, mut neg_q) = (vec![0.0; centres_len(9, 256)], vec![0.0; padded_nodes(256)]);
+    let (mut weights, mut phi) = (vec![0.0; 10 * 256], vec![0.0; 256]);
+    let n = allocations_during(|| {
+        let centres = Centres::grid_in(axes, &mut coords[..]).unwrap();
+        let net = RbfNet::new_in(centres, Widths::Uniform(2.0), &mut neg_q[..]).unwrap();
+        let mut block = WeightBlock::from_storage(10, 256, &mut weights[..]).unwrap();
+        let mut out = [0.0; 10];
+        for _ in 0..10 {
+            let z = [0.1, -0.2, 0.3, 0.4, -0.5, 0.6, 0.7, -0.8, 1.0];
+            let mut steps = [BlockStep {
+                block: &mut block,
+                law: &laws[0],
+                signals: &[0.1; 10],
+                out: &mut out,
+            }];
+            net.predict_adapt(&z, 1e-3, &mut phi, &mut steps).unwrap();
+        }
+        assert!(block.norm() > 0.0);
+    });
+    assert_eq!(n, 0, "caller buffers");
     // Sizes over the limits are refused before anything is allocated (`tests/limits.rs`).
     let n = allocations_during(|| {
         let axes = [GridAxis::new(-1.0, 1.0, 100); 9];

@@ -139,7 +139,11 @@ mod tests {
         nn.step(&z, &s, 1e-3, &mut out).unwrap();
         // Node k's centre: axis a < 8 at +1 if bit a of k is set, else −1; the bias axis at 1.
         let centre = |k: usize, a: usize| {
-            if a == DIM - 1 || (k >> a) & 1 == 1 { 1.0 } else { -1.0 }
+            if a == DIM - 1 || (k >> a) & 1 == 1 {
+                1.0
+            } else {
+                -1.0
+            }
         };
         let phi2: f64 = (0..NODES)
             .map(|k| {
