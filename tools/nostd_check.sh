@@ -39,12 +39,13 @@ cargo run -q -p sea-dynamics --example terms_bits -- compare "$bits/sea-std.txt"
 # test run on the host) and with alloc and serde; its tests against both; the scalar
 # kernel's numbers (basis, fused steps, norms) those of a std build bit for bit, with
 # libm-force and with std's own functions alike.
-embedded=crates/rbfnn/embedded/Cargo.toml
+# (Outside the workspace: its builds go to the workspace's target folder explicitly.)
+embedded=(--manifest-path crates/rbfnn/embedded/Cargo.toml --target-dir "${CARGO_TARGET_DIR:-target}")
 nostd=(-p rbfnn --no-default-features --features libm)
-cargo build --manifest-path "$embedded" --target "$target"
-cargo test --manifest-path "$embedded"
+cargo build "${embedded[@]}" --target "$target"
+cargo test "${embedded[@]}"
 cargo build "${nostd[@]}" --features alloc,serde --target "$target"
-no_std_in_graph rbfnn-embedded-check --manifest-path "$embedded"
+no_std_in_graph rbfnn-embedded-check --manifest-path crates/rbfnn/embedded/Cargo.toml
 no_std_in_graph rbfnn --no-default-features --features libm,alloc,serde
 cargo test "${nostd[@]}" --test no_alloc --test exp
 cargo test "${nostd[@]}" --features alloc,serde
