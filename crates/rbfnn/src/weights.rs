@@ -91,12 +91,6 @@ impl WeightBlock {
             kernel: Kernel::detect(),
         })
     }
-
-    /// All weights, row-major, as a new vector.
-    #[must_use]
-    pub fn to_vec(&self) -> Vec<f64> {
-        self.iter().collect()
-    }
 }
 
 impl<S: Storage> WeightBlock<S> {
@@ -167,6 +161,13 @@ impl<S: Storage> WeightBlock<S> {
     pub fn iter(&self) -> impl ExactSizeIterator<Item = f64> + '_ {
         let scale = self.scale;
         self.v.as_ref().iter().map(move |v| scale * v)
+    }
+
+    /// All weights, row-major, as a new vector (feature `alloc`).
+    #[cfg(feature = "alloc")]
+    #[must_use]
+    pub fn to_vec(&self) -> Vec<f64> {
+        self.iter().collect()
     }
 
     /// `‖W‖_F = (Σ_i Σ_k w_i[k]²)^½`.
