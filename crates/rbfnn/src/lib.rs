@@ -5,17 +5,37 @@
 //!
 //! * [`Centres`] (structure of arrays; [`Centres::grid`], [`Centres::from_points`],
 //!   [`Centres::latin_hypercube`]) and [`Widths`] make an [`RbfNet`];
-//! * [`RbfNet::basis_into`] evaluates one point allocation-free;
-//!   [`RbfNet::basis_batch_into`] a batch into the caller's `faer` matrix, vectorised across
-//!   points and in parallel ([`RbfNet::basis_batch`] allocates the matrix);
+//! * [`RbfNet::basis_into`] evaluates one point allocation-free; `RbfNet::basis_batch_into`
+//!   (feature `batch`) a batch into the caller's `faer` matrix, vectorised across points and
+//!   in parallel (feature `parallel`; `RbfNet::basis_batch` allocates the matrix);
 //! * [`WeightBlock`] holds one weight vector per output; [`WeightBlock::predict_adapt`]
 //!   predicts and takes one [`AdaptLaw`] step in one pass; [`RbfNet::predict_adapt`] shares
 //!   one basis evaluation among several blocks (the NN law's hot path);
-//! * [`WeightBlock::fit_ridge`] fits weights by ridge least squares.
+//! * `WeightBlock::fit_ridge` (feature `fit`) fits weights by ridge least squares.
 //!
-//! The SIMD kernel ([`Kernel`]) picks AVX-512F, AVX2+FMA, NEON or scalar code at run time;
-//! its `exp` ([`exp`]) is within 1 ulp of `f64::exp`. See the README for the layout, error
-//! bounds and measured speed.
+//! The SIMD kernel ([`Kernel`]) picks AVX-512F, AVX2+FMA, NEON or scalar code at run time
+//! (with std); its `exp` ([`exp`]) is within 1 ulp of `f64::exp`. See the README for the
+//! layout, error bounds and measured speed.
+//!
+//! # Features
+//!
+//! | feature | default | what it gives |
+//! |---|---|---|
+//! | `std` | yes | run-time CPU detection ([`Kernel::detect`]); std's `f64` functions; implies `alloc` |
+//! | `alloc` | with `std` | heap [`Storage`] ([`AlignedVec`], the default): the allocating builders ([`Centres::grid`], [`RbfNet::new`], [`WeightBlock::zeros`], …), [`BasisBuffer`], [`Widths::PerNode`], [`Gain::Diagonal`] |
+//! | `libm` | no | the `f64` functions from the `libm` crate when `std` is off: the crate is then `#![no_std]` |
+//! | `libm-force` | no | `libm`'s functions even with `std`, so that a std build gives the `no_std` build's numbers bit for bit |
+//! | `serde` | yes | `Serialize`/`Deserialize`, validated on loading (needs `alloc`) |
+//! | `batch` | with `parallel`, `fit` | the batch basis into `faer` matrices (needs `std`) |
+//! | `parallel` | yes | the batch over rayon's thread pool |
+//! | `fit` | yes | ridge least-squares fitting through `faer` |
+//!
+//! Without std, depend on it with `default-features = false, features = ["libm"]`: the
+//! single-point basis, the fused step, [`WeightBlock`], [`AdaptLaw`] (scalar gain) and the
+//! grid builders work on the caller's buffers ([`Centres::grid_in`], [`RbfNet::new_in`],
+//! [`WeightBlock::from_storage`]; lengths [`centres_len`], [`padded_nodes`]), nothing
+//! allocates, and the portable scalar kernel (or an instruction set the build enables)
+//! computes the std build's scalar bits.
 //!
 //! ```
 //! use rbfnn::{AdaptLaw, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock, Widths};
@@ -39,29 +59,48 @@
 //! # Ok::<(), rbfnn::RbfError>(())
 //! ```
 
+#![cfg_attr(not(feature = "std"), no_std)]
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!("rbfnn needs its `std` feature (the default) or, without std, its `libm` feature");
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
+// The unit tests run on the host, with std, whatever the features.
+#[cfg(all(test, not(feature = "std")))]
+extern crate std;
+
 mod adapt;
+#[cfg(feature = "alloc")]
 mod aligned;
 mod centres;
 mod error;
 pub mod exp;
+#[cfg(feature = "fit")]
 mod fit;
 mod fused;
 mod grid;
 pub mod kernel;
+#[cfg(feature = "alloc")]
 mod lhs;
+mod math;
 mod net;
+mod storage;
 mod weights;
 mod widths;
 
 pub use adapt::{AdaptLaw, Discretisation, Gain};
-pub use aligned::BasisBuffer;
+#[cfg(feature = "alloc")]
+pub use aligned::{AlignedVec, BasisBuffer};
 pub use centres::{Centres, MAX_NODES};
 pub use error::RbfError;
+#[cfg(feature = "fit")]
 pub use fit::{ErrorStats, Solver};
 pub use fused::BlockStep;
 pub use grid::GridAxis;
 pub use kernel::{Isa, Kernel};
 pub use net::{MAX_GRID_LEVELS, RbfNet};
+pub use storage::{Storage, centres_len, padded_nodes};
 pub use weights::WeightBlock;
 pub use widths::Widths;
 
