@@ -3,8 +3,11 @@
 # all, no `std` feature anywhere in its graph, its tests against the no_std build, and its
 # numbers those of a std build that takes the same functions (libm-force) bit for bit.
 # Only what the checks need is built: no faer or rayon (rbfnn's std runs take `std` alone).
-# Called by .ci/run; runs on its own too (from any folder).
+# Runs on its own (from any folder); `--builds` (what .ci/run calls, for time) checks the
+# target builds and the dependency graphs only, not the host tests and bit comparisons.
 set -euo pipefail
+full=true
+[[ "${1:-}" == "--builds" ]] && full=false
 cd "$(dirname "$0")/.."
 target=thumbv7em-none-eabihf
 rustup target add "$target"
@@ -27,12 +30,14 @@ nostd=(-p sea-dynamics --no-default-features --features libm)
 cargo build "${nostd[@]}" --target "$target"
 cargo build "${nostd[@]}" --features alloc,serde --target "$target"
 no_std_in_graph sea-dynamics --no-default-features --features libm,alloc,serde
+if $full; then
 cargo test "${nostd[@]}" --features alloc,serde
 cargo run -q "${nostd[@]}" --example terms_bits >"$bits/sea-no-std-libm.txt"
 cargo run -q -p sea-dynamics --features libm-force --example terms_bits >"$bits/sea-std-libm.txt"
 cargo run -q -p sea-dynamics --example terms_bits >"$bits/sea-std.txt"
 cargo run -q -p sea-dynamics --example terms_bits -- compare "$bits/sea-std-libm.txt" "$bits/sea-no-std-libm.txt"
 cargo run -q -p sea-dynamics --example terms_bits -- compare "$bits/sea-std.txt" "$bits/sea-no-std-libm.txt" 512
+fi
 
 # rbfnn: without alloc (the paper's network in caller buffers: the check crate
 # crates/rbfnn/embedded, whose graph is rbfnn's no_std graph, built for the target and its
@@ -43,10 +48,11 @@ cargo run -q -p sea-dynamics --example terms_bits -- compare "$bits/sea-std.txt"
 embedded=(--manifest-path crates/rbfnn/embedded/Cargo.toml --target-dir "${CARGO_TARGET_DIR:-target}")
 nostd=(-p rbfnn --no-default-features --features libm)
 cargo build "${embedded[@]}" --target "$target"
-cargo test "${embedded[@]}"
 cargo build "${nostd[@]}" --features alloc,serde --target "$target"
 no_std_in_graph rbfnn-embedded-check --manifest-path crates/rbfnn/embedded/Cargo.toml
 no_std_in_graph rbfnn --no-default-features --features libm,alloc,serde
+$full || exit 0
+cargo test "${embedded[@]}"
 cargo test "${nostd[@]}" --test no_alloc --test exp
 cargo test "${nostd[@]}" --features alloc,serde
 cargo run -q "${nostd[@]}" --example step_bits >"$bits/rbf-no-std-libm.txt"
