@@ -2,6 +2,10 @@
 //! the paper's SEA plant and on the rigid arm, beside the network's own predict-and-adapt
 //! step (the fused `RbfNet::predict_adapt` with the law's adaptation law, signals and
 //! weights) measured in the same run: the NN law's step should cost at most 1.3× its network.
+//! The NN compensation as the controller stages it (`estimate`, then `adapt` at commit) is
+//! timed alone too, so the step splits into the network's share and the rest of the law.
+//! Ids: `controller_step/{model,nn}_{sea,rigid}`, `controller_step/network_predict_adapt`,
+//! `controller_step/nn_staged_compensation`.
 //!
 //! Run: `cargo bench -p benches --bench controller_step`.
 #![allow(
@@ -11,10 +15,12 @@
 
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use impedance_ctrl::{
-    ActuatorConfig, ControllerConfig, ControllerSpec, ImpedanceController, LinkCompensation,
-    Measurement, ModelCompensation, NnCompensation, PlantKind, Reference,
+    ActuatorConfig, Adaptation, CompensationInput, ControllerConfig, ControllerSpec,
+    ImpedanceController, LinkCompensation, Measurement, ModelCompensation, NnCompensation,
+    PlantKind, Reference,
 };
 use nalgebra::Vector2;
 use rbfnn::BlockStep;
@@ -62,13 +68,13 @@ fn table(sea: bool) -> ControllerConfig {
 }
 
 fn bench_controller<L: LinkCompensation<2>>(
-    c: &mut Criterion,
+    group: &mut BenchmarkGroup<'_, WallTime>,
     name: &str,
     mut controller: ImpedanceController<L, 2>,
     samples: &[(Measurement<2>, Reference<2>)],
 ) {
     let mut k = 0;
-    c.bench_function(name, |b| {
+    group.bench_function(name, |b| {
         b.iter(|| {
             let (m, r) = &samples[k % samples.len()];
             k += 1;
@@ -82,6 +88,7 @@ fn bench_controller<L: LinkCompensation<2>>(
 }
 
 fn controller_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("controller_step");
     let task = TaskSpace::new(PlanarTwoLink::paper(), Elbow::Positive);
     let nn = || ControllerSpec::default().network::<2, 9>().expect("valid");
     for (plant, kind, sea) in [
@@ -91,44 +98,53 @@ fn controller_step(c: &mut Criterion) {
         let law = table(sea).validate::<2>().expect("valid");
         let samples = samples(kind);
         let model = ImpedanceController::new(law, ModelCompensation::new(task));
-        bench_controller(
-            c,
-            &format!("controller_step/model_{plant}"),
-            model,
-            &samples,
-        );
+        bench_controller(&mut group, &format!("model_{plant}"), model, &samples);
         let network = ImpedanceController::new(law, nn());
-        bench_controller(c, &format!("controller_step/nn_{plant}"), network, &samples);
+        bench_controller(&mut group, &format!("nn_{plant}"), network, &samples);
     }
-    network_step(c, &nn());
+    let inputs = network_inputs(&nn());
+    network_step(&mut group, &nn(), &inputs);
+    staged_compensation(&mut group, nn(), &inputs);
+    group.finish();
 }
 
-/// The network alone, stepped as the law steps it: the basis at the scaled `Z`, then one
-/// fused pass predicting `ŷ` and adapting the stacked `M̂, Ĉ, Ĝ` rows with `s_i Ȧ_j`,
-/// `s_i A_j`, `s_i` (`NnCompensation`'s adaptation law and weights).
-fn network_step(c: &mut Criterion, nn: &NnCompensation<2, 9>) {
-    let (net, law) = (nn.net(), nn.adapt_law().clone());
-    let mut weights = nn.weights().clone();
-    let mut phi = net.basis_buffer();
-    let mut out = vec![0.0; weights.outputs()];
-    let mut signals = vec![0.0; weights.outputs()];
-    let samples = samples(PlantKind::TaskSea);
-    let inputs: Vec<_> = samples
+/// One network sample: the compensation's input, the scaled `Z` and the driving signal
+/// `s = ẋ − A`.
+type NetworkInput = (CompensationInput<2>, [f64; 9], Vector2<f64>);
+
+/// The compensation inputs of the SEA samples (with `A = ẋ_d`, `Ȧ = ẍ_d`).
+fn network_inputs(nn: &NnCompensation<2, 9>) -> Vec<NetworkInput> {
+    samples(PlantKind::TaskSea)
         .iter()
         .map(|(m, r)| {
-            let input = impedance_ctrl::CompensationInput {
+            let input = CompensationInput {
                 q: m.x,
                 q_dot: m.x_dot,
                 a: r.qd,
                 a_dot: r.qdd,
             };
-            (nn.network_input(&input), input, m.x_dot - r.qd)
+            (input, nn.network_input(&input), m.x_dot - r.qd)
         })
-        .collect();
+        .collect()
+}
+
+/// The network alone, stepped as the law steps it: the basis at the scaled `Z`, then one
+/// fused pass predicting `ŷ` and adapting the stacked `M̂, Ĉ, Ĝ` rows with `s_i Ȧ_j`,
+/// `s_i A_j`, `s_i` (`NnCompensation`'s adaptation law and weights).
+fn network_step(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    nn: &NnCompensation<2, 9>,
+    inputs: &[NetworkInput],
+) {
+    let (net, law) = (nn.net(), nn.adapt_law().clone());
+    let mut weights = nn.weights().clone();
+    let mut phi = net.basis_buffer();
+    let mut out = vec![0.0; weights.outputs()];
+    let mut signals = vec![0.0; weights.outputs()];
     let mut k = 0;
-    c.bench_function("controller_step/network_predict_adapt", |b| {
+    group.bench_function("network_predict_adapt", |b| {
         b.iter(|| {
-            let (z, input, s) = &inputs[k % inputs.len()];
+            let (input, z, s) = &inputs[k % inputs.len()];
             k += 1;
             for (row, v) in signals.iter_mut().enumerate() {
                 *v = match row {
@@ -150,6 +166,27 @@ fn network_step(c: &mut Criterion, nn: &NnCompensation<2, 9>) {
             )
             .expect("valid");
             black_box(&out);
+        });
+    });
+}
+
+/// The NN compensation as the controller stages it: `estimate` (changing only the scratch),
+/// then `adapt` with the same signal as [`network_step`] (what the commit stage does).
+fn staged_compensation(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    mut nn: NnCompensation<2, 9>,
+    inputs: &[NetworkInput],
+) {
+    let mut scratch = nn.scratch();
+    let mut k = 0;
+    group.bench_function("nn_staged_compensation", |b| {
+        b.iter(|| {
+            let (input, _, s) = &inputs[k % inputs.len()];
+            k += 1;
+            let estimate = nn.estimate(black_box(input), &mut scratch).expect("valid");
+            let adaptation = Adaptation { signal: *s, dt: DT };
+            nn.adapt(&adaptation, &mut scratch).expect("valid");
+            black_box(estimate.h)
         });
     });
 }

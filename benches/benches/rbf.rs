@@ -1,6 +1,9 @@
 //! `rbfnn` against the straightforward implementation ([`benches::naive_rbf`]) and the C
 //! floor (`benches::floor`), in one run: single-point basis, the paper's full NN step,
-//! batch throughput.
+//! batch throughput, and the weight pass by rbfnn and by pulp (`benches::pulp_pass`).
+//! `cargo xtask bench` reads the ids `floor_step_scattered/<isa>/{rbfnn,c}`,
+//! `floor_batch_4096x256_1_core/<isa>/{rbfnn,c}`, `batch_4096x256/rbfnn_into_1_core` and
+//! `weight_pass_10x256/{rbfnn,pulp}` by name.
 //!
 //! Run: `cargo bench -p benches --bench rbf` (no `target-cpu` flags: the kernel finds the
 //! instruction set at run time).
@@ -25,10 +28,11 @@ const WIDTH: f64 = 2.0;
 /// M̂ (2×2), Ĉ (2×2), Ĝ (2): 10 outputs, 2,560 weights.
 const OUTPUTS: [usize; 3] = [4, 4, 2];
 
-/// The paper's grid: 2 levels on 8 axes, the 9th a constant bias.
+/// The paper's grid: 2 levels on 8 axes, the 9th a constant bias whose single centre is the
+/// box's midpoint 0 (as the NN law places it, `impedance_ctrl::NnCompensation`).
 fn paper_grid() -> Centres<D> {
     let mut axes = [GridAxis::new(-1.0, 1.0, 2); D];
-    axes[D - 1] = GridAxis::new(1.0, 1.0, 1);
+    axes[D - 1] = GridAxis::new(-1.0, 1.0, 1);
     Centres::grid(axes).expect("valid grid")
 }
 
@@ -172,6 +176,8 @@ fn nn_step(c: &mut Criterion) {
 
 fn batch(c: &mut Criterion) {
     let mut group = c.benchmark_group("batch_4096x256");
+    // Milliseconds per iteration (the naive baseline: tens): criterion's fewest samples.
+    group.sample_size(10);
     let rows = 4096;
     group.throughput(Throughput::Elements(rows as u64));
     let points = faer::Mat::from_fn(rows, D, |i, a| point(i as f64 * 0.01)[a]);
@@ -259,6 +265,7 @@ fn floor(c: &mut Criterion) {
         });
         group.finish();
         let mut group = c.benchmark_group("floor_batch_4096x256_1_core");
+        group.sample_size(10);
         group.throughput(Throughput::Elements(rows as u64));
         let mut out = faer::Mat::<f64>::zeros(rows, L);
         group.bench_function(BenchmarkId::new(fl.name(), "rbfnn"), |b| {

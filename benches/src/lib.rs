@@ -1,6 +1,9 @@
-//! Criterion benchmarks live in `benches/`. This library holds the baselines they are
-//! measured against: the straightforward implementation ([`naive_rbf`]) and, on x86-64, the
-//! C intrinsics floor of the same algorithms (`floor`), and the weight pass written with pulp
+//! Criterion benchmarks live in `benches/`: `rbf.rs` (the network against the baselines
+//! below, the batch path, the pulp pass) and `controller_step.rs` (the whole
+//! `ImpedanceController::step` against the network's own step). `cargo xtask bench` runs both
+//! and writes `docs/performance.md`. This library holds the baselines they are measured
+//! against: the straightforward implementation ([`naive_rbf`]) and, on x86-64, the C
+//! intrinsics floor of the same algorithms (`floor`), and the weight pass written with pulp
 //! ([`pulp_pass`]).
 
 #[cfg(target_arch = "x86_64")]

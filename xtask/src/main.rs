@@ -4,8 +4,11 @@
 //!   (`families`) in process, checks each claim of `docs/math.md` §5 against its threshold,
 //!   prints the table and writes `docs/validation.md` and `docs/figures/`; `--self-check`
 //!   then shows every gate failing on deliberately broken results;
-//! - `bench [--quick]`: runs the criterion benchmarks and the closed-loop timing and writes
-//!   `docs/performance.md`.
+//! - `bench [--quick]`: runs the criterion benchmarks (`benches/benches/rbf.rs`: the
+//!   network, its C floor, the batch path, the pulp weight pass; `controller_step.rs`: the
+//!   whole control step against the network's step) and the closed-loop timing, and writes
+//!   `docs/performance.md` with the ratios, the host CPU and the load averages; a benchmark
+//!   the report needs that the run lacks is an error naming it.
 
 mod bench;
 mod claims;

@@ -12,7 +12,7 @@ use rbfnn::{
 
 fn main() -> Result<(), RbfError> {
     let mut axes = [GridAxis::new(-1.0, 1.0, 2); 9];
-    axes[8] = GridAxis::new(1.0, 1.0, 1);
+    axes[8] = GridAxis::new(-1.0, 1.0, 1); // the bias centre: the midpoint 0
     let grid = Centres::grid(axes)?;
     let scattered = Centres::latin_hypercube(256, [(-1.0, 1.0); 9], 7)?;
     let law = AdaptLaw::new(Gain::Scalar(100.0), 0.02, Discretisation::Euler)?;
