@@ -2,9 +2,10 @@
 //! `docs/performance.md` as ratios against baselines measured in the same run.
 //!
 //! Two criterion programs run, one after the other: `rbf` (the network, its C floor, the
-//! batch path and the pulp weight pass) and `controller_step` (the whole control step). Every
-//! benchmark the report's sections need is looked up by its criterion id; a missing one is an
-//! error that names it ([`require`]), never an empty row.
+//! batch path and the pulp weight pass) and `controller_step` (the whole control step, then
+//! its NN benchmarks timed interleaved with the network's step, written as JSON to the file
+//! `BENCH_PAIRED_OUT` names). Every benchmark the report's sections need is looked up by its
+//! id; a missing one is an error that names it ([`require`]), never an empty row.
 
 use std::fmt::Write as _;
 use std::fs;
@@ -110,7 +111,11 @@ pub fn run(root: &Path, quick: bool) -> Result<(), Error> {
     }
     let host = Host::read();
     // Build both programs first, so that the load averages are of the benchmarks alone.
-    cargo_bench(root, &["--no-run"])?;
+    cargo_bench(root, &["--no-run"], Path::new(""))?;
+    let paired_out = sim::target_dir(root).join("paired.json");
+    if paired_out.exists() {
+        fs::remove_file(&paired_out)?;
+    }
     let mut loads = Vec::new();
     for program in PROGRAMS {
         let before = load_average();
@@ -118,21 +123,23 @@ pub fn run(root: &Path, quick: bool) -> Result<(), Error> {
         if quick {
             args.extend(["--warm-up-time", "1", "--measurement-time", "2"]);
         }
-        cargo_bench(root, &args)?;
+        cargo_bench(root, &args, &paired_out)?;
         loads.push(Load {
             before,
             after: load_average(),
         });
     }
     let measured = collect(&criterion)?;
+    // Every id the sections read, before the closed loop is timed: fail early and loudly.
+    require(&measured, &required_ids(&host))?;
+    let paired = read_paired(&paired_out)?;
     let report = Report {
         host: &host,
         measured: &measured,
+        paired: &paired,
         load_rbf: loads[0],
         load_step: loads[1],
     };
-    // Every id the sections read, before the closed loop is timed: fail early and loudly.
-    require(&measured, &required_ids(&host))?;
     let closed_loop = closed_loop_speed(root)?;
     let md = report.render(closed_loop)?;
     fs::write(root.join("docs/performance.md"), md)?;
@@ -140,10 +147,13 @@ pub fn run(root: &Path, quick: bool) -> Result<(), Error> {
     Ok(())
 }
 
-/// `cargo bench -p benches --bench rbf --bench controller_step <args>`.
-fn cargo_bench(root: &Path, args: &[&str]) -> Result<(), Error> {
+/// `cargo bench -p benches --bench rbf --bench controller_step <args>`, the interleaved
+/// timings into `paired_out`.
+fn cargo_bench(root: &Path, args: &[&str], paired_out: &Path) -> Result<(), Error> {
     let mut cmd = Command::new(env!("CARGO"));
-    cmd.current_dir(root).args(["bench", "-p", "benches"]);
+    cmd.current_dir(root)
+        .args(["bench", "-p", "benches"])
+        .env("BENCH_PAIRED_OUT", paired_out);
     if args.first() == Some(&"--no-run") {
         for program in PROGRAMS {
             cmd.args(["--bench", program]);
@@ -221,6 +231,66 @@ fn required_ids(host: &Host) -> Vec<String> {
     }
     ids
 }
+
+/// One NN benchmark timed interleaved with the network's step (`controller_step.rs`,
+/// `paired`): the median over rounds of the round's time ratio, and each side's fastest
+/// round (ns per call).
+#[derive(Debug, Clone)]
+struct Paired {
+    id: String,
+    median_ratio: f64,
+    fastest_ns: f64,
+    over_fastest_ns: f64,
+    rounds: u64,
+    calls_per_round: u64,
+}
+
+/// The interleaved timings of `path`, each of [`PAIRED_IDS`] required.
+fn read_paired(path: &Path) -> Result<Vec<Paired>, Error> {
+    let text = fs::read_to_string(path).map_err(|e| {
+        format!(
+            "the interleaved timings of controller_step ({}) are missing: {e}",
+            path.display()
+        )
+    })?;
+    let v: Value = serde_json::from_str(&text)?;
+    let field = |p: &Value, key: &str| {
+        p[key]
+            .as_f64()
+            .ok_or_else(|| format!("{}: `{key}` missing", path.display()))
+    };
+    let mut out = Vec::new();
+    for p in v
+        .as_array()
+        .ok_or("the interleaved timings are not a list")?
+    {
+        out.push(Paired {
+            id: p["id"].as_str().unwrap_or_default().to_string(),
+            median_ratio: field(p, "median_ratio")?,
+            fastest_ns: field(p, "fastest_ns")?,
+            over_fastest_ns: field(p, "over_fastest_ns")?,
+            rounds: p["rounds"].as_u64().unwrap_or(0),
+            calls_per_round: p["calls_per_round"].as_u64().unwrap_or(0),
+        });
+    }
+    let missing: Vec<&str> = PAIRED_IDS
+        .into_iter()
+        .filter(|id| !out.iter().any(|p| p.id == *id))
+        .collect();
+    if missing.is_empty() {
+        Ok(out)
+    } else {
+        Err(format!(
+            "interleaved timing(s) missing from {}: {}",
+            path.display(),
+            missing.join(", ")
+        )
+        .into())
+    }
+}
+
+/// The NN benchmarks timed interleaved with the network's step.
+const PAIRED_IDS: [&str; 3] = [STEP_NN_SEA, STEP_NN_RIGID, STEP_STAGED];
 
 /// `Err` naming every id of `ids` that `measured` lacks.
 fn require(measured: &[Measured], ids: &[String]) -> Result<(), Error> {
@@ -347,6 +417,7 @@ impl Ratio {
 struct Report<'a> {
     host: &'a Host,
     measured: &'a [Measured],
+    paired: &'a [Paired],
     load_rbf: Load,
     load_step: Load,
 }
@@ -400,10 +471,17 @@ impl Report<'_> {
         Ok(md)
     }
 
+    /// The interleaved timing of `id` ([`read_paired`] has checked it is there).
+    fn paired(&self, id: &str) -> Result<&Paired, Error> {
+        self.paired
+            .iter()
+            .find(|p| p.id == id)
+            .ok_or_else(|| format!("interleaved timing `{id}` missing from this run").into())
+    }
+
     /// The whole `ImpedanceController::step` against the network's fused step.
     fn render_step(&self, md: &mut String) -> Result<(), Error> {
         let network = self.get(STEP_NETWORK)?;
-        let staged = self.get(STEP_STAGED)?;
         writeln!(
             md,
             "## The whole control step\n\n`ImpedanceController::step` on the paper's SEA plant \
@@ -411,13 +489,46 @@ impl Report<'_> {
              the NN compensation (`ControllerSpec::default()`: the paper's grid of 256 nodes, \
              10 stacked weight rows), against the network's own predict-and-adapt step \
              (`RbfNet::predict_adapt` with the law's adaptation law, signals and weights) \
-             measured in the same run, {}. Target: the NN law's whole step ≤ {TARGET_RATIO}× \
-             the network's step.\n",
+             measured in the same run, {}. `nn_staged_compensation` is the NN compensation \
+             as the controller stages it: `estimate` (the basis and a prediction pass over \
+             the weights, changing nothing), then `adapt` at commit (an update pass at the \
+             basis kept in the scratch); the network's fused step predicts and adapts in one \
+             pass. Target: the NN law's whole step ≤ {TARGET_RATIO}× the network's step.\n",
             self.conditions(self.load_step),
         )?;
+        let first = self.paired.first();
         writeln!(
             md,
-            "| benchmark | median | fastest sample | against the network's step |\n\
+            "**Interleaved** ({} rounds of {} calls of each, alternating which goes first; \
+             the ratio is the median over rounds of the two rounds' times, so a change of \
+             load between benchmarks cancels):\n\n\
+             | benchmark | / network step (median of round ratios) | fastest round | network's fastest round | target |\n\
+             |---|---:|---:|---:|---|",
+            first.map_or(0, |p| p.rounds),
+            first.map_or(0, |p| p.calls_per_round),
+        )?;
+        for id in PAIRED_IDS {
+            let p = self.paired(id)?;
+            let target = if id == STEP_STAGED {
+                "—"
+            } else if p.median_ratio <= TARGET_RATIO {
+                "met"
+            } else {
+                "**not met**"
+            };
+            writeln!(
+                md,
+                "| `{id}` | **{:.2}×** | {} | {} | {target} |",
+                p.median_ratio,
+                fmt_time(p.fastest_ns),
+                fmt_time(p.over_fastest_ns),
+            )?;
+        }
+        writeln!(
+            md,
+            "\n**Criterion** (one benchmark after another; ratios of a median to the \
+             network's median, and of the fastest samples):\n\n\
+             | benchmark | median | fastest sample | / network step |\n\
              |---|---:|---:|---:|"
         )?;
         for id in [
@@ -442,35 +553,27 @@ impl Report<'_> {
             let r = Ratio::of(self.get(id)?, network);
             writeln!(
                 md,
-                "- NN law on the {plant}: whole step / network step = **{}**; target \
-                 ≤ {TARGET_RATIO}×: {}.",
+                "- NN law on the {plant}: whole step / network step = **{:.2}×** \
+                 interleaved, {} by criterion; target ≤ {TARGET_RATIO}×: {} (interleaved), \
+                 {} (criterion).",
+                self.paired(id)?.median_ratio,
                 r.describe(),
+                if self.paired(id)?.median_ratio <= TARGET_RATIO {
+                    "met"
+                } else {
+                    "**not met**"
+                },
                 r.verdict(TARGET_RATIO)
             )?;
         }
-        let nn_sea = self.get(STEP_NN_SEA)?;
-        let rest = [
-            Some(nn_sea.median_ns - staged.median_ns),
-            nn_sea.fastest_ns.zip(staged.fastest_ns).map(|(a, b)| a - b),
-        ];
-        let rest_text = match rest {
-            [Some(m), Some(f)] if m >= 0.0 && f >= 0.0 => format!(
-                "takes {} (difference of medians; {} of fastest samples)",
-                fmt_time(m),
-                fmt_time(f)
-            ),
-            _ => "is not resolved by this run (a difference of two benchmarks measured at \
-                  different times came out negative: the load changed between them)"
-                .to_string(),
-        };
+        let (nn_sea, staged) = (self.paired(STEP_NN_SEA)?, self.paired(STEP_STAGED)?);
         writeln!(
             md,
-            "- The NN compensation as the controller stages it (`estimate`: the basis and a \
-             prediction pass over the weights, changing nothing; `adapt` at commit: an update \
-             pass at the basis kept in the scratch) takes {} the fused network step, which \
-             predicts and adapts in one pass. The rest of the NN law's SEA step (checks, \
-             signals, the law, the commit) {rest_text}.\n",
-            Ratio::of(staged, network).describe(),
+            "- Of the NN law's SEA step, the staged compensation is {:.2}× the network's step \
+             (interleaved); the rest of the step (checks, signals, the law, the commit) is \
+             the difference, ≈ {:.2}× the network's step.\n",
+            staged.median_ratio,
+            nn_sea.median_ratio - staged.median_ratio,
         )?;
         Ok(())
     }
@@ -674,6 +777,33 @@ mod tests {
         let err = require(&renamed, &ids).unwrap_err().to_string();
         assert!(err.contains(STEP_NN_SEA), "{err}");
         assert!(!err.contains(STEP_NN_RIGID), "{err}");
+    }
+
+    /// The interleaved timings: all three read back; without one, the error names it; no
+    /// file at all is an error too.
+    #[test]
+    fn a_missing_interleaved_timing_is_an_error_naming_it() {
+        let entry = |id: &str| {
+            format!(
+                "{{\"id\":\"{id}\",\"over\":\"{STEP_NETWORK}\",\"rounds\":3,\
+                 \"calls_per_round\":10,\"median_ratio\":1.5,\"fastest_ns\":3.0,\
+                 \"over_fastest_ns\":2.0}}"
+            )
+        };
+        let path = std::env::temp_dir().join(format!("xtask-paired-{}.json", std::process::id()));
+        let all: Vec<String> = PAIRED_IDS.iter().map(|id| entry(id)).collect();
+        fs::write(&path, format!("[{}]", all.join(","))).unwrap();
+        let read = read_paired(&path).unwrap();
+        assert_eq!(read.len(), 3);
+        assert_eq!(read[0].median_ratio, 1.5);
+        fs::write(&path, format!("[{}]", all[..2].join(","))).unwrap();
+        let err = read_paired(&path).unwrap_err().to_string();
+        assert!(
+            err.contains(STEP_STAGED) && !err.contains(STEP_NN_SEA),
+            "{err}"
+        );
+        fs::remove_file(&path).unwrap();
+        assert!(read_paired(&path).is_err());
     }
 
     /// The floor ids follow the host's instruction sets: AVX2 only asks for avx2, an
