@@ -93,7 +93,8 @@ impl<const D: usize> Centres<D> {
     /// The **first axis varies fastest** (column-major): node
     /// `k = j_0 + m_0·(j_1 + m_1·(j_2 + …))` sits at `(level_0[j_0], level_1[j_1], …)`.
     /// The paper's grid, `[GridAxis::new(-1., 1., 2); 8]` plus a bias axis
-    /// `GridAxis::new(1., 1., 1)`, has 2⁸ = 256 nodes; node 1 is `(1, −1, …, −1, 1)`.
+    /// `GridAxis::new(-1., 1., 1)` (its one level the midpoint 0), has 2⁸ = 256 nodes; node 1
+    /// is `(1, −1, …, −1, 0)`.
     ///
     /// With one width for all nodes, [`RbfNet`](crate::RbfNet) evaluates such a grid by the
     /// separable fast path.

@@ -40,9 +40,10 @@
 //! ```
 //! use rbfnn::{AdaptLaw, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock, Widths};
 //!
-//! // The paper's network: a 2-level grid on 8 axes plus a constant bias axis: 256 nodes.
+//! // The paper's network: a 2-level grid on 8 axes plus a constant bias axis, its one level
+//! // at the box's midpoint 0 (as `impedance-ctrl` places it): 256 nodes.
 //! let mut axes = [GridAxis::new(-1.0, 1.0, 2); 9];
-//! axes[8] = GridAxis::new(1.0, 1.0, 1);
+//! axes[8] = GridAxis::new(-1.0, 1.0, 1);
 //! let net = RbfNet::new(Centres::grid(axes)?, Widths::Uniform(2.0))?;
 //! assert_eq!(net.nodes(), 256);
 //!

@@ -280,7 +280,7 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
     }
 
     /// The scaled network input `Z = [(q − q₀)/s_q, q̇/s_v, A/s_A, Ȧ/s_Ȧ, 1]` at `s` (e.g. to
-    /// fit the weights offline with [`WeightBlock::fit_ridge`]).
+    /// fit the weights offline with `rbfnn::WeightBlock::fit_ridge`, rbfnn's `fit` feature).
     pub fn network_input(&self, s: &CompensationInput<N>) -> [f64; D] {
         let mut z = [1.0; D];
         for i in 0..N {
