@@ -52,10 +52,8 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn stage_step_allocates_nothing() {
     let mut stage = EstimationStage::new(EstimationConfig {
-        velocities: VelocitySource::Observed {
-            bandwidth: 100.0,
-            actuator_bandwidth: None,
-        },
+        velocities: VelocitySource::Observed { bandwidth: 100.0 },
+        actuator_velocities: None,
         force: ForceSource::Observed { bandwidth: 25.0 },
         tare_window: Some(0.01),
         contact: Some(ContactConfig {

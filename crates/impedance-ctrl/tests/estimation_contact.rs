@@ -70,10 +70,8 @@ fn crossings(level: f64, up: bool, n: usize) -> Vec<f64> {
 /// on both axes, and returns the onsets, the releases, and the schedule's gain at each sample.
 fn detect(config: ContactConfig, seed: u64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let mut stage = EstimationStage::new(EstimationConfig {
-        velocities: VelocitySource::Observed {
-            bandwidth: 100.0,
-            actuator_bandwidth: None,
-        },
+        velocities: VelocitySource::Observed { bandwidth: 100.0 },
+        actuator_velocities: None,
         force: ForceSource::Observed {
             bandwidth: BANDWIDTH,
         },

@@ -102,10 +102,7 @@ fn the_backward_difference_differences_the_positions() {
 #[test]
 fn an_observing_stage_runs_the_law_on_positions_alone() {
     let config = EstimationConfig {
-        velocities: VelocitySource::Observed {
-            bandwidth: 300.0,
-            actuator_bandwidth: None,
-        },
+        velocities: VelocitySource::Observed { bandwidth: 300.0 },
         ..EstimationConfig::pass_through(0.2)
     };
     let mut c = controller().with_estimation(config).unwrap();

@@ -52,6 +52,55 @@ fn pass_through_reproduces_the_inputs_bit_for_bit() {
     }
 }
 
+/// Each position channel takes its own source: with `actuator_velocities` the link's rate is
+/// the backward difference `(x_k − x_{k−1})/dt` of the positions while the actuator's comes
+/// from its α-β-γ observer, which follows a ramp `ϑ = c t` without lag once its transient has
+/// decayed (`θᵏ` with `θ = e^{−ω dt}`); without it both take `velocities`. The samples carry
+/// no rates, as a positions-only rig's.
+#[test]
+fn link_and_actuator_channels_take_their_own_sources() {
+    let slope = Vector2::new(0.3, -0.7);
+    let ramp = |k: usize| {
+        let mut s = sample(k);
+        s.velocity = None;
+        s.actuator = Some(RawActuator {
+            position: slope * (k as f64 * DT),
+            velocity: None,
+            transmission: None,
+        });
+        s
+    };
+    let mixed = EstimationConfig {
+        velocities: VelocitySource::BackwardDifference,
+        actuator_velocities: Some(VelocitySource::Observed { bandwidth: 1000.0 }),
+        ..EstimationConfig::pass_through(0.2)
+    };
+    let mut stage = EstimationStage::new(mixed).unwrap();
+    let mut last: Option<Vector2<f64>> = None;
+    for k in 0..200 {
+        let s = ramp(k);
+        let e = stage.step(&s, DT).unwrap();
+        let difference = last.map_or(Vector2::zeros(), |l| (s.position - l) / DT);
+        assert_eq!(e.position, s.position);
+        assert!((e.velocity - difference).amax() < 1e-12, "sample {k}");
+        if k >= 100 {
+            let rate = e.actuator.unwrap().velocity;
+            assert!((rate - slope).amax() < 1e-9, "sample {k}: {rate}");
+        }
+        last = Some(s.position);
+    }
+    // Without `actuator_velocities` the actuator is differenced too: its rate at the second
+    // sample is the ramp's slope exactly.
+    let mut same = EstimationStage::new(EstimationConfig {
+        actuator_velocities: None,
+        ..mixed
+    })
+    .unwrap();
+    same.step(&ramp(0), DT).unwrap();
+    let rate = same.step(&ramp(1), DT).unwrap().actuator.unwrap().velocity;
+    assert!((rate - slope).amax() < 1e-12, "{rate}");
+}
+
 /// The tare: over the window the output is the reading less the running mean; after it the
 /// bias is frozen at the mean of the first `K = T_w/dt` readings, within `4σ/√K` of the true
 /// bias, and subtracted from every later reading.
@@ -87,10 +136,8 @@ fn tare_estimates_the_bias_in_free_space_and_subtracts_it() {
 
 fn full_stage() -> EstimationStage<2> {
     EstimationStage::new(EstimationConfig {
-        velocities: VelocitySource::Observed {
-            bandwidth: 100.0,
-            actuator_bandwidth: None,
-        },
+        velocities: VelocitySource::Observed { bandwidth: 100.0 },
+        actuator_velocities: None,
         force: ForceSource::Observed { bandwidth: 25.0 },
         tare_window: Some(0.2),
         contact: Some(impedance_ctrl::estimation::ContactConfig::above_noise(
@@ -161,13 +208,17 @@ fn bad_configs_are_refused() {
         "force.rate_time_constant"
     );
     let observed = |bandwidth| EstimationConfig {
-        velocities: VelocitySource::Observed {
-            bandwidth,
-            actuator_bandwidth: None,
-        },
+        velocities: VelocitySource::Observed { bandwidth },
         ..c
     };
     assert_eq!(refused(observed(-1.0)), "velocities.bandwidth");
+    assert_eq!(
+        refused(EstimationConfig {
+            actuator_velocities: Some(VelocitySource::Observed { bandwidth: 0.0 }),
+            ..c
+        }),
+        "actuator_velocities.bandwidth"
+    );
     assert_eq!(
         refused(EstimationConfig {
             force: ForceSource::Observed {

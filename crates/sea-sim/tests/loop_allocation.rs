@@ -84,10 +84,8 @@ fn allocations_of_run<P: LoopPlant<2>>(
     let estimation = match rig {
         None => EstimationConfig::pass_through(ctrl.force_rate_time_constant),
         Some(_) => EstimationConfig {
-            velocities: VelocitySource::Observed {
-                bandwidth: 300.0,
-                actuator_bandwidth: Some(3000.0),
-            },
+            velocities: VelocitySource::BackwardDifference,
+            actuator_velocities: Some(VelocitySource::Observed { bandwidth: 3000.0 }),
             force: ForceSource::Raw {
                 rate_time_constant: ctrl.force_rate_time_constant,
             },

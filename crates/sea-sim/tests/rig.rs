@@ -394,6 +394,9 @@ fn scenario_on(preset: Preset, duration: f64) -> Scenario {
     s
 }
 
+/// The noise seed reaches the trace. The matched stage gates the force to zero in free space,
+/// where the first 0.5 s is run, so the gate is off here: the force sensor's noise (the seeded
+/// part of the rig) then drives the law.
 #[test]
 fn same_seed_same_bytes_other_seed_other_bytes() {
     let v = Variant::from_name("model-consistent-sea").unwrap();
@@ -403,7 +406,8 @@ fn same_seed_same_bytes_other_seed_other_bytes() {
         run.trace.write_csv(&mut bytes).unwrap();
         bytes
     };
-    let lab = scenario_on(Preset::Harsh, 0.5);
+    let mut lab = scenario_on(Preset::Harsh, 0.5);
+    lab.config.estimation = Some(toml::toml! { gate_force = false });
     let first = csv(&lab);
     assert_eq!(first, csv(&lab));
     let mut other = lab.clone();

@@ -22,15 +22,12 @@ pub enum VelocitySource {
     /// starts with, not the answer. On an encoder of step `δ` its noise is a count per period
     /// (`δ/dt`), and it lags by half a period ([`docs/math.md`](crate::math) §6.1).
     BackwardDifference,
-    /// Estimated from the positions by the α-β-γ observer, which also filters the positions
-    /// ([`docs/math.md`](crate::math) §6.1; 100 rad/s suits the `lab` link encoders, 50 rad/s the `harsh`).
+    /// Estimated from the positions by the α-β-γ observer of bandwidth `ω`, which also
+    /// filters the positions ([`docs/math.md`](crate::math) §6.1, §6.5: in the loop the motor
+    /// side takes 3000 rad/s on `lab` encoders).
     Observed {
-        /// `ω` of the link position's observer (rad/s).
+        /// `ω` (rad/s).
         bandwidth: f64,
-        /// `ω` of the actuator position's observer (rad/s); `None`: `bandwidth`. A finer
-        /// motor encoder allows more (200–400 rad/s at 1–10 µm).
-        #[serde(default)]
-        actuator_bandwidth: Option<f64>,
     },
 }
 
@@ -56,8 +53,14 @@ pub enum ForceSource {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EstimationConfig {
-    /// Velocities measured or estimated.
+    /// The link's velocity `ẋ`: measured or estimated (and the actuator's, unless
+    /// [`Self::actuator_velocities`] says otherwise).
     pub velocities: VelocitySource,
+    /// The actuator's velocity `ϑ̇`, when it comes from elsewhere than the link's: a motor
+    /// encoder is often finer than the link's, or the rig measures one rate and not the other.
+    /// `None`: as [`Self::velocities`].
+    #[serde(default)]
+    pub actuator_velocities: Option<VelocitySource>,
     /// Force raw or filtered.
     pub force: ForceSource,
     /// The bias tare's window at start (s), in free space ([`BiasTare`]); `None`: no tare.
@@ -80,6 +83,7 @@ impl EstimationConfig {
     pub fn pass_through(rate_time_constant: f64) -> Self {
         Self {
             velocities: VelocitySource::Measured,
+            actuator_velocities: None,
             force: ForceSource::Raw { rate_time_constant },
             tare_window: None,
             contact: None,
@@ -185,31 +189,19 @@ enum PositionChannel<const N: usize> {
 }
 
 impl<const N: usize> PositionChannel<N> {
-    /// The link's and the actuator's channel for `source`.
-    fn pair(source: VelocitySource) -> Result<(Self, Self), EstimationError> {
-        let observed = |bandwidth: f64, field| {
-            AlphaBetaGamma::new(bandwidth)
-                .map(Self::Observed)
-                .map_err(|_| EstimationError::Config {
-                    field,
-                    rule: "must be finite and > 0",
-                })
-        };
+    /// The channel for `source`; a bad bandwidth is reported on `field`.
+    fn new(source: VelocitySource, field: &'static str) -> Result<Self, EstimationError> {
         Ok(match source {
-            VelocitySource::Measured => (Self::Measured, Self::Measured),
-            VelocitySource::BackwardDifference => {
-                (Self::Differenced(None), Self::Differenced(None))
+            VelocitySource::Measured => Self::Measured,
+            VelocitySource::BackwardDifference => Self::Differenced(None),
+            VelocitySource::Observed { bandwidth } => {
+                Self::Observed(AlphaBetaGamma::new(bandwidth).map_err(|_| {
+                    EstimationError::Config {
+                        field,
+                        rule: "must be finite and > 0",
+                    }
+                })?)
             }
-            VelocitySource::Observed {
-                bandwidth,
-                actuator_bandwidth,
-            } => (
-                observed(bandwidth, "velocities.bandwidth")?,
-                observed(
-                    actuator_bandwidth.unwrap_or(bandwidth),
-                    "velocities.actuator_bandwidth",
-                )?,
-            ),
         })
     }
 
@@ -300,11 +292,11 @@ pub struct EstimationStage<const N: usize> {
 impl<const N: usize> EstimationStage<N> {
     /// The stage for `config`, not yet started; every value is checked.
     pub fn new(config: EstimationConfig) -> Result<Self, EstimationError> {
-        let (link, actuator) = PositionChannel::pair(config.velocities)?;
+        let actuator = config.actuator_velocities.unwrap_or(config.velocities);
         Ok(Self {
             config,
-            link,
-            actuator,
+            link: PositionChannel::new(config.velocities, "velocities.bandwidth")?,
+            actuator: PositionChannel::new(actuator, "actuator_velocities.bandwidth")?,
             force: ForceChannel::new(config.force)?,
             tare: config.tare_window.map(BiasTare::new).transpose()?,
             contact: config.contact.map(ContactDetector::new).transpose()?,

@@ -3,22 +3,19 @@
 //! otherwise, key by key.
 //!
 //! The matched stage is what a lab would configure from its sensors' data sheets (never from
-//! the plant's true signals): measured velocities pass through, positions-only rigs get the
-//! α-β-γ observers; a noisy or quantised force sensor gets the α-β force observer and a
-//! contact detector whose thresholds sit above its noise floor; a biased one a tare over the
-//! first [`TARE_WINDOW`] s, which ends before the first contact of every scenario of the
-//! family. On exact sensors it is the pass-through stage, and the laws run as without it.
-//! The bandwidths were chosen on the paper run on the `lab` rig (`docs/validation.md`, "The
-//! lab rig"), not on the gated family.
+//! the plant's true signals): measured velocities pass through; a positions-only rig gets the
+//! backward difference of the link position and the α-β-γ observer of the actuator's; a noisy
+//! or quantised force sensor gets a contact detector whose thresholds sit above its noise
+//! floor, and the force is gated to zero while it reports free space; a biased one gets a tare
+//! over the first [`TARE_WINDOW`] s, which ends before the first contact of every scenario of
+//! the family. On exact sensors it is the pass-through stage, and the laws run as without it.
+//! The choices were made on the paper run on the `lab` rig (five noise seeds) and on the
+//! tuning family, never on the gated one (`docs/math.md` §6.5, `docs/validation.md`).
 
 use impedance_ctrl::estimation::{ContactConfig, EstimationConfig, ForceSource, VelocitySource};
 
 use crate::rig::{SensorValues, VelocitySource as RigVelocities};
 
-/// `ω` of the link position's α-β-γ observer (rad/s). The rigid laws need it above the link
-/// loop's crossover `K_1/M_x`, large where the task-space inertia `M_x` is small: on the
-/// `lab` rig the model law on the rigid robot fails at 100 rad/s and holds from 200 on.
-pub const LINK_BANDWIDTH: f64 = 300.0;
 /// `ω` of the actuator position's α-β-γ observer (rad/s): the motor-side encoders are finer,
 /// and the SEA laws' actuator loop (`K_2/M_p`, 40–240 rad/s) needs a rate with little lag.
 pub const ACTUATOR_BANDWIDTH: f64 = 3000.0;
@@ -30,12 +27,17 @@ pub const TARE_WINDOW: f64 = 0.5;
 /// The stage matched to `sensors` for a law with force-rate time constant `tau_c` sampled
 /// every `period` (s).
 pub fn matched(sensors: &SensorValues, tau_c: f64, period: f64) -> EstimationConfig {
-    let velocities = match sensors.velocities {
-        RigVelocities::Measured => VelocitySource::Measured,
-        RigVelocities::Estimated => VelocitySource::Observed {
-            bandwidth: LINK_BANDWIDTH,
-            actuator_bandwidth: Some(ACTUATOR_BANDWIDTH),
-        },
+    // The link: the backward difference. The α-β-γ observer, the better estimator open loop
+    // (docs/math.md §6.1), makes the NN law on the rigid robot diverge in the loop at every
+    // bandwidth tried (300–2000 rad/s) where the difference holds it (§6.5).
+    let (velocities, actuator_velocities) = match sensors.velocities {
+        RigVelocities::Measured => (VelocitySource::Measured, None),
+        RigVelocities::Estimated => (
+            VelocitySource::BackwardDifference,
+            Some(VelocitySource::Observed {
+                bandwidth: ACTUATOR_BANDWIDTH,
+            }),
+        ),
     };
     let noisy = sensors.force_noise > 0.0 || sensors.force_resolution > 0.0;
     let force = ForceSource::Raw {
@@ -45,9 +47,10 @@ pub fn matched(sensors: &SensorValues, tau_c: f64, period: f64) -> EstimationCon
     let floor = (sensors.force_noise.powi(2) + sensors.force_resolution.powi(2) / 12.0).sqrt();
     EstimationConfig {
         velocities,
+        actuator_velocities,
         force,
         tare_window: (sensors.force_bias != 0.0).then_some(TARE_WINDOW),
         contact: noisy.then(|| ContactConfig::above_noise(floor, CONTACT_TIME_CONSTANT, period)),
-        gate_force: false,
+        gate_force: noisy,
     }
 }
