@@ -153,9 +153,11 @@ fn tables(s: &Settings, _: &Results, _: &Path) -> Result<String, Error> {
          scenario family (seed {}), on each `[sensors]` preset, the estimation stage matched \
          to the sensors. Medians over the stable runs; peak and p99 of the plant's true input \
          `max_i |u_i|` (N, or N·m for the joint SEAs). Reported, not gated: the baseline the \
-         laws on the rig are measured against.\n",
+         laws on the rig are measured against. The matched stage was chosen on the paper run \
+         and on the tuning family (seed {}), never on this one (`docs/math.md` §6.5).\n",
         sea_sim::scenario::FAMILY_SIZE,
-        sea_sim::scenario::GATED_SEED
+        sea_sim::scenario::GATED_SEED,
+        sea_sim::scenario::TUNING_SEED
     )?;
     md.push_str(&rig_table(&rows, &paper.config.name));
     Ok(md)
