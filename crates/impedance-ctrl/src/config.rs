@@ -169,6 +169,11 @@ pub struct ControllerConfig {
     /// Symmetric limit `|τ_i| ≤ limit` on each command entry; none by default.
     #[serde(default)]
     pub output_limit: Option<f64>,
+    /// Symmetric rate limit `ρ` (command units per s) on each command entry:
+    /// `|τ_i(t_k) − τ_i(t_{k−1})| ≤ ρ Δt`, from a command of 0 before the first step (a drive
+    /// at rest), applied before `output_limit` (a drive slews, then saturates); none by default.
+    #[serde(default)]
+    pub output_slew_limit: Option<f64>,
     /// Soft start over this many seconds: the law tracks a reference that begins on the
     /// robot and blends into `q_d` ([`crate::StartBlend`]); none by default.
     #[serde(default)]
@@ -215,6 +220,7 @@ impl Default for ControllerConfig {
             force_rate_time_constant: 0.2,
             robust: None,
             output_limit: None,
+            output_slew_limit: None,
             start_blend: Some(1.5),
             force_feedback: true,
             expected_wall_stiffness: Some(500.0),
@@ -261,6 +267,7 @@ impl ControllerConfig {
             force_rate_time_constant: self.force_rate_time_constant,
             robust: self.robust,
             output_limit: self.output_limit,
+            output_slew_limit: self.output_slew_limit,
             start_blend: self.start_blend,
             force_feedback: self.force_feedback,
             expected_wall_stiffness: self.expected_wall_stiffness,
@@ -284,6 +291,7 @@ impl ControllerConfig {
             force_rate_time_constant: self.force_rate_time_constant,
             robust: self.robust,
             output_limit: self.output_limit,
+            output_slew_limit: self.output_slew_limit,
             start_blend: self.start_blend,
             force_feedback: self.force_feedback,
             expected_wall_stiffness: self.expected_wall_stiffness,
@@ -298,6 +306,7 @@ impl ControllerConfig {
             force_rate_time_constant: self.force_rate_time_constant,
             robust: self.robust,
             output_limit: self.output_limit,
+            output_slew_limit: self.output_slew_limit,
             start_blend: self.start_blend,
             force_feedback: self.force_feedback,
             contact_onset: self.contact_onset,
@@ -313,6 +322,7 @@ impl ControllerConfig {
             force_rate_time_constant: self.force_rate_time_constant,
             robust: self.robust,
             output_limit: self.output_limit,
+            output_slew_limit: self.output_slew_limit,
             start_blend: self.start_blend,
             force_feedback: self.force_feedback,
         }

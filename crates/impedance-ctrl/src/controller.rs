@@ -40,6 +40,8 @@ struct LoopState<const N: usize> {
     contact_clock: Option<f64>,
     /// The SEA laws' state (untouched by the rigid laws).
     actuator: ActuatorLoop<N>,
+    /// The last command returned (0 before the first step), for the rate limit.
+    last_command: SVector<f64, N>,
 }
 
 /// An impedance controller with link compensation `L` on `N` coordinates.
@@ -91,6 +93,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
                 blend: link.start_blend.map(StartBlend::new),
                 contact_clock: None,
                 actuator: ActuatorLoop::default(),
+                last_command: SVector::zeros(),
             },
             scratch: compensation.scratch(),
             law,
@@ -320,13 +323,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         if !finite(&step.command) {
             return Err(ControlError::NonFiniteOutput);
         }
-        let (command, saturated) = match link.output_limit {
-            Some(limit) => {
-                let clipped = step.command.map(|v| v.clamp(-limit, limit));
-                (clipped, clipped != step.command)
-            }
-            None => (step.command, false),
-        };
+        let limited = link.limit_output(&step.command, &self.state.last_command, dt);
         self.compensation.adapt(
             &Adaptation {
                 signal: step.adaptation,
@@ -346,7 +343,8 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
                 .filter(|_| self.record_weight_norms)
                 .map(|l| l.weight_norms()),
             command_unsaturated: step.command,
-            saturated,
+            saturated: limited.saturated,
+            slew_limited: limited.slew_limited,
             ..step.diagnostics
         };
         self.state = LoopState {
@@ -354,8 +352,9 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             blend: stage.blend,
             contact_clock: stage.contact_clock,
             actuator: step.actuator,
+            last_command: limited.command,
         };
-        Ok(command)
+        Ok(limited.command)
     }
 }
 

@@ -110,10 +110,12 @@ pub struct Diagnostics<const N: usize> {
     /// ([`crate::ImpedanceController::record_weight_norms`]; on demand at any time:
     /// [`crate::Learning::weight_norms`]).
     pub weight_norms: Option<[f64; 3]>,
-    /// The command before output saturation.
+    /// The command before the output limits (rate and level).
     pub command_unsaturated: SVector<f64, N>,
-    /// Whether saturation clipped the command.
+    /// Whether the level limit (`output_limit`) clipped the command.
     pub saturated: bool,
+    /// Whether the rate limit (`output_slew_limit`) held the command back.
+    pub slew_limited: bool,
 }
 
 impl<const N: usize> Default for Diagnostics<N> {
@@ -132,6 +134,7 @@ impl<const N: usize> Default for Diagnostics<N> {
             weight_norms: None,
             command_unsaturated: zero,
             saturated: false,
+            slew_limited: false,
         }
     }
 }

@@ -22,7 +22,7 @@ fn field_of(err: ControlError) -> String {
 #[test]
 fn each_bad_setting_names_its_field() {
     type Spoil = fn(&mut ControllerConfig);
-    let cases: [(&str, Spoil); 17] = [
+    let cases: [(&str, Spoil); 19] = [
         ("gains.k1", |c| {
             c.gains.k1 = MatrixSpec::Full(vec![vec![1.0, 2.0], vec![2.0, 1.0]])
         }),
@@ -60,6 +60,10 @@ fn each_bad_setting_names_its_field() {
         ("command_filter.acceleration_feedforward", |c| {
             c.command_filter.acceleration_limit = Some(320.0);
             c.command_filter.acceleration_feedforward = 1.5;
+        }),
+        ("output_limit", |c| c.output_limit = Some(0.0)),
+        ("output_slew_limit", |c| {
+            c.output_slew_limit = Some(f64::NAN)
         }),
         ("contact_onset.k1", |c| c.contact_onset = onset(-1.0)),
         // β P = 100 < ½ K_p K_1,o⁻¹ K_p = 180 at the onset end of the schedule.

@@ -444,3 +444,32 @@ fn presets_resolve_and_fields_override() {
         "{bad}"
     );
 }
+
+/// Told its actuator's limits (`tell_controller`), the controller keeps its command within
+/// them: the rig's actuator, fed the same commands a period later, never clips or slows one.
+/// Untold, the law on the SEA plant asks beyond both within the first second on `lab`.
+#[test]
+fn a_controller_told_the_limits_keeps_the_actuator_within_them() {
+    let v = Variant::from_name("model-consistent-sea").unwrap();
+    let actuator = |tell: bool| {
+        let mut s = scenario_on(Preset::Lab, 1.0);
+        s.config.sensors = Some(SensorsConfig {
+            tell_controller: Some(tell),
+            ..SensorsConfig::preset(Preset::Lab)
+        });
+        let run = s.run_variant(v, &PlantMismatch::NOMINAL, &|_| {}).unwrap();
+        run.summary.actuator.unwrap()
+    };
+    let untold = actuator(false);
+    assert!(
+        untold.saturated_s > 0.0 && untold.slew_limited_s > 0.0,
+        "{untold:?}"
+    );
+    let told = actuator(true);
+    assert_eq!(
+        (told.saturated_s, told.slew_limited_s),
+        (0.0, 0.0),
+        "{told:?}"
+    );
+    assert!(told.applied_max <= 350.0, "{told:?}");
+}

@@ -29,6 +29,10 @@ pub struct ConsistentRigidConfig {
     /// Symmetric limit `|τ_i| ≤ limit` on each command entry; none by default.
     #[serde(default)]
     pub output_limit: Option<f64>,
+    /// Symmetric rate limit on each command entry (per s), applied before `output_limit`
+    /// ([`crate::ControllerConfig::output_slew_limit`]); none by default.
+    #[serde(default)]
+    pub output_slew_limit: Option<f64>,
     /// Soft start over this many seconds ([`crate::StartBlend`]); none by default.
     #[serde(default)]
     pub start_blend: Option<f64>,
@@ -57,6 +61,7 @@ impl ConsistentRigidConfig {
                 force_rate_time_constant: self.force_rate_time_constant,
                 robust: self.robust,
                 output_limit: self.output_limit,
+                output_slew_limit: self.output_slew_limit,
                 start_blend: self.start_blend,
                 force_feedback: self.force_feedback,
             }

@@ -18,6 +18,7 @@ pub(crate) struct LinkTerms<const N: usize> {
     pub(crate) force_rate_time_constant: f64,
     pub(crate) robust: Option<RobustConfig>,
     pub(crate) output_limit: Option<f64>,
+    pub(crate) output_slew_limit: Option<f64>,
     pub(crate) start_blend: Option<f64>,
     pub(crate) force_feedback: bool,
 }
@@ -29,6 +30,7 @@ pub(crate) struct LinkSettings<'a> {
     pub(crate) force_rate_time_constant: f64,
     pub(crate) robust: Option<RobustConfig>,
     pub(crate) output_limit: Option<f64>,
+    pub(crate) output_slew_limit: Option<f64>,
     pub(crate) start_blend: Option<f64>,
     pub(crate) force_feedback: bool,
 }
@@ -63,12 +65,46 @@ impl LinkSettings<'_> {
                 .output_limit
                 .map(|l| positive("output_limit", l))
                 .transpose()?,
+            output_slew_limit: self
+                .output_slew_limit
+                .map(|l| positive("output_slew_limit", l))
+                .transpose()?,
             start_blend: self
                 .start_blend
                 .map(|d| positive("start_blend", d))
                 .transpose()?,
             force_feedback: self.force_feedback,
         })
+    }
+}
+
+/// A command after the output limits of [`LinkTerms::limit_output`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LimitedOutput<const N: usize> {
+    pub(crate) command: SVector<f64, N>,
+    pub(crate) saturated: bool,
+    pub(crate) slew_limited: bool,
+}
+
+impl<const N: usize> LinkTerms<N> {
+    /// The output limits on the request `c` after the command `last` of the step before, `dt`
+    /// earlier: `τ_i = clamp(clamp(c_i, last_i − ρΔt, last_i + ρΔt), −τ_max, τ_max)` per
+    /// entry, with `ρ` the slew limit and `τ_max` the level limit (each infinite when unset).
+    pub(crate) fn limit_output(
+        &self,
+        c: &SVector<f64, N>,
+        last: &SVector<f64, N>,
+        dt: f64,
+    ) -> LimitedOutput<N> {
+        let step = self.output_slew_limit.map_or(f64::INFINITY, |r| r * dt);
+        let level = self.output_limit.unwrap_or(f64::INFINITY);
+        let slewed = c.zip_map(last, |c, l| c.clamp(l - step, l + step));
+        let command = slewed.map(|v| v.clamp(-level, level));
+        LimitedOutput {
+            command,
+            saturated: command != slewed,
+            slew_limited: slewed != *c,
+        }
     }
 }
 

@@ -31,6 +31,10 @@ pub struct LiteralRigidConfig {
     /// Symmetric limit `|τ_i| ≤ limit` on each command entry; none by default.
     #[serde(default)]
     pub output_limit: Option<f64>,
+    /// Symmetric rate limit on each command entry (per s), applied before `output_limit`
+    /// ([`crate::ControllerConfig::output_slew_limit`]); none by default.
+    #[serde(default)]
+    pub output_slew_limit: Option<f64>,
     /// Soft start over this many seconds ([`crate::StartBlend`]); none by default.
     #[serde(default)]
     pub start_blend: Option<f64>,
@@ -55,6 +59,7 @@ impl LiteralRigidConfig {
             force_rate_time_constant: self.force_rate_time_constant,
             robust: self.robust,
             output_limit: self.output_limit,
+            output_slew_limit: self.output_slew_limit,
             start_blend: self.start_blend,
             force_feedback: self.force_feedback,
         }

@@ -150,6 +150,11 @@ impl<const N: usize> Law<N> {
         self.link().output_limit
     }
 
+    /// The bound on each component's rate (per s), if the law limits its output's slew.
+    pub fn output_slew_limit(&self) -> Option<f64> {
+        self.link().output_slew_limit
+    }
+
     /// Consistent or literal.
     pub fn form(&self) -> Form {
         match self {

@@ -1,7 +1,7 @@
 //! The plant side of the loop: what a plant offers its sensors ([`PlantSignals`]), and the one
 //! place where those signals, exact or measured, become the controller's [`Measurement`].
 
-use impedance_ctrl::{ActuatorState, Measurement, Transmission};
+use impedance_ctrl::{Measurement, PlantKind};
 use nalgebra::SVector;
 use sea_dynamics::{
     Environment, FreeSpace, JointSeaPlant, Kinematics, LinkDynamics, PaperPlant, Plant, RigidPlant,
@@ -101,23 +101,14 @@ fn arm_signals<A: Kinematics<N>, E: Environment<N>, const N: usize>(
     }
 }
 
-/// The measurement of `arm` from `s`, the actuator's transmission made by `transmission` from
-/// the joint angles (`None` for the task-level SEA and the rigid arm).
+/// The measurement of `arm` driven as `kind` from `s` ([`PlantKind::measure`]).
 fn arm_measurement<A: Kinematics<N>, const N: usize>(
     arm: &A,
+    kind: PlantKind,
     s: &PlantSignals<N>,
-    transmission: impl Fn(&A, &SVector<f64, N>) -> Option<Transmission<N>>,
 ) -> Measurement<N> {
-    Measurement {
-        x: arm.forward(&s.joints),
-        x_dot: arm.jacobian(&s.joints) * s.joint_rates,
-        actuator: s.actuator.map(|a| ActuatorState {
-            theta: a.theta,
-            theta_dot: a.theta_dot,
-            transmission: transmission(arm, &s.joints),
-        }),
-        force: s.force,
-    }
+    let actuator = s.actuator.map(|a| (a.theta, a.theta_dot));
+    kind.measure(arm, &s.joints, &s.joint_rates, actuator, |_, _| s.force)
 }
 
 /// The SEA state's actuator part.
@@ -139,7 +130,7 @@ where
     }
 
     fn measurement(&self, s: &PlantSignals<N>) -> Measurement<N> {
-        arm_measurement(&self.arm, s, |_, _| None)
+        arm_measurement(&self.arm, PlantKind::TaskSea, s)
     }
 
     fn input(&self, _y: &SeaState<N>, command: &SVector<f64, N>) -> SVector<f64, N> {
@@ -173,12 +164,7 @@ where
     }
 
     fn measurement(&self, s: &PlantSignals<N>) -> Measurement<N> {
-        arm_measurement(&self.arm, s, |arm, q| {
-            Some(Transmission {
-                link_position: *q,
-                jacobian: arm.jacobian(q),
-            })
-        })
+        arm_measurement(&self.arm, PlantKind::JointSea, s)
     }
 
     fn input(&self, _y: &SeaState<N>, command: &SVector<f64, N>) -> SVector<f64, N> {
@@ -211,7 +197,7 @@ where
     }
 
     fn measurement(&self, s: &PlantSignals<N>) -> Measurement<N> {
-        arm_measurement(&self.arm, s, |_, _| None)
+        arm_measurement(&self.arm, PlantKind::Rigid, s)
     }
 
     fn input(&self, y: &RigidState<N>, command: &SVector<f64, N>) -> SVector<f64, N> {

@@ -19,7 +19,7 @@
 //! | `actuator_slew` | N/s (0 = none) | 0 | 50 000 | 20 000 | a current loop of a few ms from zero to the limit |
 //! | `joint_actuator_limit` | N·m per joint (0 = none) | 0 | [193, 434] | [138, 310] | the same in proportion, below |
 //! | `joint_actuator_slew` | N·m/s per joint | 0 | [27 600, 62 000] | [11 000, 24 800] | likewise |
-//! | `tell_controller` | | false | false | false | whether the law is told `actuator_limit` (its `output_limit`) |
+//! | `tell_controller` | | false | false | false | whether the law is told the actuator's limits: `actuator_limit` as its `output_limit`, `actuator_slew` as its `output_slew_limit` (for one SEA per joint, the tighter joint's) |
 //!
 //! The joint SEAs' limits are the task-level ones in proportion to the torque a task force
 //! needs on each joint: `|τ_j| ≤ ‖J_j‖ F` for a force of size `F`, `J_j` the Jacobian's column

@@ -438,15 +438,19 @@ impl Scenario {
         }
         let sensors = self.sensors();
         if sensors.tell_controller {
-            let limit = match v.actuation {
-                Actuation::JointSea => {
-                    sensors.joint_actuator_limit[0].min(sensors.joint_actuator_limit[1])
+            // The controller's limits are one bound for every axis: the tighter joint's.
+            let (limit, slew) = match v.actuation {
+                Actuation::JointSea => (
+                    sensors.joint_actuator_limit[0].min(sensors.joint_actuator_limit[1]),
+                    sensors.joint_actuator_slew[0].min(sensors.joint_actuator_slew[1]),
+                ),
+                Actuation::Sea | Actuation::Rigid => {
+                    (sensors.actuator_limit, sensors.actuator_slew)
                 }
-                Actuation::Sea | Actuation::Rigid => sensors.actuator_limit,
             };
-            if limit > 0.0 {
-                ctrl.output_limit = Some(limit);
-            }
+            // 0 = none.
+            ctrl.output_limit = Some(limit).filter(|&l| l > 0.0).or(ctrl.output_limit);
+            ctrl.output_slew_limit = Some(slew).filter(|&r| r > 0.0).or(ctrl.output_slew_limit);
         }
         let mut nn = c.nn.clone();
         if let Some(o) = c.overrides.get(&v.to_string()) {
