@@ -12,13 +12,15 @@
 //! `z = ẋ − A`, `η = ϑ̃̇ + β ϑ̃` (0 for a rigid actuator; joint space on the joint-SEA plant); `V` the
 //! law's Lyapunov function (empty where the law has none: NN laws); `w_M, w_C, w_G` the
 //! Frobenius norms of the NN weight blocks (empty for model-based laws). Numbers in Rust's
-//! shortest round-trip form.
+//! shortest round-trip form. `sea-sim run` heads each trace with one `# provenance: {json}`
+//! line (the run's [`Provenance`], as in `summary.json`).
 
 use std::io::{self, Write};
 
 use nalgebra::SVector;
 
 use crate::closed_loop::{LoopSample, Observer};
+use crate::provenance::Provenance;
 
 /// One traced sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -96,6 +98,18 @@ impl<const N: usize> Trace<N> {
         }
         h.extend(["V", "w_M", "w_C", "w_G"].map(str::to_owned));
         h
+    }
+
+    /// Writes the trace as CSV, headed by the comment line of `provenance`
+    /// ([`Provenance::comment_line`]: read it back with `#` as the comment character, e.g.
+    /// `pandas.read_csv(path, comment="#")`).
+    pub fn write_csv_with_provenance<W: Write>(
+        &self,
+        mut w: W,
+        provenance: &Provenance,
+    ) -> io::Result<()> {
+        writeln!(w, "{}", provenance.comment_line())?;
+        self.write_csv(w)
     }
 
     /// Writes the trace as CSV.

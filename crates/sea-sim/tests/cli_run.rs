@@ -20,14 +20,35 @@ fn run_writes_trace_summary_and_table() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let table = String::from_utf8(o.stdout).unwrap();
     assert!(table.contains("model-consistent-rigid"), "{table}");
-    let csv = std::fs::read_to_string(dir.path().join("model-consistent-rigid.csv")).unwrap();
-    assert!(csv.starts_with(
+    let path = dir.path().join("model-consistent-rigid.csv");
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let (first, rest) = csv.split_once('\n').unwrap();
+    assert!(rest.starts_with(
         "t,x,y,x_d,y_d,e_x,e_y,f_x,f_y,tau_x,tau_y,z_x,z_y,eta_x,eta_y,V,w_M,w_C,w_G\n"
     ));
-    assert_eq!(csv.lines().count(), 301);
+    assert_eq!(rest.lines().count(), 301);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
             .unwrap();
+    // The trace's head names what made it: the provenance of summary.json, the 3 s included.
+    let head: serde_json::Value =
+        serde_json::from_str(first.strip_prefix("# provenance: ").unwrap()).unwrap();
+    assert_eq!(head, summary["provenance"]);
+    assert_eq!(head["duration_s"], 3.0);
+    assert!(
+        head["command_line"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|a| a == "--duration")
+    );
+    // A CSV reader told `#` starts a comment reads the trace as it was before the head.
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(&path)
+        .unwrap();
+    assert_eq!(reader.headers().unwrap().len(), 19);
+    assert_eq!(reader.records().count(), 300);
     assert_eq!(summary["scenario"], "paper");
     let v = &summary["variants"][0];
     assert_eq!(v["name"], "model-consistent-rigid");

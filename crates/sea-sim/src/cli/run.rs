@@ -95,14 +95,16 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> Result<Status, CliError> {
     bar.finish_and_clear();
     // Errors name the output folder, never the staging folder the files go to first.
     let failed = |e| CliError::path(dir.target(), sea_sim::output::plain(e));
+    let command_line: Vec<String> = std::env::args().collect();
+    let provenance = Provenance::of(&scenario, Default::default(), &command_line);
     for r in &runs {
         let path = dir.path().join(format!("{}.csv", r.variant));
-        write_atomic(&path, |w| r.trace.write_csv(w)).map_err(failed)?;
+        write_atomic(&path, |w| r.trace.write_csv_with_provenance(w, &provenance))
+            .map_err(failed)?;
     }
-    let command_line: Vec<String> = std::env::args().collect();
     let summary = ScenarioSummary {
         scenario: scenario.config.name.clone(),
-        provenance: Provenance::of(&scenario, Default::default(), &command_line),
+        provenance,
         variants: runs.iter().map(|r| r.summary.clone()).collect(),
     };
     let json = serde_json::to_string_pretty(&summary)?;
