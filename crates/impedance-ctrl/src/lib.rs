@@ -57,7 +57,7 @@ mod start_blend;
 pub use command_filter::{CommandFilter, FilterOutput};
 pub use compensation::{
     Adaptation, CompensationInput, Estimate, JointSpace, Learning, LinkCompensation,
-    ModelCompensation, NnCompensation, NnConfig, NnCoordinates, NnInputScale,
+    ModelCompensation, ModelTerms, NnCompensation, NnConfig, NnCoordinates, NnInputScale,
 };
 pub use config::{
     ActuatorConfig, ContactOnsetConfig, ControllerConfig, FilterConfig, Form, GainsConfig,

@@ -186,3 +186,30 @@ fn mismatch_draws_are_seeded_and_in_range() {
     assert_ne!(a, PlantMismatch::sample(7, 4));
     assert!((0.8..=1.2).contains(&a.m1) && (0.5..=1.5).contains(&a.wall_stiffness));
 }
+
+/// `[model] terms = "gravity"` reaches the model-based variants (not the NN ones): the law
+/// given the gravity alone tracks worse than given every term, and the effective scenario
+/// (its hash) says so; the default table is not written out.
+#[test]
+fn the_model_table_chooses_the_terms() {
+    let full = short(3.0);
+    let mut gravity = full.clone();
+    gravity.config.model.terms = impedance_ctrl::ModelTerms::Gravity;
+    let free = |s: &Scenario, name: &str| {
+        let v = Variant::from_name(name).unwrap();
+        let r = s.run_variant(v, &PlantMismatch::NOMINAL, &|_| {}).unwrap();
+        r.summary.metrics.tracking_rms_free_m.unwrap()
+    };
+    let (a, b) = (
+        free(&full, "model-consistent-rigid"),
+        free(&gravity, "model-consistent-rigid"),
+    );
+    assert!(b > 2.0 * a, "full {a} m, gravity alone {b} m");
+    assert_eq!(
+        free(&full, "nn-consistent-rigid"),
+        free(&gravity, "nn-consistent-rigid")
+    );
+    let text = |s: &Scenario| toml::to_string(&s.config).unwrap();
+    assert!(!text(&full).contains("[model]"));
+    assert!(text(&gravity).contains("terms = \"gravity\""));
+}

@@ -1,12 +1,13 @@
 //! Claim 4: the NN law from zero weights learns what the model-based law is given. Against
 //! fair alternatives: the model-based law with a wrong model (the masses of the Monte-Carlo
-//! draws, lengths nominal); adaptation off (zero weights: no gravity compensation at all) is a
-//! report. Whether a replay with the final weights frozen keeps the gain (learning, not
+//! draws, lengths nominal), and the same law given the nominal gravity alone (PD plus gravity,
+//! same gains); adaptation off (zero weights: no gravity compensation at all) is a report. Whether a replay with the final weights frozen keeps the gain (learning, not
 //! tracking), at the paper's setting and at the learning settings of `docs/math.md` §4; the
 //! gain sweep; the weight norm.
 
 use sea_sim::scenario::VariantSummary;
 
+use super::accuracy::PAPER;
 use super::robustness::MASSES;
 use super::{Family, Settings, of, ratio};
 use crate::claims::{Bound, Break, ClaimDef};
@@ -22,6 +23,9 @@ pub const FAMILY: Family = Family {
 /// The paper scenario's NN variants with adaptation off (zero weights).
 pub const OFF: &str = "no-adaptation";
 const GAINS: &str = "gain-sweep";
+/// The model-based variants given the nominal model's gravity term alone (`[model] terms =
+/// "gravity"`): a PD law on the impedance error plus gravity.
+const PD_GRAVITY: &str = "pd-gravity";
 
 /// A learning setting: experiment id, variant, whether the network learns on the joints, the
 /// sweep parameters, and whether its claims are gates (they held with a margin and the run
@@ -89,6 +93,12 @@ run; a target elsewhere: the joint-network setting on the SEA plant (18 mm, 0.64
 1 m error bound) is not stable.";
 const OFF_WHY: &str = "Adaptation off means zero weights, h = 0: no gravity compensation at all. Not a \
 fair alternative, so a report.";
+const PD_GRAVITY_WHY: &str = "The baseline a lab would try first: the same law and gains given the \
+nominal model's gravity alone, h = G (a PD law on the impedance error plus gravity; [model] \
+terms = \"gravity\"), against the NN law from zero weights, which is given no model. The NN law's \
+free-space RMS over the baseline's (taken stable or not: at these gains the baseline stays about \
+0.2 m off the path at the worst). Gated at ≤ 0.5, the NN law at least twice as accurate: measured \
+0.08 (rigid) and 0.17 (SEA) when it became a gate; it must fail with adaptation off.";
 const NORM_WHY: &str = "Reported: a diverging run is caught by `stable`, not by a norm bound.";
 const GAIN_WHY: &str = "A monotone claim needs a margin: the error must drop by ≥ 10 % per doubling of \
 K_1, K_2 (ratio ≤ 0.9). Measured about 0.96, so a report.";
@@ -138,6 +148,11 @@ impl Learning {
 fn experiments(_: &Settings) -> Vec<Experiment> {
     let mut out = vec![
         Experiment::new(OFF, &["nn-consistent-rigid", "nn-consistent-sea"]).set("nn.adapt", false),
+        Experiment::new(
+            PD_GRAVITY,
+            &["model-consistent-rigid", "model-consistent-sea"],
+        )
+        .set("model.terms", "gravity"),
         Experiment::new(GAINS, &["nn-consistent-rigid"])
             .sweep("k1", &[30.0, 60.0, 120.0])
             .sweep("k2", &[40.0, 80.0, 160.0]),
@@ -230,6 +245,29 @@ fn claims(_: &Settings) -> Vec<ClaimDef> {
         } else {
             c
         });
+    }
+    for (nn, baseline, plant) in [
+        ("nn-consistent-rigid", "model-consistent-rigid", "rigid"),
+        ("nn-consistent-sea", "model-consistent-sea", "sea"),
+    ] {
+        let nn = of(PAPER, nn, vec![], free);
+        let baseline = raw(PD_GRAVITY, baseline, vec![], free);
+        out.push(
+            ClaimDef::new(
+                "4 NN law / PD plus gravity (same gains), free RMS",
+                format!("consistent laws, {plant} plant"),
+                "ratio",
+                PD_GRAVITY_WHY,
+                move |r: &Results| ratio(nn(r), baseline(r)),
+            )
+            .gate(
+                Bound::AtMost(0.5),
+                &[Break::Substitute {
+                    exp: PAPER,
+                    by: OFF,
+                }],
+            ),
+        );
     }
     for l in LEARNING {
         let label = l.label();

@@ -17,7 +17,7 @@ mod model;
 mod nn;
 
 pub use joint_space::{JointSpace, JointSpaceScratch};
-pub use model::ModelCompensation;
+pub use model::{ModelCompensation, ModelTerms};
 pub use nn::{NnCompensation, NnConfig, NnCoordinates, NnInputScale, NnScratch};
 
 use nalgebra::{SMatrix, SVector};

@@ -1,25 +1,57 @@
-//! Compensation from a known link model (the model-based laws, the paper's (14)).
+//! Compensation from a known link model (the model-based laws, the paper's (14)), in full or
+//! its gravity term alone (a PD-plus-gravity baseline).
 
 use sea_dynamics::LinkDynamics;
+use serde::{Deserialize, Serialize};
 
 use super::{CompensationInput, Estimate, LinkCompensation};
 use crate::ControlError;
 
-/// `h = M(q) Ȧ + C(q, q̇) A + G(q)` from any [`LinkDynamics`] (the user's own robot included).
+/// Which terms of the model the compensation uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
+pub enum ModelTerms {
+    /// `h = M Ȧ + C A + G`: the model-based law of (14).
+    #[default]
+    Full,
+    /// `h = G`: the gravity term alone. With it the consistent rigid law reads
+    /// `τ = G + τ_f − K_1 (ė + D_d⁻¹(K_d e + τ_f))`, a PD law on the impedance error plus
+    /// gravity: the baseline a learning law must beat without being handed `M` and `C`
+    /// ([`docs/math.md`](crate::math) §4).
+    Gravity,
+}
+
+/// `h = M(q) Ȧ + C(q, q̇) A + G(q)` from any [`LinkDynamics`] (the user's own robot included),
+/// or its gravity term alone ([`ModelTerms`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelCompensation<D> {
     model: D,
+    terms: ModelTerms,
 }
 
 impl<D> ModelCompensation<D> {
-    /// Compensation from `model`.
+    /// Compensation from `model`, every term.
     pub fn new(model: D) -> Self {
-        Self { model }
+        Self {
+            model,
+            terms: ModelTerms::Full,
+        }
+    }
+
+    /// The same model, using `terms` of it.
+    pub fn with_terms(self, terms: ModelTerms) -> Self {
+        Self { terms, ..self }
     }
 
     /// The model.
     pub fn model(&self) -> &D {
         &self.model
+    }
+
+    /// The terms used.
+    pub fn terms(&self) -> ModelTerms {
+        self.terms
     }
 }
 
@@ -28,15 +60,23 @@ impl<D: LinkDynamics<N>, const N: usize> LinkCompensation<N> for ModelCompensati
 
     fn scratch(&self) {}
 
+    /// The estimate, with the model's inertia for the law's Lyapunov function when every term
+    /// is used (with gravity alone the law's `V` is not one).
     fn estimate(
         &self,
         input: &CompensationInput<N>,
         _scratch: &mut (),
     ) -> Result<Estimate<N>, ControlError> {
         let terms = self.model.dynamics(&input.q, &input.q_dot)?;
-        Ok(Estimate {
-            h: terms.inertia * input.a_dot + terms.coriolis * input.a + terms.gravity,
-            inertia: Some(terms.inertia),
+        Ok(match self.terms {
+            ModelTerms::Full => Estimate {
+                h: terms.inertia * input.a_dot + terms.coriolis * input.a + terms.gravity,
+                inertia: Some(terms.inertia),
+            },
+            ModelTerms::Gravity => Estimate {
+                h: terms.gravity,
+                inertia: None,
+            },
         })
     }
 }

@@ -8,7 +8,7 @@
 
 use std::collections::BTreeMap;
 
-use impedance_ctrl::{ControllerConfig, MatrixSpec, NnConfig};
+use impedance_ctrl::{ControllerConfig, MatrixSpec, ModelTerms, NnConfig};
 use sea_dynamics::{Elbow, TwoLinkParams, Wall};
 use serde::{Deserialize, Serialize};
 
@@ -50,6 +50,9 @@ pub struct ScenarioConfig {
     /// otherwise (`crate::scenario::estimation`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub estimation: Option<toml::Table>,
+    /// What the model-based variants know of the link (every term when absent).
+    #[serde(default, skip_serializing_if = "ModelConfig::is_default")]
+    pub model: ModelConfig,
     /// The network of the NN variants.
     pub nn: NnConfig,
     /// The joint SEAs of the `-joint-sea` variants (plant and law).
@@ -60,6 +63,23 @@ pub struct ScenarioConfig {
     /// Size limits of the runs (`crate::limits`; the defaults when absent).
     #[serde(default, skip_serializing_if = "Limits::is_default")]
     pub limits: Limits,
+}
+
+/// The `[model]` table: the terms of the link model the model-based variants use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelConfig {
+    /// `"full"` (`h = M Ȧ + C A + G`, the paper's (14)) or `"gravity"` (`h = G`: a PD law on
+    /// the impedance error plus gravity, the baseline of claim 4).
+    #[serde(default)]
+    pub terms: ModelTerms,
+}
+
+impl ModelConfig {
+    /// Whether this is the default (every term), which a scenario need not write.
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 /// One SEA per joint (`sea_dynamics::JointSeaPlant`): motor inertias and spring stiffnesses in

@@ -26,7 +26,7 @@ use sea_dynamics::{
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-pub use config::{JointSeaConfig, ScenarioConfig, SimulationConfig, VariantOverride};
+pub use config::{JointSeaConfig, ModelConfig, ScenarioConfig, SimulationConfig, VariantOverride};
 pub use family::{
     FamilyDraw, FamilyKind, FamilyMember, GATED_SEED, MIN_RADIUS, SIZE as FAMILY_SIZE, TUNING_SEED,
 };
@@ -627,7 +627,7 @@ impl Scenario {
             progress,
         };
         let kinematics = TaskSpace::new(nominal, c.elbow);
-        let model = || ModelCompensation::new(kinematics);
+        let model = || ModelCompensation::new(kinematics).with_terms(c.model.terms);
         Ok(match (v.law, v.actuation) {
             (Law::Model, Actuation::Sea) => setup.run(&setup.sea_plant()?, model()),
             (Law::Model, Actuation::Rigid) => setup.run(&setup.rigid_plant(), model()),
