@@ -43,7 +43,7 @@ fn allocations_during(f: impl FnOnce()) -> usize {
 #[test]
 fn single_point_and_fused_paths_do_not_allocate() {
     let mut axes = [GridAxis::new(-1.0, 1.0, 2); 9];
-    axes[8] = GridAxis::new(1.0, 1.0, 1);
+    axes[8] = GridAxis::new(-1.0, 1.0, 1);
     let nets = [
         RbfNet::new(Centres::grid(axes).unwrap(), Widths::Uniform(2.0)).unwrap(),
         RbfNet::new(

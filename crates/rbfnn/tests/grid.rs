@@ -14,7 +14,7 @@ fn paper_grid_has_256_nodes_first_axis_fastest() {
             let bit = (k >> a) & 1;
             assert_eq!(v, if bit == 1 { 1.0 } else { -1.0 }, "node {k} axis {a}");
         }
-        assert_eq!(p[8], 1.0, "bias axis");
+        assert_eq!(p[8], 0.0, "bias axis: the midpoint");
     }
     assert_eq!(c.point(1).unwrap()[..2], [1.0, -1.0]);
     assert_eq!(c.point(2).unwrap()[..2], [-1.0, 1.0]);

@@ -20,7 +20,7 @@ const DT: f64 = 1e-3;
 
 fn paper_axes() -> [GridAxis; 9] {
     let mut axes = [GridAxis::new(-1.0, 1.0, 2); 9];
-    axes[8] = GridAxis::new(1.0, 1.0, 1);
+    axes[8] = GridAxis::new(-1.0, 1.0, 1);
     axes
 }
 
@@ -45,7 +45,7 @@ fn the_paper_network_in_caller_buffers_follows_the_formula_and_the_textbook_step
     assert!(net.uses_grid_path());
     assert_eq!(
         net.centres().point(1),
-        Some([1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0, 1.0])
+        Some([1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0, 0.0])
     );
 
     let mut rng = Rng(11);

@@ -1,11 +1,12 @@
 //! Helpers shared by the integration tests (included with `mod common;`).
 #![allow(dead_code, reason = "each test file uses a subset")]
 
-/// The paper's grid: 2 levels on `[−1, 1]` on 8 axes, a constant bias axis at 1.
+/// The paper's grid: 2 levels on `[−1, 1]` on 8 axes, a constant bias axis whose one level is
+/// the box's midpoint 0 (as `impedance-ctrl` places it).
 #[cfg(feature = "alloc")]
 pub fn paper_grid() -> rbfnn::Centres<9> {
     let mut axes = [rbfnn::GridAxis::new(-1.0, 1.0, 2); 9];
-    axes[8] = rbfnn::GridAxis::new(1.0, 1.0, 1);
+    axes[8] = rbfnn::GridAxis::new(-1.0, 1.0, 1);
     rbfnn::Centres::grid(axes).unwrap()
 }
 
