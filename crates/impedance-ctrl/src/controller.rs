@@ -201,7 +201,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError> {
         check_inputs(m, r, dt)?;
-        self.step_sample(&RawSample::of(m, true), r, dt)
+        self.step_checked(&RawSample::of(m, true), r, dt)
     }
 
     /// One control step on a raw sample (positions, and velocities where the rig measures
@@ -214,7 +214,6 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         r: &Reference<N>,
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError> {
-        // check
         check_reference(r, dt)?;
         if let Some(t) = sample.actuator.and_then(|a| a.transmission)
             && !(finite(&t.link_position) && finite(&t.jacobian))
@@ -223,6 +222,17 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
                 field: "measurement.actuator.transmission",
             });
         }
+        self.step_checked(sample, r, dt)
+    }
+
+    /// The step after the checks of the reference, `dt` and the transmission: estimate,
+    /// signals, compensation, law, commit.
+    fn step_checked(
+        &mut self,
+        sample: &RawSample<N>,
+        r: &Reference<N>,
+        dt: f64,
+    ) -> Result<SVector<f64, N>, ControlError> {
         // estimate, signals
         let stage = self.sensed(sample, r, dt)?;
         self.law.check(&stage.m)?;
