@@ -35,8 +35,8 @@ cargo test "${nostd[@]}" --features alloc,serde
 cargo run -q "${nostd[@]}" --example terms_bits >"$bits/sea-no-std-libm.txt"
 cargo run -q -p sea-dynamics --features libm-force --example terms_bits >"$bits/sea-std-libm.txt"
 cargo run -q -p sea-dynamics --example terms_bits >"$bits/sea-std.txt"
-cargo run -q -p sea-dynamics --example terms_bits -- compare "$bits/sea-std-libm.txt" "$bits/sea-no-std-libm.txt"
-cargo run -q -p sea-dynamics --example terms_bits -- compare "$bits/sea-std.txt" "$bits/sea-no-std-libm.txt" 512
+python3 tools/compare_bits.py "$bits/sea-std-libm.txt" "$bits/sea-no-std-libm.txt"
+python3 tools/compare_bits.py "$bits/sea-std.txt" "$bits/sea-no-std-libm.txt" 512
 fi
 
 # rbfnn: without alloc (the paper's network in caller buffers: the check crate
@@ -58,5 +58,5 @@ cargo test "${nostd[@]}" --features alloc,serde
 cargo run -q "${nostd[@]}" --example step_bits >"$bits/rbf-no-std-libm.txt"
 cargo run -q -p rbfnn --no-default-features --features std,libm-force --example step_bits >"$bits/rbf-std-libm.txt"
 cargo run -q -p rbfnn --no-default-features --features std --example step_bits >"$bits/rbf-std.txt"
-cargo run -q -p rbfnn --no-default-features --features std --example step_bits -- compare "$bits/rbf-std-libm.txt" "$bits/rbf-no-std-libm.txt"
-cargo run -q -p rbfnn --no-default-features --features std --example step_bits -- compare "$bits/rbf-std.txt" "$bits/rbf-no-std-libm.txt"
+python3 tools/compare_bits.py "$bits/rbf-std-libm.txt" "$bits/rbf-no-std-libm.txt"
+python3 tools/compare_bits.py "$bits/rbf-std.txt" "$bits/rbf-no-std-libm.txt"

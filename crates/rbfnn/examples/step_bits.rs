@@ -8,10 +8,11 @@
 //! ```text
 //! cargo run -p rbfnn --example step_bits > std.txt
 //! cargo run -p rbfnn --example step_bits --no-default-features --features libm > libm.txt
-//! cargo run -p rbfnn --example step_bits -- compare std.txt libm.txt [MAX]
+//! tools/compare_bits.py std.txt libm.txt [MAX]
 //! ```
 //!
-//! `compare` prints, for each quantity, how many numbers differ and the largest difference in
+//! The first line names the quantities of each line (`# layout: [["name", count], …]`);
+//! `tools/compare_bits.py` prints, for each quantity, how many numbers differ and the largest difference in
 //! units of `ε · s` (`s` the largest magnitude of that quantity at that point), and fails when
 //! one exceeds `MAX` (0 by default: bit for bit).
 
@@ -50,8 +51,9 @@ impl Rng {
 }
 
 fn dump() -> Result<(), RbfError> {
+    print_layout();
     let mut axes = [GridAxis::new(-1.0, 1.0, 2); 9];
-    axes[8] = GridAxis::new(1.0, 1.0, 1);
+    axes[8] = GridAxis::new(-1.0, 1.0, 1);
     let (mut coords, mut neg_q) = (
         vec![0.0; centres_len(9, NODES)],
         vec![0.0; padded_nodes(NODES)],
@@ -105,87 +107,20 @@ fn dump() -> Result<(), RbfError> {
     Ok(())
 }
 
-fn parse(path: &str) -> Result<Vec<Vec<f64>>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    text.lines()
-        .map(|l| {
-            l.split(' ')
-                .map(|h| u64::from_str_radix(h, 16).map(f64::from_bits))
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| format!("{path}: {e}"))
-        })
-        .collect()
-}
-
-fn compare(a: &str, b: &str, max: f64) -> Result<bool, String> {
-    let (a, b) = (parse(a)?, parse(b)?);
-    let width: usize = QUANTITIES.iter().map(|(_, n)| n).sum();
-    if a.len() != b.len() || a.iter().chain(&b).any(|l| l.len() != width) {
-        return Err(format!(
-            "{} lines against {}, or a line not of {width} numbers",
-            a.len(),
-            b.len()
-        ));
-    }
-    let mut differ = [0usize; QUANTITIES.len()];
-    let mut worst = [0.0f64; QUANTITIES.len()];
-    for (la, lb) in a.iter().zip(&b) {
-        let mut at = 0;
-        for (k, (_, n)) in QUANTITIES.iter().enumerate() {
-            let (va, vb) = (&la[at..at + n], &lb[at..at + n]);
-            let scale = va.iter().fold(f64::MIN_POSITIVE, |s, v| s.max(v.abs()));
-            for (x, y) in va.iter().zip(vb) {
-                if x.to_bits() != y.to_bits() {
-                    differ[k] += 1;
-                    worst[k] = worst[k].max((x - y).abs() / (f64::EPSILON * scale));
-                }
-            }
-            at += n;
-        }
-    }
-    let mut ok = true;
-    for (k, (name, n)) in QUANTITIES.iter().enumerate() {
-        println!(
-            "{name:>12}: {} of {} numbers differ, largest difference {:.2} ε·s",
-            differ[k],
-            n * a.len(),
-            worst[k]
-        );
-        ok &= worst[k] <= max && (max > 0.0 || differ[k] == 0);
-    }
-    Ok(ok)
+/// The first line of the dump: the quantities of each line, for `tools/compare_bits.py`.
+fn print_layout() {
+    let entries: Vec<String> = QUANTITIES
+        .iter()
+        .map(|(name, n)| format!("[\"{name}\", {n}]"))
+        .collect();
+    println!("# layout: [{}]", entries.join(", "));
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.as_slice() {
-        [] => match dump() {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::FAILURE
-            }
-        },
-        [cmd, a, b, rest @ ..] if cmd == "compare" && rest.len() <= 1 => {
-            let max = match rest.first().map(|m| m.parse::<f64>()) {
-                None => Ok(0.0),
-                Some(Ok(m)) if m >= 0.0 => Ok(m),
-                Some(_) => Err(format!("MAX must be a number >= 0, got {:?}", rest[0])),
-            };
-            match max.and_then(|max| compare(a, b, max)) {
-                Ok(true) => ExitCode::SUCCESS,
-                Ok(false) => {
-                    eprintln!("the builds differ by more than allowed");
-                    ExitCode::FAILURE
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::FAILURE
-                }
-            }
-        }
-        _ => {
-            eprintln!("usage: step_bits | step_bits compare A B [MAX]");
+    match dump() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
             ExitCode::FAILURE
         }
     }

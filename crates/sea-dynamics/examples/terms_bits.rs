@@ -5,14 +5,13 @@
 //! ```text
 //! cargo run -p sea-dynamics --example terms_bits > std.txt
 //! cargo run -p sea-dynamics --example terms_bits --no-default-features --features libm > libm.txt
-//! cargo run -p sea-dynamics --example terms_bits -- compare std.txt libm.txt [MAX]
+//! tools/compare_bits.py std.txt libm.txt [MAX]
 //! ```
 //!
-//! `compare` prints, for each quantity, how many numbers differ and the largest difference in
+//! The first line names the quantities of each line (`# layout: [["name", count], …]`);
+//! `tools/compare_bits.py` prints, for each quantity, how many numbers differ and the largest difference in
 //! units of `ε · s` (`s` the largest magnitude of that quantity at that state), and fails when
 //! one exceeds `MAX` (0 by default: bit for bit).
-
-use std::process::ExitCode;
 
 use nalgebra::{SMatrix, Vector2};
 use sea_dynamics::{
@@ -75,6 +74,7 @@ fn line(arm: &PlanarTwoLink, q: Vector2<f64>, qd: Vector2<f64>) -> Option<Vec<f6
 }
 
 fn dump() {
+    print_layout();
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let tau = core::f64::consts::TAU;
     for mass_distribution in [
@@ -101,90 +101,15 @@ fn dump() {
     }
 }
 
-fn parse(path: &str) -> Result<Vec<Option<Vec<f64>>>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    text.lines()
-        .map(|l| {
-            if l == "refused" {
-                return Ok(None);
-            }
-            l.split(' ')
-                .map(|h| u64::from_str_radix(h, 16).map(f64::from_bits))
-                .collect::<Result<Vec<_>, _>>()
-                .map(Some)
-                .map_err(|e| format!("{path}: {e}"))
-        })
-        .collect()
+/// The first line of the dump: the quantities of each line, for `tools/compare_bits.py`.
+fn print_layout() {
+    let entries: Vec<String> = QUANTITIES
+        .iter()
+        .map(|(name, n)| format!("[\"{name}\", {n}]"))
+        .collect();
+    println!("# layout: [{}]", entries.join(", "));
 }
 
-fn compare(a: &str, b: &str, max: f64) -> Result<bool, String> {
-    let (a, b) = (parse(a)?, parse(b)?);
-    if a.len() != b.len() {
-        return Err(format!("{} lines against {}", a.len(), b.len()));
-    }
-    let mut differ = [0usize; QUANTITIES.len()];
-    let mut worst = [0.0f64; QUANTITIES.len()];
-    for (i, (la, lb)) in a.iter().zip(&b).enumerate() {
-        let (Some(la), Some(lb)) = (la, lb) else {
-            if la.is_some() != lb.is_some() {
-                return Err(format!("line {}: refused in one build only", i + 1));
-            }
-            continue;
-        };
-        let mut at = 0;
-        for (k, (_, n)) in QUANTITIES.iter().enumerate() {
-            let (va, vb) = (&la[at..at + n], &lb[at..at + n]);
-            let scale = va.iter().fold(f64::MIN_POSITIVE, |s, v| s.max(v.abs()));
-            for (x, y) in va.iter().zip(vb) {
-                if x.to_bits() != y.to_bits() {
-                    differ[k] += 1;
-                    worst[k] = worst[k].max((x - y).abs() / (f64::EPSILON * scale));
-                }
-            }
-            at += n;
-        }
-    }
-    let mut ok = true;
-    for (k, (name, n)) in QUANTITIES.iter().enumerate() {
-        println!(
-            "{name:>5}: {} of {} numbers differ, largest difference {:.2} ε·s",
-            differ[k],
-            n * a.len(),
-            worst[k]
-        );
-        ok &= worst[k] <= max && (max > 0.0 || differ[k] == 0);
-    }
-    Ok(ok)
-}
-
-fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.as_slice() {
-        [] => {
-            dump();
-            ExitCode::SUCCESS
-        }
-        [cmd, a, b, rest @ ..] if cmd == "compare" && rest.len() <= 1 => {
-            let max = match rest.first().map(|m| m.parse::<f64>()) {
-                None => Ok(0.0),
-                Some(Ok(m)) if m >= 0.0 => Ok(m),
-                Some(_) => Err(format!("MAX must be a number >= 0, got {:?}", rest[0])),
-            };
-            match max.and_then(|max| compare(a, b, max)) {
-                Ok(true) => ExitCode::SUCCESS,
-                Ok(false) => {
-                    eprintln!("the builds differ by more than allowed");
-                    ExitCode::FAILURE
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::FAILURE
-                }
-            }
-        }
-        _ => {
-            eprintln!("usage: terms_bits | terms_bits compare A B [MAX]");
-            ExitCode::FAILURE
-        }
-    }
+fn main() {
+    dump();
 }
