@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use rayon::prelude::*;
 use sea_sim::provenance::Provenance;
 use sea_sim::scenario::{
-    PlantMismatch, Scenario, ScenarioConfig, Variant, VariantSummary, set_parameter,
+    FamilyKind, PlantMismatch, Scenario, ScenarioConfig, Variant, VariantSummary, set_parameter,
 };
 use sea_sim::trace::TraceRow;
 
@@ -28,6 +28,9 @@ pub enum Draws {
         /// Which part of each draw applies.
         part: Mismatch,
     },
+    /// Every member of the scenario family `kind` drawn around the experiment's scenario
+    /// (robots, paths and walls; the plant each member's own, nominal): draw `i` is member `i`.
+    Family(FamilyKind),
 }
 
 /// The part of a Monte-Carlo draw applied to the plant.
@@ -151,7 +154,8 @@ fn set(table: &mut toml::Table, path: &str, value: toml::Value) {
 pub struct Run {
     /// The sweep point, in the order of [`Experiment::sweep`].
     pub point: Vec<f64>,
-    /// The draw index and its mismatch (`None` for the nominal plant).
+    /// The draw index and its mismatch (`None` for the nominal plant; for a family member its
+    /// index and no mismatch).
     pub draw: Option<(u64, PlantMismatch)>,
     /// The summary.
     pub summary: VariantSummary,
@@ -238,12 +242,14 @@ impl Outcome {
     }
 }
 
-/// One job: a scenario at a grid point, a draw, a variant.
+/// One case of an experiment: a grid point, the scenario there (a family member's for a
+/// family), and the plant draw.
+type Case = (Vec<f64>, Scenario, Option<(u64, PlantMismatch)>);
+
+/// One job: a case of an experiment, a variant.
 struct Job<'a> {
     experiment: usize,
-    point: &'a [f64],
-    scenario: &'a Scenario,
-    draw: Option<(u64, PlantMismatch)>,
+    case: &'a Case,
     variant: Variant,
     traces: bool,
 }
@@ -264,15 +270,25 @@ pub fn run_all(
     let mut prepared = Vec::new();
     for e in experiments {
         let base = e.scenario(paper)?;
-        let mut scenarios = Vec::new();
+        let (draws, rejected) = draws(&base, e.draws);
+        let mut cases: Vec<Case> = Vec::new();
         for point in e.grid() {
             let mut cfg = base.config.clone();
             for ((name, _), v) in e.sweep.iter().zip(&point) {
                 set_parameter(&mut cfg, name, *v)?;
             }
-            scenarios.push((point, Scenario::new(cfg, &base.origin)?));
+            let scenario = Scenario::new(cfg, &base.origin)?;
+            match e.draws {
+                Draws::Family(kind) => {
+                    for (i, m) in (0u64..).zip(scenario.family(kind)?) {
+                        cases.push((point.clone(), m.scenario, Some((i, PlantMismatch::NOMINAL))));
+                    }
+                }
+                Draws::Nominal | Draws::MonteCarlo { .. } => {
+                    cases.extend(draws.iter().map(|d| (point.clone(), scenario.clone(), *d)));
+                }
+            }
         }
-        let (draws, rejected) = draws(&base, e.draws);
         let variants = if e.variants.is_empty() {
             Variant::all().to_vec()
         } else {
@@ -285,34 +301,37 @@ pub fn run_all(
                 .collect::<Result<_, _>>()?
         };
         let mut seeds = BTreeMap::new();
-        if let Draws::MonteCarlo { seed, .. } = e.draws {
-            seeds.insert("monte_carlo".to_owned(), seed);
+        match e.draws {
+            Draws::MonteCarlo { seed, .. } => {
+                seeds.insert("monte_carlo".to_owned(), seed);
+            }
+            Draws::Family(kind) => {
+                seeds.insert("family".to_owned(), kind.seed());
+            }
+            Draws::Nominal => {}
         }
         let provenance = Provenance::of(&base, seeds, command_line);
-        prepared.push((scenarios, draws, rejected, variants, provenance));
+        prepared.push((cases, rejected, variants, provenance));
     }
     let mut jobs = Vec::new();
-    for (i, (scenarios, draws, _, variants, _)) in prepared.iter().enumerate() {
-        for (point, scenario) in scenarios {
-            for draw in draws {
-                for v in variants {
-                    jobs.push(Job {
-                        experiment: i,
-                        point,
-                        scenario,
-                        draw: *draw,
-                        variant: *v,
-                        traces: experiments[i].traces,
-                    });
-                }
+    for (i, (cases, _, variants, _)) in prepared.iter().enumerate() {
+        for case in cases {
+            for v in variants {
+                jobs.push(Job {
+                    experiment: i,
+                    case,
+                    variant: *v,
+                    traces: experiments[i].traces,
+                });
             }
         }
     }
     let runs = jobs
         .par_iter()
         .map(|j| {
-            let mismatch = j.draw.map_or(PlantMismatch::NOMINAL, |d| d.1);
-            let r = j.scenario.run_variant(j.variant, &mismatch, &|_| {})?;
+            let (point, scenario, draw) = j.case;
+            let mismatch = draw.map_or(PlantMismatch::NOMINAL, |d| d.1);
+            let r = scenario.run_variant(j.variant, &mismatch, &|_| {})?;
             let f = r
                 .trace
                 .rows()
@@ -321,8 +340,8 @@ pub fn run_all(
             Ok((
                 j.experiment,
                 Run {
-                    point: j.point.to_vec(),
-                    draw: j.draw,
+                    point: point.clone(),
+                    draw: *draw,
                     summary: r.summary,
                     final_force: f,
                     trace: j.traces.then(|| r.trace.rows().to_vec()),
@@ -331,7 +350,7 @@ pub fn run_all(
         })
         .collect::<Result<Vec<_>, sea_sim::scenario::ScenarioError>>()?;
     let mut results = Results::default();
-    for (i, (e, (_, _, rejected, _, provenance))) in experiments.iter().zip(prepared).enumerate() {
+    for (i, (e, (_, rejected, _, provenance))) in experiments.iter().zip(prepared).enumerate() {
         results.outcomes.insert(
             e.id,
             Outcome {
@@ -356,7 +375,7 @@ fn draws(
     d: Draws,
 ) -> (Vec<Option<(u64, PlantMismatch)>>, Vec<(u64, PlantMismatch)>) {
     match d {
-        Draws::Nominal => (vec![None], Vec::new()),
+        Draws::Nominal | Draws::Family(_) => (vec![None], Vec::new()),
         Draws::MonteCarlo { n, seed, part } => {
             let (mut kept, mut rejected) = (Vec::new(), Vec::new());
             for i in 0..n {
@@ -374,5 +393,43 @@ fn draws(
             }
             (kept, rejected)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A family experiment runs every member once per variant, draw `i` on member `i`'s own
+    /// scenario with the nominal plant, exactly as the member runs alone; a nominal lookup does
+    /// not see those runs.
+    #[test]
+    fn a_family_experiment_runs_every_member_on_its_own_scenario() {
+        let paper: toml::Table = sea_sim::scenario::PAPER_TOML.parse().unwrap();
+        let variant = "model-consistent-rigid";
+        let e = Experiment::new("family", &[variant])
+            .set("simulation.duration", 0.5)
+            .draws(Draws::Family(FamilyKind::Gated));
+        let r = run_all(&paper, &[e], &[]).unwrap();
+        let o = r.outcome("family").unwrap();
+        let draws: Vec<u64> = o.runs.iter().map(|run| run.draw.unwrap().0).collect();
+        let size = sea_sim::scenario::FAMILY_SIZE as u64;
+        assert_eq!(draws, (0..size).collect::<Vec<_>>());
+        assert_eq!(o.provenance.seeds["family"], FamilyKind::Gated.seed());
+        assert!(r.run("family", variant, &[]).is_none());
+        let mut base = Scenario::paper();
+        base.set_duration(0.5).unwrap();
+        let members = base.family(FamilyKind::Gated).unwrap();
+        let v = Variant::from_name(variant).unwrap();
+        for (run, member) in o.runs.iter().zip(&members) {
+            assert_eq!(run.draw.unwrap().1, PlantMismatch::NOMINAL);
+            let alone = member
+                .scenario
+                .run_variant(v, &PlantMismatch::NOMINAL, &|_| {})
+                .unwrap();
+            assert_eq!(run.summary.metrics, alone.summary.metrics);
+        }
+        let first = &o.runs[0].summary.metrics;
+        assert!(o.runs.iter().any(|run| run.summary.metrics != *first));
     }
 }

@@ -2,10 +2,13 @@
 //! variant on the paper run under `lab` and `harsh`, its controller's estimation stage matched
 //! to the sensors (`sea_sim::scenario::estimation`), every metric on the plant's true signals.
 //!
-//! The accuracy thresholds on `lab` are those the laws must meet there; they are targets, not
-//! gates: none of today's SEA laws meets them, and the estimation settings that let the rigid
-//! law meet its own were chosen on this very run, so it could not count as a gate. Without
-//! `--quick` the report also tabulates the baseline across the gated scenario family.
+//! The accuracy thresholds on `lab` are those the laws must meet there; on the paper run they
+//! are targets, not gates: none of today's SEA laws meets them, and the estimation settings
+//! that let the rigid laws meet their own were chosen on this very run (and on the tuning
+//! family). Without `--quick`, every variant also runs on `lab` across the gated scenario
+//! family, on which nothing was chosen: the share of its draws meeting the thresholds is a
+//! gate (≥ 90 %) for the laws on the rigid robot, a target for the SEA laws; and the report
+//! tabulates the baseline across that family on every rig.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -16,7 +19,7 @@ use sea_sim::scenario::{FamilyKind, Scenario};
 use super::{Family, Settings};
 use crate::Error;
 use crate::claims::{Bound, ClaimDef};
-use crate::experiment::{Experiment, Results};
+use crate::experiment::{Draws, Experiment, Results};
 
 pub const FAMILY: Family = Family {
     name: "rig",
@@ -27,6 +30,8 @@ pub const FAMILY: Family = Family {
 
 const LAB: &str = "paper-lab";
 const HARSH: &str = "paper-harsh";
+/// Every variant on `lab` across the gated family (without `--quick`).
+const LAB_FAMILY: &str = "family-lab";
 
 /// The consistent variants and their `lab` thresholds: free-space RMS (mm), impedance
 /// residual (%).
@@ -48,15 +53,58 @@ settings were chosen on this run.";
 const HARSH_WHY: &str = "Target: on a worn rig (14-bit encoders, 0.3 N of noise, 0.2 N of bias, \
 two periods of delay, 250 N) every law should at least stay stable; its accuracy is reported.";
 
+const FAMILY_WHY: &str = "On robots, paths and walls it was never tuned on (the 24 members of the \
+gated family: masses x[0.8, 1.2], path amplitude and frequencies, wall offset 0.35-0.45 m and \
+stiffness 250-1000 N/m; the estimation stage and the settings were chosen on the paper run and \
+the tuning family) each law should meet its lab thresholds in at least 90 % of the draws, a run \
+counting only if stable. Gated for the laws on the rigid robot; a target for the SEA laws, which \
+do not hold on lab at all.";
+
 const SATURATION_WHY: &str = "Reported: the time an actuator axis spent at its limit on the rig \
 (the plant's true input), where the law's command asked for more than the actuator gives.";
 
-fn experiments(_: &Settings) -> Vec<Experiment> {
+fn experiments(s: &Settings) -> Vec<Experiment> {
     let variants: Vec<&'static str> = LAB_LIMITS.iter().map(|l| l.0).collect();
-    [(LAB, "lab"), (HARSH, "harsh")]
+    let mut out: Vec<Experiment> = [(LAB, "lab"), (HARSH, "harsh")]
         .into_iter()
         .map(|(id, preset)| Experiment::new(id, &variants).set("sensors.preset", preset))
-        .collect()
+        .collect();
+    if !s.quick {
+        out.push(
+            Experiment::new(LAB_FAMILY, &variants)
+                .set("sensors.preset", "lab")
+                .draws(Draws::Family(FamilyKind::Gated)),
+        );
+    }
+    out
+}
+
+/// The share of `exp`'s family draws on which `variant` is stable and within `free_mm` and
+/// `res_pct`.
+fn family_share(
+    exp: &'static str,
+    variant: &'static str,
+    free_mm: f64,
+    res_pct: f64,
+) -> impl Fn(&Results) -> Option<f64> + Send + Sync + 'static {
+    move |r: &Results| {
+        let runs: Vec<_> = r
+            .outcome(exp)?
+            .runs
+            .iter()
+            .filter(|run| run.draw.is_some() && run.summary.name == variant)
+            .collect();
+        let meets = runs
+            .iter()
+            .filter(|run| {
+                let m = &run.summary.metrics;
+                run.summary.stable
+                    && m.tracking_rms_free_m.is_some_and(|e| e * 1e3 <= free_mm)
+                    && m.impedance_residual_rel.is_some_and(|e| e * 1e2 <= res_pct)
+            })
+            .count();
+        (!runs.is_empty()).then(|| meets as f64 / runs.len() as f64)
+    }
 }
 
 /// 1 for a stable run of `variant` in `exp`, 0 for an unstable one.
@@ -67,9 +115,23 @@ fn stable(exp: &'static str, variant: &'static str) -> impl Fn(&Results) -> Opti
     }
 }
 
-fn claims(_: &Settings) -> Vec<ClaimDef> {
+fn claims(s: &Settings) -> Vec<ClaimDef> {
     let mut out = Vec::new();
     for &(variant, free_mm, res_pct) in LAB_LIMITS {
+        if !s.quick {
+            let share = ClaimDef::new(
+                "rig: share of the gated family within the lab thresholds",
+                variant,
+                "",
+                FAMILY_WHY,
+                family_share(LAB_FAMILY, variant, free_mm, res_pct),
+            );
+            out.push(if variant.ends_with("-rigid") {
+                share.gate(Bound::AtLeast(0.9), &[])
+            } else {
+                share.target(Bound::AtLeast(0.9))
+            });
+        }
         out.push(
             ClaimDef::new(
                 "rig: stable on lab",
