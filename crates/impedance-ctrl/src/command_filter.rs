@@ -193,9 +193,8 @@ impl<const N: usize> CommandFilter<N> {
                 next.last_rate = u_rate;
                 let u_rate = u_rate.unwrap_or_else(SVector::zeros);
                 let (h0, kappa) = (1.0 / self.omega, self.acceleration_feedforward);
-                let a = SVector::from_fn(|i, _| {
-                    (kappa * u_acc[i] + fhan(p[i] - u[i], v[i] - u_rate[i], r, h0)).clamp(-r, r)
-                });
+                let tracker = (p - u).zip_map(&(v - u_rate), |e, e_dot| fhan(e, e_dot, r, h0));
+                let a = u_acc.zip_map(&tracker, |acc, f| (kappa * acc + f).clamp(-r, r));
                 // Han's discrete double integrator: position from the old velocity.
                 next.position = p + v * dt;
                 next.velocity = v + a * dt;
@@ -208,8 +207,8 @@ impl<const N: usize> CommandFilter<N> {
                 };
                 next.discrete = Some(discrete);
                 let phi = discrete.phi;
-                next.position = p * phi[(0, 0)] + v * phi[(0, 1)] + u * discrete.gamma[0];
-                next.velocity = p * phi[(1, 0)] + v * phi[(1, 1)] + u * discrete.gamma[1];
+                next.position = p * phi.m11 + v * phi.m12 + u * discrete.gamma.x;
+                next.velocity = p * phi.m21 + v * phi.m22 + u * discrete.gamma.y;
                 (next.velocity - v) / dt
             }
         };

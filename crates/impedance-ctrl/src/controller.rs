@@ -81,6 +81,11 @@ impl<const N: usize> Stage<N> {
 impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     /// A controller running `law` with `compensation`, taking measurements as given (the
     /// pass-through estimation stage, [`EstimationConfig::pass_through`] with the law's `τ_c`).
+    #[allow(
+        clippy::expect_used,
+        reason = "the law's validation made its force-rate time constant finite and positive, \
+                  all the pass-through stage asks"
+    )]
     pub fn new(law: Law<N>, compensation: L) -> Self {
         let link = law.link();
         let estimation = EstimationStage::new(EstimationConfig::pass_through(

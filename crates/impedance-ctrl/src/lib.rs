@@ -38,6 +38,20 @@
 //!
 //! The crate's examples (`cargo run -p impedance-ctrl --example paper_nn`, `model_law`,
 //! `joint_sea`) close a 1 kHz loop around the paper's plant.
+//!
+//! The library cannot panic on its own account: it denies `unwrap`, `expect`, `panic!`,
+//! `unreachable!` and unchecked indexing (clippy's restriction lints); the two places that
+//! keep an `expect` or an index say at the site why it holds.
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic,
+        clippy::unreachable,
+        clippy::indexing_slicing
+    )
+)]
 
 mod command_filter;
 pub mod compensation;

@@ -58,6 +58,10 @@ impl MatrixSpec {
                         format!("matrix must be {N}×{N}"),
                     ));
                 }
+                #[allow(
+                    clippy::indexing_slicing,
+                    reason = "N rows of N entries, checked above"
+                )]
                 SMatrix::from_fn(|i, j| rows[i][j])
             }
         };

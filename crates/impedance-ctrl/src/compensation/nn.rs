@@ -283,11 +283,17 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
     /// fit the weights offline with `rbfnn::WeightBlock::fit_ridge`, rbfnn's `fit` feature).
     pub fn network_input(&self, s: &CompensationInput<N>) -> [f64; D] {
         let mut z = [1.0; D];
-        for i in 0..N {
-            z[i] = (s.q[i] - self.offset[i]) / self.scale[0];
-            z[N + i] = s.q_dot[i] / self.scale[1];
-            z[2 * N + i] = s.a[i] / self.scale[2];
-            z[3 * N + i] = s.a_dot[i] / self.scale[3];
+        let [s_q, s_v, s_a, s_a_dot] = self.scale;
+        let signals =
+            s.q.iter()
+                .zip(self.offset.iter())
+                .map(|(q, q0)| (q - q0) / s_q)
+                .chain(s.q_dot.iter().map(|v| v / s_v))
+                .chain(s.a.iter().map(|a| a / s_a))
+                .chain(s.a_dot.iter().map(|a| a / s_a_dot));
+        // D = 4N + 1 (checked at construction): the 4N signals, then the bias 1.
+        for (zi, v) in z.iter_mut().zip(signals) {
+            *zi = v;
         }
         z
     }
@@ -324,14 +330,23 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
         self.weights
             .predict_into(&scratch.phi, &mut scratch.predictions)?;
         scratch.input = Some(*input);
+        // The stacked predictions, N at a time: the N rows of M̂ (times Ȧ), of Ĉ (times A),
+        // then Ĝ.
         let mut h = SVector::<f64, N>::zeros();
-        for (range, v) in rows(N).into_iter().zip(factors(input)) {
-            let predictions = &scratch.predictions[range];
-            for i in 0..N {
-                h[i] += match v {
-                    Some(v) => (0..N).map(|j| predictions[i * N + j] * v[j]).sum::<f64>(),
-                    None => predictions[i],
-                };
+        let mut blocks = scratch.predictions.chunks_exact(N);
+        for factor in factors(input) {
+            match factor {
+                Some(v) => {
+                    for (hi, row) in h.iter_mut().zip(blocks.by_ref().take(N)) {
+                        *hi += row.iter().zip(v.iter()).map(|(p, vj)| p * vj).sum::<f64>();
+                    }
+                }
+                None => {
+                    let g = blocks.next().unwrap_or_default();
+                    for (hi, gi) in h.iter_mut().zip(g) {
+                        *hi += gi;
+                    }
+                }
             }
         }
         Ok(Estimate { h, inertia: None })
@@ -349,12 +364,23 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
         let Some(input) = scratch.input.filter(|_| self.adapt) else {
             return Ok(());
         };
-        for (range, v) in rows(N).into_iter().zip(factors(&input)) {
-            for (k, s) in scratch.signals[range].iter_mut().enumerate() {
-                *s = match v {
-                    Some(v) => adaptation.signal[k / N] * v[k % N],
-                    None => adaptation.signal[k],
-                };
+        // The stacked signals, N at a time as the predictions: `s_i Ȧ_j`, `s_i A_j`, `s_i`.
+        let mut blocks = scratch.signals.chunks_exact_mut(N);
+        for factor in factors(&input) {
+            match factor {
+                Some(v) => {
+                    for (row, si) in blocks.by_ref().take(N).zip(adaptation.signal.iter()) {
+                        for (out, vj) in row.iter_mut().zip(v.iter()) {
+                            *out = si * vj;
+                        }
+                    }
+                }
+                None => {
+                    let g = blocks.next().unwrap_or_default();
+                    for (out, si) in g.iter_mut().zip(adaptation.signal.iter()) {
+                        *out = *si;
+                    }
+                }
             }
         }
         self.weights

@@ -60,8 +60,8 @@ impl<const N: usize> Levant<N> {
             Some((z0, z1)) => {
                 let l = self.lipschitz;
                 let s = z0 - y;
-                let z0_rate = SVector::from_fn(|i, _| {
-                    -LAMBDA_1 * l.sqrt() * s[i].abs().sqrt() * sgn(s[i]) + z1[i]
+                let z0_rate = s.zip_map(&z1, |si, z1i| {
+                    -LAMBDA_1 * l.sqrt() * si.abs().sqrt() * sgn(si) + z1i
                 });
                 let z1_rate = s.map(|si| -LAMBDA_0 * l * sgn(si));
                 (z0 + z0_rate * dt, z1 + z1_rate * dt)

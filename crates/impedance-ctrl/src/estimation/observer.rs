@@ -110,11 +110,11 @@ impl<const N: usize, const M: usize> PolynomialObserver<N, M> {
                 let r = y - x[0];
                 let g = self.gains(dt);
                 let mut scale = 1.0; // i!/dtⁱ
-                for (i, xi) in x.iter_mut().enumerate() {
+                for (i, (xi, gi)) in x.iter_mut().zip(g).enumerate() {
                     if i > 0 {
                         scale *= i as f64 / dt;
                     }
-                    *xi += r * (g[i] * scale);
+                    *xi += r * (gi * scale);
                 }
                 x
             }
