@@ -75,6 +75,35 @@ pub fn of(
     move |r: &Results| r.stable(exp, &variant, &point).and_then(&f)
 }
 
+/// The share of `exp`'s draws (Monte Carlo or family) on which `variant` is stable and
+/// within `free_mm` of free-space RMS and `res_pct` of impedance residual; `None` without
+/// draws.
+pub fn share_within(
+    exp: &'static str,
+    variant: &'static str,
+    free_mm: f64,
+    res_pct: f64,
+) -> impl Fn(&Results) -> Option<f64> + Send + Sync + 'static {
+    move |r: &Results| {
+        let runs: Vec<_> = r
+            .outcome(exp)?
+            .runs
+            .iter()
+            .filter(|run| run.draw.is_some() && run.summary.name == variant)
+            .collect();
+        let meets = runs
+            .iter()
+            .filter(|run| {
+                let m = &run.summary.metrics;
+                run.summary.stable
+                    && m.tracking_rms_free_m.is_some_and(|e| e * 1e3 <= free_mm)
+                    && m.impedance_residual_rel.is_some_and(|e| e * 1e2 <= res_pct)
+            })
+            .count();
+        (!runs.is_empty()).then(|| meets as f64 / runs.len() as f64)
+    }
+}
+
 /// No tables.
 fn no_tables(_: &Settings, _: &Results, _: &Path) -> Result<String, Error> {
     Ok(String::new())

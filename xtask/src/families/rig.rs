@@ -79,34 +79,6 @@ fn experiments(s: &Settings) -> Vec<Experiment> {
     out
 }
 
-/// The share of `exp`'s family draws on which `variant` is stable and within `free_mm` and
-/// `res_pct`.
-fn family_share(
-    exp: &'static str,
-    variant: &'static str,
-    free_mm: f64,
-    res_pct: f64,
-) -> impl Fn(&Results) -> Option<f64> + Send + Sync + 'static {
-    move |r: &Results| {
-        let runs: Vec<_> = r
-            .outcome(exp)?
-            .runs
-            .iter()
-            .filter(|run| run.draw.is_some() && run.summary.name == variant)
-            .collect();
-        let meets = runs
-            .iter()
-            .filter(|run| {
-                let m = &run.summary.metrics;
-                run.summary.stable
-                    && m.tracking_rms_free_m.is_some_and(|e| e * 1e3 <= free_mm)
-                    && m.impedance_residual_rel.is_some_and(|e| e * 1e2 <= res_pct)
-            })
-            .count();
-        (!runs.is_empty()).then(|| meets as f64 / runs.len() as f64)
-    }
-}
-
 /// 1 for a stable run of `variant` in `exp`, 0 for an unstable one.
 fn stable(exp: &'static str, variant: &'static str) -> impl Fn(&Results) -> Option<f64> {
     move |r: &Results| {
@@ -124,7 +96,7 @@ fn claims(s: &Settings) -> Vec<ClaimDef> {
                 variant,
                 "",
                 FAMILY_WHY,
-                family_share(LAB_FAMILY, variant, free_mm, res_pct),
+                super::share_within(LAB_FAMILY, variant, free_mm, res_pct),
             );
             out.push(if variant.ends_with("-rigid") {
                 share.gate(Bound::AtLeast(0.9), &[])

@@ -4,7 +4,7 @@
 //! counted. Reported: the share of draws meeting claims 1 and 2 per variant, and of draws with
 //! a gentler first impact (peak force over 50 ms) with the SEA than without.
 
-use super::accuracy::{ACCURACY, limits};
+use super::accuracy::ACCURACY;
 use super::{Family, Settings};
 use crate::claims::ClaimDef;
 use crate::experiment::{Draws, Experiment, Mismatch, Results};
@@ -44,32 +44,6 @@ fn experiments(s: &Settings) -> Vec<Experiment> {
     .into_iter()
     .map(|(id, part)| Experiment::new(id, &variants).draws(draws(s, part)))
     .collect()
-}
-
-/// The share of `exp`'s stable draws of `variant` meeting claims 1 and 2.
-fn meeting(
-    exp: &'static str,
-    variant: &'static str,
-) -> impl Fn(&Results) -> Option<f64> + Send + Sync {
-    move |r: &Results| {
-        let (free_mm, res_pct) = limits(variant)?;
-        let runs: Vec<_> = r
-            .outcome(exp)?
-            .runs
-            .iter()
-            .filter(|run| run.summary.name == variant)
-            .collect();
-        let ok = runs
-            .iter()
-            .filter(|run| {
-                let m = &run.summary.metrics;
-                run.summary.stable
-                    && m.tracking_rms_free_m.is_some_and(|f| f * 1e3 <= free_mm)
-                    && m.impedance_residual_rel.is_some_and(|x| x * 1e2 <= res_pct)
-            })
-            .count();
-        (!runs.is_empty()).then(|| ok as f64 / runs.len() as f64)
-    }
 }
 
 /// The share of `exp`'s draws where `law`'s SEA run has a smaller first-impact peak force
@@ -119,13 +93,13 @@ fn claims(_: &Settings) -> Vec<ClaimDef> {
             MC_WHY,
             move |r: &Results| r.outcome(exp).map(|o| o.rejected.len() as f64),
         ));
-        for &(variant, ..) in ACCURACY {
+        for &(variant, free_mm, res_pct) in ACCURACY {
             out.push(ClaimDef::new(
                 format!("5 Monte Carlo ({what}): fraction meeting 1 and 2"),
                 variant,
                 "",
                 MC_WHY,
-                meeting(exp, variant),
+                super::share_within(exp, variant, free_mm, res_pct),
             ));
         }
         if exp == ALL {
