@@ -62,8 +62,8 @@ pub trait LoopPlant<const N: usize>: Plant<N> {
     /// The controller's measurement from `s` (exact or as sensed): `x = f(q_j)` and
     /// `ẋ = J(q_j) q̇_j` of the given joint angles and rates (the task-space position is the
     /// forward kinematics of the joint angles it is handed), the force and the actuator state
-    /// as given, with the joint angles and `J(q_j)` as its [`Transmission`] where the SEAs act
-    /// on the joints.
+    /// as given, with the joint angles and `J(q_j)` as its
+    /// [`Transmission`](impedance_ctrl::Transmission) where the SEAs act on the joints.
     fn measurement(&self, s: &PlantSignals<N>) -> Measurement<N>;
 
     /// The exact measurement at `y`.
