@@ -120,6 +120,10 @@ impl<const N: usize> Sea<N> {
 
 impl Sea<2> {
     /// The paper's SEA (Appendix C): `M_p = I`, `K_p = 60 I`.
+    #[allow(
+        clippy::expect_used,
+        reason = "constants that pass the validation: every test that builds it checks so"
+    )]
     pub fn paper() -> Self {
         Self::isotropic(1.0, 60.0).expect("the paper's SEA is valid")
     }

@@ -143,6 +143,10 @@ impl<const N: usize> Wall<N> {
 
 impl Wall<2> {
     /// The paper's wall (Appendix C): the plane `y = 0.4 m`, solid above, 500 N/m, no damping.
+    #[allow(
+        clippy::expect_used,
+        reason = "constants that pass the validation: every test that builds it checks so"
+    )]
     pub fn paper() -> Self {
         Self::new(SVector::<f64, 2>::new(0.0, 1.0), 0.4, 500.0, 0.0)
             .expect("the paper's wall is valid")

@@ -34,6 +34,18 @@
 //! trait is then available, and nothing but [`urdf`] allocates.
 
 #![cfg_attr(not(feature = "std"), no_std)]
+// No panic on the library's own account (clippy's restriction lints; the paper's constant
+// constructors say why their `expect` holds).
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic,
+        clippy::unreachable,
+        clippy::indexing_slicing
+    )
+)]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!(

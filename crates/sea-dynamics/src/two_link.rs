@@ -121,6 +121,10 @@ impl PlanarTwoLink {
     }
 
     /// The paper's arm, [`TwoLinkParams::PAPER`].
+    #[allow(
+        clippy::expect_used,
+        reason = "constants that pass the validation: every test that builds it checks so"
+    )]
     pub fn paper() -> Self {
         Self::new(TwoLinkParams::PAPER).expect("the paper's parameters are valid")
     }
@@ -133,6 +137,11 @@ impl PlanarTwoLink {
     /// Inertial data of link `i` (0 or 1) as the dynamics use them; `None` for other indices.
     pub fn link(&self, i: usize) -> Option<&LinkInertial> {
         self.links.get(i)
+    }
+
+    /// Both links' inertial data, shoulder side first.
+    pub fn links(&self) -> &[LinkInertial; 2] {
+        &self.links
     }
 
     /// Reach of the arm: the annulus `[|l1 − l2|, l1 + l2]` (m).

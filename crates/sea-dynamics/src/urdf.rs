@@ -55,8 +55,7 @@ pub fn to_urdf(arm: &PlanarTwoLink, robot_name: &str) -> String {
     let robot_name = escape_attribute(robot_name);
     let p = arm.params();
     let mut links = String::new();
-    for (i, length) in [p.l1, p.l2].into_iter().enumerate() {
-        let link = arm.link(i).expect("two links");
+    for (i, (length, link)) in [p.l1, p.l2].into_iter().zip(arm.links()).enumerate() {
         let [ixx, iyy, izz] = principal_moments(link, p.mass_distribution);
         links.push_str(&format!(
             r#"  <link name="link{n}">
