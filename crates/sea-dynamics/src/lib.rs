@@ -61,7 +61,7 @@ mod dynamics;
 mod error;
 mod kinematics;
 mod linalg;
-mod math;
+pub mod math;
 mod plant;
 mod state;
 mod task_space;
