@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The cores without std (sea-dynamics and rbfnn): each built for a target that has no std at
-# all, no `std` feature anywhere in its graph, its tests against the no_std build, and its
-# numbers those of a std build that takes the same functions (libm-force) bit for bit.
+# The cores without std (sea-dynamics, rbfnn and impedance-ctrl): each built for a target that
+# has no std at all, no `std` feature anywhere in its graph, its tests against the no_std
+# build, and its numbers those of a std build that takes the same functions (libm-force) bit
+# for bit.
 # Only what the checks need is built: no faer or rayon (rbfnn's std runs take `std` alone).
 # Runs on its own (from any folder); `--builds` (what .ci/run calls, for time) checks the
 # target builds and the dependency graphs only, not the host tests and bit comparisons.
@@ -51,6 +52,25 @@ cargo build "${embedded[@]}" --target "$target"
 cargo build "${nostd[@]}" --features alloc,serde --target "$target"
 no_std_in_graph rbfnn-embedded-check --manifest-path crates/rbfnn/embedded/Cargo.toml
 no_std_in_graph rbfnn --no-default-features --features libm,alloc,serde
+
+# impedance-ctrl (no_std + alloc): the library with and without serde, and the check crate
+# crates/impedance-ctrl/embedded (the paper's NN and model laws in closed loop with the
+# paper's plant, its graph impedance-ctrl's no_std graph), built for the target; on the host
+# its test (finite commands, a step that allocates nothing) and its commands those of a std
+# build with libm's functions bit for bit (the network on the scalar kernel in both).
+ctrl=(--manifest-path crates/impedance-ctrl/embedded/Cargo.toml --target-dir "${CARGO_TARGET_DIR:-target}")
+nostd=(-p impedance-ctrl --no-default-features --features libm)
+cargo build "${nostd[@]}" --target "$target"
+cargo build "${nostd[@]}" --features serde --target "$target"
+cargo build "${ctrl[@]}" --target "$target"
+no_std_in_graph impedance-ctrl --no-default-features --features libm,serde
+no_std_in_graph impedance-ctrl-embedded-check --manifest-path crates/impedance-ctrl/embedded/Cargo.toml
+if $full; then
+cargo test "${ctrl[@]}"
+cargo run -q "${ctrl[@]}" --example commands >"$bits/ctrl-no-std-libm.txt"
+cargo run -q "${ctrl[@]}" --example commands --features std-libm >"$bits/ctrl-std-libm.txt"
+python3 tools/compare_bits.py "$bits/ctrl-std-libm.txt" "$bits/ctrl-no-std-libm.txt"
+fi
 $full || exit 0
 cargo test "${embedded[@]}"
 cargo test "${nostd[@]}" --test no_alloc --test exp

@@ -17,6 +17,7 @@
 //! destabilises fast filters at 1 kHz ([`docs/math.md`](crate::math) §3).
 
 use nalgebra::{Matrix2, SVector, Vector2};
+use sea_dynamics::math::{ceil, log2, sqrt};
 
 /// Exact zero-order-hold discretisation of one axis, `[p, ṗ]_{k+1} = Φ [p, ṗ]_k + Γ u_k`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,11 +43,12 @@ impl Discrete {
 fn expm2(m: &Matrix2<f64>) -> Matrix2<f64> {
     let norm = m.abs().row_sum().max();
     let squarings = if norm > 0.5 {
-        (norm / 0.5).log2().ceil() as i32
+        ceil(log2(norm / 0.5)) as i32
     } else {
         0
     };
-    let scaled = m / 2f64.powi(squarings);
+    // m / 2^squarings, exactly (a power of two: each halving is exact).
+    let scaled = (0..squarings).fold(*m, |s, _| s * 0.5);
     let mut term = Matrix2::identity();
     let mut sum = Matrix2::identity();
     for k in 1..=16 {
@@ -70,7 +72,7 @@ fn fhan(x1: f64, x2: f64, r: f64, h0: f64) -> f64 {
     let d0 = h0 * d;
     let y = x1 + h0 * x2;
     let a = if y.abs() > d0 {
-        x2 + 0.5 * ((d * d + 8.0 * r * y.abs()).sqrt() - d) * y.signum()
+        x2 + 0.5 * (sqrt(d * d + 8.0 * r * y.abs()) - d) * y.signum()
     } else {
         x2 + y / h0
     };

@@ -2,19 +2,20 @@
 //! `form` and `actuator`) and the settings it is made of.
 
 use nalgebra::SMatrix;
-use serde::{Deserialize, Serialize};
+use sea_dynamics::math::tanh;
 
+use crate::ControlError;
 use crate::contact_onset::ContactOnset;
 use crate::law::{
     ConsistentRigidConfig, ConsistentSeaConfig, ConsistentSeaGains, Law, LawConfig,
     LiteralRigidConfig, LiteralSeaConfig, LiteralSeaGains, RigidGains, SeaConfig,
 };
 use crate::matrix_spec::{MatrixSpec, non_negative, positive};
-use crate::{ControlError, default_true};
 
 /// Which reading of the paper's laws to implement ([`docs/math.md`](crate::math) §3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum Form {
     /// The consistent backstepping law: `ϑ_d = q + K_p⁻¹(h + τ_f − K_1 z)`,
     /// `τ = K_p(ϑ − q) + M_p(ϑ̈_d − β ϑ̃̇) − K_2 η − P ϑ̃`; NN updates driven by `z`.
@@ -24,8 +25,9 @@ pub enum Form {
 }
 
 /// The coefficient of `z` in A15 (literal form only).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum ZTerm {
     /// `− z`, as A15 is printed.
     #[default]
@@ -35,8 +37,9 @@ pub enum ZTerm {
 }
 
 /// The target impedance `D_d ė + K_d e = −τ_f`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct ImpedanceConfig {
     /// Desired stiffness `K_d` (N/m); the paper: 20.
@@ -46,8 +49,9 @@ pub struct ImpedanceConfig {
 }
 
 /// Feedback gains.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct GainsConfig {
     /// Link gain `K_1`; the paper: 30.
@@ -62,8 +66,12 @@ pub struct GainsConfig {
 }
 
 /// What drives the link.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)
+)]
 pub enum ActuatorConfig {
     /// A series elastic actuator `M_p ϑ̈ + K_p(ϑ − q) = τ`.
     Sea {
@@ -79,8 +87,9 @@ pub enum ActuatorConfig {
 /// The second-order command filter on `ϑ_d`: linear (`ω_n`, `ζ`), or, with an acceleration
 /// limit, the time-optimal tracker that is critically damped at `ω_n` near its target
 /// ([`crate::CommandFilter::with_acceleration_limit`]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct FilterConfig {
     /// Natural frequency `ω_n` (rad/s).
@@ -89,20 +98,21 @@ pub struct FilterConfig {
     pub zeta: f64,
     /// Limit on each entry of `ϑ̈_d` (none by default): bounds the effort `M_p ϑ̈_d` and makes
     /// the filter the time-optimal tracker.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub acceleration_limit: Option<f64>,
     /// `κ ∈ [0, 1]`: the fraction of the input's acceleration the time-optimal tracker feeds
     /// forward ([`crate::CommandFilter::with_acceleration_feedforward`]); 0 by default, and
     /// only with an acceleration limit.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub acceleration_feedforward: f64,
 }
 
 /// The contact-onset gain schedule of the consistent laws ([`ContactOnset`]): `K_1` drops to
 /// `k1` when the measured force first exceeds `force_threshold` and returns to the nominal
 /// gain over `recovery` seconds.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct ContactOnsetConfig {
     /// `K_1,o`, the link gain at onset (SPD).
@@ -110,13 +120,17 @@ pub struct ContactOnsetConfig {
     /// `T_r` (s, > 0).
     pub recovery: f64,
     /// `f_th` (N, ≥ 0): the force norm above which the robot is in contact; 0 by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub force_threshold: f64,
 }
 
 /// Shape of the robust term `−K_q ψ(s)`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)
+)]
 pub enum RobustShape {
     /// `ψ = sgn(s)`, as in B5 (chatters).
     Sign,
@@ -133,8 +147,9 @@ pub enum RobustShape {
 }
 
 /// The robust term `−K_q ψ(s)` of the NN law (B5), with `K_q ≥ ‖B‖` in the proof.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct RobustConfig {
     /// Gain `K_q ≥ 0`.
@@ -144,14 +159,15 @@ pub struct RobustConfig {
 }
 
 /// Everything a law needs besides its link compensation.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct ControllerConfig {
     /// Consistent or literal.
     pub form: Form,
     /// The `z` coefficient of the literal A15.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub literal_z_term: ZTerm,
     /// The target impedance.
     pub impedance: ImpedanceConfig,
@@ -164,39 +180,39 @@ pub struct ControllerConfig {
     /// Time constant `τ_c` of the force-rate filter (s).
     pub force_rate_time_constant: f64,
     /// The robust term (NN laws); none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub robust: Option<RobustConfig>,
     /// Symmetric limit `|τ_i| ≤ limit` on each command entry; none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub output_limit: Option<f64>,
     /// Symmetric rate limit `ρ` (command units per s) on each command entry:
     /// `|τ_i(t_k) − τ_i(t_{k−1})| ≤ ρ Δt`, from a command of 0 before the first step (a drive
     /// at rest), applied before `output_limit` (a drive slews, then saturates); none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub output_slew_limit: Option<f64>,
     /// Soft start over this many seconds: the law tracks a reference that begins on the
     /// robot and blends into `q_d` ([`crate::StartBlend`]); none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub start_blend: Option<f64>,
     /// Feed the measured force back (the impedance law as designed). `false` gives a
     /// controller that does not expect contact: `τ_f` is taken as 0 in every term, a plain
     /// position law, for the first-impact comparison ([`docs/math.md`](crate::math) §5).
-    #[serde(default = "default_true")]
+    #[cfg_attr(feature = "serde", serde(default = "crate::default_true"))]
     pub force_feedback: bool,
     /// Stiffness of the stiffest wall the robot is expected to meet (N/m): when given, the
     /// command filter must be faster than the contact pole `(K_d + k_w)/D_d`.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub expected_wall_stiffness: Option<f64>,
     /// For SEAs acting in joint coordinates (measurements with a [`crate::Transmission`]): a
     /// bound `b ≥ ‖J⁻ᵀ K_p‖₂` over the workspace. The consistent law's condition then reads
     /// `β_ϑ P > ½ b² λ_min(K_1)⁻¹ I` and is checked so ([`docs/math.md`](crate::math) §3.2). `None` (the
     /// default): the condition of the task-level SEA, `J = I`, `β_ϑ P > ½ K_p K_1⁻¹ K_p`,
     /// which says nothing about a joint-space SEA.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub coupling_gain_bound: Option<f64>,
     /// The contact-onset schedule of `K_1` (consistent laws only; the literal laws keep A9
     /// and A15 as printed); none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub contact_onset: Option<ContactOnsetConfig>,
 }
 
@@ -372,7 +388,7 @@ impl RobustConfig {
                         }
                     }
                     RobustShape::Saturation { width } => (v / width).clamp(-1.0, 1.0),
-                    RobustShape::Tanh { width } => (v / width).tanh(),
+                    RobustShape::Tanh { width } => tanh(v / width),
                 }
         })
     }

@@ -1,5 +1,6 @@
 //! The one error type of the crate.
 
+use alloc::string::String;
 use sea_dynamics::ModelError;
 use thiserror::Error;
 

@@ -5,6 +5,7 @@
 //! ([`docs/math.md`](crate::math) §2).
 
 use nalgebra::{SMatrix, SVector};
+use sea_dynamics::math::exp_m1;
 
 /// The target impedance `D_d ė + K_d e = −τ_f` and the matrices derived from it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,7 +83,7 @@ impl<const N: usize> ForceRate<N> {
     pub fn estimate(&self, f: &SVector<f64, N>, dt: f64) -> (SVector<f64, N>, Self) {
         let w = self.lowpass.unwrap_or(*f);
         let rate = (f - w) / self.time_constant;
-        let alpha = -(-dt / self.time_constant).exp_m1();
+        let alpha = -exp_m1(-dt / self.time_constant);
         let next = Self {
             time_constant: self.time_constant,
             lowpass: Some(w + (f - w) * alpha),

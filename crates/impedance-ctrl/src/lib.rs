@@ -39,9 +39,22 @@
 //! The crate's examples (`cargo run -p impedance-ctrl --example paper_nn`, `model_law`,
 //! `joint_sea`) close a 1 kHz loop around the paper's plant.
 //!
+//! # Features
+//!
+//! | feature | default | what it gives |
+//! |---|---|---|
+//! | `std` | yes | std's `f64` functions and the network's run-time choice of instruction set |
+//! | `serde` | yes | `Serialize`/`Deserialize` for every configuration |
+//! | `libm` | no | the `f64` functions from the `libm` crate when `std` is off: the crate is then `#![no_std]` (it needs `alloc`) |
+//! | `libm-force` | no | `libm`'s functions even with `std`, so that a std build gives the `no_std` build's numbers bit for bit |
+//!
+//! Without std, depend on it with `default-features = false, features = ["libm"]` (the crate
+//! README, *Without std*, says how that build is checked).
+//!
 //! The library cannot panic on its own account: it denies `unwrap`, `expect`, `panic!`,
 //! `unreachable!` and unchecked indexing (clippy's restriction lints); the two places that
 //! keep an `expect` or an index say at the site why it holds.
+#![cfg_attr(not(feature = "std"), no_std)]
 #![cfg_attr(
     not(test),
     deny(
@@ -52,6 +65,13 @@
         clippy::indexing_slicing
     )
 )]
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!(
+    "impedance-ctrl needs its `std` feature (the default) or, without std, its `libm` feature"
+);
+
+extern crate alloc;
 
 mod command_filter;
 pub mod compensation;
@@ -91,6 +111,7 @@ pub use signals::{ActuatorState, Diagnostics, Measurement, Reference, Transmissi
 pub use spec::{Compensation, ControllerSpec};
 pub use start_blend::StartBlend;
 
+#[cfg(feature = "serde")]
 /// `true`, the serde default of the `force_feedback` and `adapt` switches.
 pub(crate) fn default_true() -> bool {
     true

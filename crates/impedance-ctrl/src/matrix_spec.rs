@@ -1,14 +1,15 @@
 //! Gain matrices as users write them in config files: a scalar, a diagonal, or a full matrix.
 
+use alloc::{format, vec::Vec};
 use nalgebra::SMatrix;
-use serde::{Deserialize, Serialize};
 
 use crate::ControlError;
 
 /// A square gain matrix in a config: `30` (30·I), `[30, 40]` (diagonal) or `[[30, 0], [0, 40]]`
 /// (full, row-major).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(untagged))]
 pub enum MatrixSpec {
     /// `s · I`.
     Scalar(f64),

@@ -1,8 +1,6 @@
 //! One description of a whole controller: its law, where its compensation comes from, and
 //! the network, loadable from the `[controller]` and `[nn]` tables of a TOML file.
 
-use serde::{Deserialize, Serialize};
-
 use crate::ControlError;
 use crate::compensation::{NnCompensation, NnConfig};
 use crate::config::ControllerConfig;
@@ -12,8 +10,9 @@ use crate::law::{
 };
 
 /// Where the link compensation `h = M Ȧ + C A + G` comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 #[non_exhaustive]
 pub enum Compensation {
     /// A known model ([`crate::ModelCompensation`]; the paper's (14)).
@@ -53,18 +52,19 @@ pub enum Compensation {
 /// The tables are a scenario's (`crates/sea-sim/scenarios/paper.toml`), with the law named
 /// by `law` where a scenario's shared table has `form` and `actuator.kind`
 /// ([`ControllerSpec::from_scenario_tables`] reads that form).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct ControllerSpec {
     /// The compensation.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub compensation: Compensation,
     /// The law.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub controller: LawConfig,
     /// The network (read when `compensation` is the network).
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub nn: NnConfig,
 }
 

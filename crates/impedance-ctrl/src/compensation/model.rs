@@ -2,14 +2,14 @@
 //! its gravity term alone (a PD-plus-gravity baseline).
 
 use sea_dynamics::LinkDynamics;
-use serde::{Deserialize, Serialize};
 
 use super::{CompensationInput, Estimate, LinkCompensation};
 use crate::ControlError;
 
 /// Which terms of the model the compensation uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 #[non_exhaustive]
 pub enum ModelTerms {
     /// `h = M Ȧ + C A + G`: the model-based law of (14).

@@ -9,19 +9,22 @@
 //! centre box before evaluation ([`docs/math.md`](crate::math) §4): `Z = [(q − q₀)/s_q, q̇/s_v, A/s_A,
 //! Ȧ/s_Ȧ, 1]`.
 
+use alloc::{format, vec, vec::Vec};
 use nalgebra::SVector;
 use rbfnn::{
-    AdaptLaw, BasisBuffer, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock, Widths,
+    AdaptLaw, BasisBuffer, Centres, Discretisation, Gain, GridAxis, Kernel, RbfNet, WeightBlock,
+    Widths,
 };
-use serde::{Deserialize, Serialize};
+use sea_dynamics::math::sqrt;
 
 use super::{Adaptation, CompensationInput, Estimate, Learning, LinkCompensation};
+use crate::ControlError;
 use crate::matrix_spec::{non_negative, positive};
-use crate::{ControlError, default_true};
 
 /// How the signals are scaled into the centre box `[−bound, bound]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct NnInputScale {
     /// Position offset `q₀` (the workspace centre), one entry per link coordinate.
@@ -37,8 +40,9 @@ pub struct NnInputScale {
 }
 
 /// Configuration of the network and its adaptation.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct NnConfig {
     /// Grid levels per signal axis (the paper: 2, giving 2^(4N) nodes).
@@ -54,15 +58,15 @@ pub struct NnConfig {
     /// Input scaling.
     pub scale: NnInputScale,
     /// Adapt the weights (switch off to replay frozen weights or to show what learning does).
-    #[serde(default = "default_true")]
+    #[cfg_attr(feature = "serde", serde(default = "crate::default_true"))]
     pub adapt: bool,
     /// Integrate the σ term exactly (exponential decay) rather than by forward Euler.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub exact_decay: bool,
     /// The coordinates the network learns `M, C, G` in. The network itself is the same in
     /// either; whoever assembles the law reads this (`sea-sim` wraps the network in
     /// [`super::JointSpace`] for [`NnCoordinates::Joint`]).
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub coordinates: NnCoordinates,
 }
 
@@ -144,8 +148,9 @@ impl NnInputScale {
 }
 
 /// Where the network's `M̂, Ĉ, Ĝ` live ([`docs/math.md`](crate::math) §4, *Coordinates of the network*).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum NnCoordinates {
     /// The law's own coordinates (the paper: task space).
     #[default]
@@ -246,6 +251,19 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
             weights: WeightBlock::zeros(2 * N * N + N, nodes),
             net,
         })
+    }
+
+    /// The same network on `kernel`'s instruction set, for the basis and every weight pass
+    /// (the default is [`Kernel::detect`]'s, the widest this CPU has): e.g. `Isa::Scalar` to
+    /// give a `no_std` build's numbers bit for bit (the crate README, *Without std*), or one
+    /// instruction set on every machine of a study. The weights are kept.
+    #[must_use]
+    pub fn with_kernel(self, kernel: Kernel) -> Self {
+        Self {
+            net: self.net.with_kernel(kernel),
+            weights: self.weights.with_kernel(kernel),
+            ..self
+        }
     }
 
     /// The network (centres and widths).
@@ -402,11 +420,12 @@ impl<const N: usize, const D: usize> Learning for NnCompensation<N, D> {
     /// order.
     fn weight_norms(&self) -> [f64; 3] {
         rows(N).map(|range| {
-            range
-                .flat_map(|i| self.weights.weights(i))
-                .map(|w| w * w)
-                .sum::<f64>()
-                .sqrt()
+            sqrt(
+                range
+                    .flat_map(|i| self.weights.weights(i))
+                    .map(|w| w * w)
+                    .sum::<f64>(),
+            )
         })
     }
 

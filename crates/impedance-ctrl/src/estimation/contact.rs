@@ -16,20 +16,21 @@
 //! at the onset, then growing by `dt`; it restarts at `0` at the next onset after a release.
 
 use nalgebra::SVector;
-use serde::{Deserialize, Serialize};
+use sea_dynamics::math::{exp_m1, sqrt};
 
 use super::error::{EstimationError, finite, period};
 
 /// Thresholds of the contact detector (N) and its minimum dwell (s).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ContactConfig {
     /// `f_on`: the force norm above which contact begins.
     pub on: f64,
     /// `f_off`: the force norm below which contact ends (`0 ≤ f_off < f_on`).
     pub off: f64,
     /// `T_dwell ≥ 0`: the least time between two switches.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub dwell: f64,
     /// `τ_d > 0`: the time constant of the detector's low-pass (s).
     pub time_constant: f64,
@@ -41,7 +42,7 @@ impl ContactConfig {
     /// dwell (module docs).
     pub fn above_noise(noise_rms: f64, time_constant: f64, dt: f64) -> Self {
         let a = lowpass_gain(dt, time_constant);
-        let floor = noise_rms * (a / (2.0 - a)).sqrt();
+        let floor = noise_rms * sqrt(a / (2.0 - a));
         Self {
             on: 6.0 * floor,
             off: 3.0 * floor,
@@ -133,5 +134,5 @@ impl<const N: usize> ContactDetector<N> {
 
 /// `a = 1 − e^{−dt/τ}`.
 fn lowpass_gain(dt: f64, time_constant: f64) -> f64 {
-    -(-dt / time_constant).exp_m1()
+    -exp_m1(-dt / time_constant)
 }

@@ -13,6 +13,7 @@
 //! The output is the state after the Euler step that takes in the sample `y_k`.
 
 use nalgebra::SVector;
+use sea_dynamics::math::sqrt;
 
 use super::ValueAndRate;
 use super::error::{EstimationError, finite, period};
@@ -61,7 +62,7 @@ impl<const N: usize> Levant<N> {
                 let l = self.lipschitz;
                 let s = z0 - y;
                 let z0_rate = s.zip_map(&z1, |si, z1i| {
-                    -LAMBDA_1 * l.sqrt() * si.abs().sqrt() * sgn(si) + z1i
+                    -LAMBDA_1 * sqrt(l) * sqrt(si.abs()) * sgn(si) + z1i
                 });
                 let z1_rate = s.map(|si| -LAMBDA_0 * l * sgn(si));
                 (z0 + z0_rate * dt, z1 + z1_rate * dt)

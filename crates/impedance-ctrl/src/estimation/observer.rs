@@ -27,6 +27,7 @@
 //! second-order filtered (state-variable) differentiator `ω² s / (s + ω)²`.
 
 use nalgebra::SVector;
+use sea_dynamics::math::{exp, exp_m1};
 
 use super::error::{EstimationError, finite, period};
 
@@ -72,8 +73,8 @@ impl<const N: usize, const M: usize> PolynomialObserver<N, M> {
 
     /// The gains `g` for the sample period `dt` (module docs).
     pub fn gains(&self, dt: f64) -> [f64; M] {
-        let th = (-self.bandwidth * dt).exp();
-        let c = -(-self.bandwidth * dt).exp_m1(); // 1 − θ, accurate for small ω dt
+        let th = exp(-self.bandwidth * dt);
+        let c = -exp_m1(-self.bandwidth * dt); // 1 − θ, accurate for small ω dt
         let mut g = [0.0; M];
         match M {
             2 => {

@@ -1,7 +1,6 @@
 //! The estimation stage: raw samples in, the laws' signals out ([`docs/math.md`](crate::math) §6).
 
 use nalgebra::SVector;
-use serde::{Deserialize, Serialize};
 
 use super::ValueAndRate;
 use super::contact::{ContactConfig, ContactDetector};
@@ -12,8 +11,12 @@ use crate::ForceRate;
 use crate::signals::{ActuatorState, Measurement, Transmission};
 
 /// Where the velocities `ẋ`, `ϑ̇` come from.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)
+)]
 pub enum VelocitySource {
     /// The sample's measured velocities, passed through unchanged (and the positions too).
     Measured,
@@ -32,8 +35,12 @@ pub enum VelocitySource {
 }
 
 /// Where `τ_f` and `τ̇_f` come from.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)
+)]
 pub enum ForceSource {
     /// The (tared) force unfiltered, its rate from the first-order filtered derivative
     /// [`ForceRate`] with time constant `τ_c` (s): the laws' behaviour without the stage.
@@ -50,8 +57,9 @@ pub enum ForceSource {
 }
 
 /// The estimation stage's configuration.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct EstimationConfig {
     /// The link's velocity `ẋ`: measured or estimated (and the actuator's, unless
     /// [`Self::actuator_velocities`] says otherwise).
@@ -59,20 +67,20 @@ pub struct EstimationConfig {
     /// The actuator's velocity `ϑ̇`, when it comes from elsewhere than the link's: a motor
     /// encoder is often finer than the link's, or the rig measures one rate and not the other.
     /// `None`: as [`Self::velocities`].
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub actuator_velocities: Option<VelocitySource>,
     /// Force raw or filtered.
     pub force: ForceSource,
     /// The bias tare's window at start (s), in free space ([`BiasTare`]); `None`: no tare.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub tare_window: Option<f64>,
     /// Contact detection on the tared force ([`ContactDetector`]); `None`: none.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub contact: Option<ContactConfig>,
     /// With a contact detector: hand the laws a zero force (and rate) while it reports free
     /// space, so that the sensor's noise does not drive them there ([`docs/math.md`](crate::math)
     /// §6.5); `false` by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub gate_force: bool,
 }
 

@@ -12,6 +12,7 @@
 //! after about 2 s).
 
 use nalgebra::SVector;
+use sea_dynamics::math::round;
 
 use super::error::{EstimationError, finite, period};
 
@@ -73,5 +74,5 @@ impl<const N: usize> BiasTare<N> {
 /// `K = max(1, round(T_w/dt))`, saturating for absurd ratios.
 fn window_samples(window: f64, dt: f64) -> u64 {
     // `as` saturates: a window of more than 2⁶⁴ samples never freezes.
-    ((window / dt).round() as u64).max(1)
+    (round(window / dt) as u64).max(1)
 }

@@ -12,20 +12,20 @@
 //! contact-onset schedule `K_1(t)` replaces `K_1` ([`docs/math.md`](crate::math) §3.5).
 
 use nalgebra::{SMatrix, SVector};
-use serde::{Deserialize, Serialize};
 
 use super::sea::{ActuatorLoop, SeaConfig, SeaModel, SeaSettings, SeaTerms};
 use super::{LawStep, LinkSettings, LinkTerms, Signals};
+use crate::ControlError;
 use crate::compensation::Estimate;
 use crate::config::{ContactOnsetConfig, FilterConfig, ImpedanceConfig, RobustConfig};
 use crate::contact_onset::ContactOnset;
 use crate::matrix_spec::{MatrixSpec, positive};
 use crate::signals::{ActuatorState, Diagnostics, Measurement};
-use crate::{ControlError, default_true};
 
 /// The gains of the consistent SEA law.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct ConsistentSeaGains {
     /// Link gain `K_1`; the paper: 30.
@@ -40,8 +40,9 @@ pub struct ConsistentSeaGains {
 }
 
 /// The consistent SEA law's settings, and only those (an unknown key is an error).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct ConsistentSeaConfig {
     /// The target impedance.
@@ -55,32 +56,32 @@ pub struct ConsistentSeaConfig {
     /// Time constant `τ_c` of the force-rate filter (s).
     pub force_rate_time_constant: f64,
     /// The robust term; none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub robust: Option<RobustConfig>,
     /// Symmetric limit `|τ_i| ≤ limit` on each command entry; none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub output_limit: Option<f64>,
     /// Symmetric rate limit on each command entry (per s), applied before `output_limit`
     /// ([`crate::ControllerConfig::output_slew_limit`]); none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub output_slew_limit: Option<f64>,
     /// Soft start over this many seconds ([`crate::StartBlend`]); none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub start_blend: Option<f64>,
     /// Feed the measured force back (`false`: a plain position law, [`docs/math.md`](crate::math) §5).
-    #[serde(default = "default_true")]
+    #[cfg_attr(feature = "serde", serde(default = "crate::default_true"))]
     pub force_feedback: bool,
     /// Stiffness of the stiffest wall expected (N/m): the linear command filter must then be
     /// faster than the contact pole `(K_d + k_w)/D_d`.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub expected_wall_stiffness: Option<f64>,
     /// For SEAs in joint coordinates: a bound `b ≥ ‖J⁻ᵀ K_p‖₂` over the workspace; the
     /// coupling condition then reads `β_ϑ P > ½ b² λ_min(K_1)⁻¹ I` ([`docs/math.md`](crate::math) §3.2).
     /// `None`: the task-level condition `β_ϑ P > ½ K_p K_1⁻¹ K_p`.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub coupling_gain_bound: Option<f64>,
     /// The contact-onset schedule of `K_1`; none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub contact_onset: Option<ContactOnsetConfig>,
 }
 

@@ -2,18 +2,18 @@
 //! printed) or `K_1` (derived), [`docs/math.md`](crate::math) §3.3; NN weights adapt on `z`.
 
 use nalgebra::SMatrix;
-use serde::{Deserialize, Serialize};
 
 use super::sea::ActuatorLoop;
 use super::{LawStep, LinkSettings, LinkTerms, RigidGains, Signals, rigid_lyapunov};
+use crate::ControlError;
 use crate::compensation::Estimate;
 use crate::config::{ImpedanceConfig, RobustConfig, ZTerm};
 use crate::signals::Diagnostics;
-use crate::{ControlError, default_true};
 
 /// The literal rigid law's settings, and only those (an unknown key is an error).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct LiteralRigidConfig {
     /// The target impedance.
@@ -21,25 +21,25 @@ pub struct LiteralRigidConfig {
     /// Gains.
     pub gains: RigidGains,
     /// The `z` coefficient of A15.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub literal_z_term: ZTerm,
     /// Time constant `τ_c` of the force-rate filter (s).
     pub force_rate_time_constant: f64,
     /// The robust term; none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub robust: Option<RobustConfig>,
     /// Symmetric limit `|τ_i| ≤ limit` on each command entry; none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub output_limit: Option<f64>,
     /// Symmetric rate limit on each command entry (per s), applied before `output_limit`
     /// ([`crate::ControllerConfig::output_slew_limit`]); none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub output_slew_limit: Option<f64>,
     /// Soft start over this many seconds ([`crate::StartBlend`]); none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub start_blend: Option<f64>,
     /// Feed the measured force back (`false`: a plain position law, [`docs/math.md`](crate::math) §5).
-    #[serde(default = "default_true")]
+    #[cfg_attr(feature = "serde", serde(default = "crate::default_true"))]
     pub force_feedback: bool,
 }
 

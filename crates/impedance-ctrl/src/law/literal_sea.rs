@@ -9,20 +9,20 @@
 //! task-level SEA only (A9 mixes task and actuator coordinates).
 
 use nalgebra::SMatrix;
-use serde::{Deserialize, Serialize};
 
 use super::consistent_sea::initial_position;
 use super::sea::{ActuatorLoop, SeaConfig, SeaModel, SeaSettings, SeaTerms};
 use super::{LawStep, LinkSettings, LinkTerms, Signals};
+use crate::ControlError;
 use crate::compensation::Estimate;
 use crate::config::{FilterConfig, ImpedanceConfig, RobustConfig, ZTerm};
 use crate::matrix_spec::MatrixSpec;
 use crate::signals::{ActuatorState, Diagnostics};
-use crate::{ControlError, default_true};
 
 /// The gains of the literal SEA law.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct LiteralSeaGains {
     /// Link gain `K_1`; the paper: 30.
@@ -35,8 +35,9 @@ pub struct LiteralSeaGains {
 
 /// The literal SEA law's settings, and only those (an unknown key, e.g. a contact-onset
 /// schedule, is an error).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct LiteralSeaConfig {
     /// The target impedance.
@@ -48,29 +49,29 @@ pub struct LiteralSeaConfig {
     /// The command filter on `ϑ_d`.
     pub command_filter: FilterConfig,
     /// The `z` coefficient of A15.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub literal_z_term: ZTerm,
     /// Time constant `τ_c` of the force-rate filter (s).
     pub force_rate_time_constant: f64,
     /// The robust term; none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub robust: Option<RobustConfig>,
     /// Symmetric limit `|τ_i| ≤ limit` on each command entry; none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub output_limit: Option<f64>,
     /// Symmetric rate limit on each command entry (per s), applied before `output_limit`
     /// ([`crate::ControllerConfig::output_slew_limit`]); none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub output_slew_limit: Option<f64>,
     /// Soft start over this many seconds ([`crate::StartBlend`]); none by default.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub start_blend: Option<f64>,
     /// Feed the measured force back (`false`: a plain position law, [`docs/math.md`](crate::math) §5).
-    #[serde(default = "default_true")]
+    #[cfg_attr(feature = "serde", serde(default = "crate::default_true"))]
     pub force_feedback: bool,
     /// Stiffness of the stiffest wall expected (N/m): the linear command filter must then be
     /// faster than the contact pole `(K_d + k_w)/D_d`.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub expected_wall_stiffness: Option<f64>,
 }
 

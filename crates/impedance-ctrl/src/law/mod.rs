@@ -33,7 +33,6 @@ pub(crate) use link::{LinkSettings, LinkSignals, LinkTerms};
 pub(crate) use sea::ActuatorLoop;
 
 use nalgebra::{SMatrix, SVector};
-use serde::{Deserialize, Serialize};
 
 use crate::ControlError;
 use crate::compensation::Estimate;
@@ -45,8 +44,9 @@ use crate::signals::{Diagnostics, Measurement, Reference};
 
 /// A law and its settings, as written in a config file: `law = "consistent-sea"` (or
 /// `"literal-sea"`, `"consistent-rigid"`, `"literal-rigid"`) beside the law's own keys.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "law", rename_all = "kebab-case")]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(tag = "law", rename_all = "kebab-case"))]
 #[non_exhaustive]
 pub enum LawConfig {
     /// The consistent backstepping law on an SEA ([`docs/math.md`](crate::math) §3.2).
@@ -73,8 +73,9 @@ impl LawConfig {
 }
 
 /// The gains of a rigid law: the link gain alone.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct RigidGains {
     /// Link gain `K_1`; the paper: 30.

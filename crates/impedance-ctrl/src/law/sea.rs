@@ -1,9 +1,9 @@
 //! What the SEA laws share: the actuator model `M_p ϑ̈ + K_p(ϑ − q_a) = τ`, the gains `K_2`,
 //! `β_ϑ`, the command filter on `ϑ_d`, and the actuator errors `ϑ̃`, `η` ([`docs/math.md`](crate::math) §3).
 
+use alloc::{format, string::ToString};
 use nalgebra::{SMatrix, SVector};
 use sea_dynamics::Sea;
-use serde::{Deserialize, Serialize};
 
 use crate::ControlError;
 use crate::command_filter::{CommandFilter, FilterOutput};
@@ -22,8 +22,9 @@ pub struct SeaModel<const N: usize> {
 }
 
 /// The SEA's parameters in a law config: `M_p` and `K_p` (the paper: 1 and 60).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[non_exhaustive]
 pub struct SeaConfig {
     /// Actuator inertia `M_p`; the paper: 1.
