@@ -1,7 +1,8 @@
 //! The step is staged: the network is evaluated without being changed and adapted only when
 //! the step commits. A step that fails after the network was evaluated (a command that
 //! overflows) leaves the weights and every other state as they were; the network stepped
-//! alone, as the law steps it, gives the fused step's predictions and weights.
+//! alone, as the law steps it, gives the fused step's predictions and weights (its `Ĉ` rows
+//! driven by the `A` of the step before).
 
 mod common;
 
@@ -67,14 +68,18 @@ fn the_network_stepped_alone_is_the_fused_step() {
     let mut fused = nn.weights().clone();
     let mut phi = net.basis_buffer();
     let mut out = vec![0.0; 10];
+    // The Ĉ rows adapt with `A` of the step before (the step's own on the first).
+    let mut previous_a = None;
     for k in 0..200 {
         let (m, r) = sample(k);
         let input = impedance_ctrl::CompensationInput {
             q: m.x,
             q_dot: m.x_dot,
-            a: r.qd,
+            a: r.qd + Vector2::new(k as f64 * 0.002, -(k as f64) * 0.003),
             a_dot: r.qdd + Vector2::new(0.0, k as f64 * 0.01),
         };
+        let regressor_a: Vector2<f64> = previous_a.unwrap_or(input.a);
+        previous_a = Some(input.a);
         let s = m.x_dot - r.qd;
         let h = nn.estimate(&input, &mut scratch).unwrap().h;
         nn.adapt(
@@ -88,7 +93,7 @@ fn the_network_stepped_alone_is_the_fused_step() {
         let signals: Vec<f64> = (0..10)
             .map(|row| match row {
                 0..4 => s[row / 2] * input.a_dot[row % 2],
-                4..8 => s[(row - 4) / 2] * input.a[row % 2],
+                4..8 => s[(row - 4) / 2] * regressor_a[row % 2],
                 _ => s[row - 8],
             })
             .collect();

@@ -170,6 +170,9 @@ pub struct NnCompensation<const N: usize, const D: usize> {
     scale: [f64; 4],
     /// The rows of `M̂`, `Ĉ`, `Ĝ`, stacked (see the module documentation).
     weights: WeightBlock,
+    /// `A` of the last adaptation step: the factor of the `Ĉ` rows' signals one sample late,
+    /// so that it shares no force-noise sample with `z` (see [`LinkCompensation::adapt`]).
+    previous_a: Option<SVector<f64, N>>,
 }
 
 /// The buffers of one network evaluation ([`LinkCompensation::Scratch`] of
@@ -250,6 +253,7 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
             scale,
             weights: WeightBlock::zeros(2 * N * N + N, nodes),
             net,
+            previous_a: None,
         })
     }
 
@@ -374,6 +378,13 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
     /// `ẇ_C,ij = −Γ(φ s_i A_j + σ w_C,ij)`, `ẇ_G,i = −Γ(φ s_i + σ w_G,i)`, one pass over the
     /// stacked weights ([`WeightBlock::adapt`]; the same update, bit for bit, as the fused
     /// [`RbfNet::predict_adapt`]). Nothing to do with adaptation off or before any estimate.
+    ///
+    /// The `Ĉ` rows take `A` of the step before (`A(t_{k−1})`; on the first step `A(t_k)`):
+    /// `A = ẋ_d − D_d⁻¹(K_d e + τ_f)` and the law's `z = ẋ − A` carry the same force sample
+    /// with opposite signs, so the product `s_i A_j` of one sample has the mean `−σ_f²/d²`
+    /// (force noise of variance `σ_f²`, `D_d = d I`) whatever the error: a drift of the `Ĉ`
+    /// weights that the noise alone drives. One sample apart, white noise shares nothing
+    /// ([`docs/math.md`](crate::math) §4, *Noise in the regressor*).
     fn adapt(
         &mut self,
         adaptation: &Adaptation<N>,
@@ -382,9 +393,13 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
         let Some(input) = scratch.input.filter(|_| self.adapt) else {
             return Ok(());
         };
+        let regressor = CompensationInput {
+            a: self.previous_a.unwrap_or(input.a),
+            ..input
+        };
         // The stacked signals, N at a time as the predictions: `s_i Ȧ_j`, `s_i A_j`, `s_i`.
         let mut blocks = scratch.signals.chunks_exact_mut(N);
-        for factor in factors(&input) {
+        for factor in factors(&regressor) {
             match factor {
                 Some(v) => {
                     for (row, si) in blocks.by_ref().take(N).zip(adaptation.signal.iter()) {
@@ -403,6 +418,7 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
         }
         self.weights
             .adapt(&scratch.phi, &scratch.signals, &self.law, adaptation.dt)?;
+        self.previous_a = Some(input.a);
         Ok(())
     }
 
