@@ -24,14 +24,14 @@
 //! | feature | default | what it gives |
 //! |---|---|---|
 //! | `std` | yes | std's `f64` functions; implies `alloc` |
-//! | `alloc` | with `std` | [`urdf`], the one item that allocates (a `String`) |
+//! | `alloc` | with `std` | [`urdf`] and [`mjcf`], the two items that allocate (a `String`) |
 //! | `libm` | no | the `f64` functions from the `libm` crate when `std` is off: the crate is then `#![no_std]` |
 //! | `libm-force` | no | `libm`'s functions even with `std`, so that a std build gives the `no_std` build's numbers bit for bit |
 //! | `serde` | no | `Serialize`/`Deserialize` for the parameter types, validated on loading |
 //!
 //! Without std, depend on it with `default-features = false, features = ["libm"]` (add
-//! `"alloc"` for the URDF export, `"serde"` for configuration files). Every model, plant and
-//! trait is then available, and nothing but [`urdf`] allocates.
+//! `"alloc"` for the URDF and MJCF exports, `"serde"` for configuration files). Every model,
+//! plant and trait is then available, and nothing but [`urdf`] and [`mjcf`] allocates.
 
 #![cfg_attr(not(feature = "std"), no_std)]
 // No panic on the library's own account (clippy's restriction lints; the paper's constant
@@ -62,6 +62,8 @@ mod error;
 mod kinematics;
 mod linalg;
 pub mod math;
+#[cfg(feature = "alloc")]
+pub mod mjcf;
 mod plant;
 mod state;
 mod task_space;

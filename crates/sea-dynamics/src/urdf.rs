@@ -111,8 +111,8 @@ pub fn to_urdf(arm: &PlanarTwoLink, robot_name: &str) -> String {
     )
 }
 
-/// `text` as the value of a double-quoted XML attribute.
-fn escape_attribute(text: &str) -> String {
+/// `text` as the value of a double-quoted XML attribute (also the MJCF export's model name).
+pub(crate) fn escape_attribute(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
