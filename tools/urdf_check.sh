@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Loads the URDF exports in MuJoCo and Pinocchio and compares them with `sea-sim model eval`
-# (tools/urdf_check.py), in a virtual environment of its own made once under the target dir.
+# Loads the URDF exports in MuJoCo and Pinocchio, and the MJCF exports in MuJoCo, and compares
+# them with `sea-sim model eval` (tools/urdf_check.py), in a virtual environment of its own made
+# once under the target dir. The MJCF files are written by sea-dynamics' test `paper_arm_files`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 target="${CARGO_TARGET_DIR:-target}"
@@ -12,4 +13,8 @@ if ! "$venv/bin/python" -c "import mujoco, pinocchio" 2>/dev/null; then
         --timeout 60 --retries 5 "mujoco>=3.2" "pin>=3.3" numpy
 fi
 cargo build --quiet -p sea-sim --bin sea-sim
-"$venv/bin/python" tools/urdf_check.py "$target/debug/sea-sim"
+# Absolute: the test runs in the crate's folder.
+mkdir -p "$target/urdf-check-mjcf"
+mjcf="$(cd "$target/urdf-check-mjcf" && pwd)"
+SEA_DYNAMICS_MJCF_DIR="$mjcf" cargo test --quiet -p sea-dynamics --test mjcf -- --exact paper_arm_files
+"$venv/bin/python" tools/urdf_check.py "$target/debug/sea-sim" "$mjcf"
