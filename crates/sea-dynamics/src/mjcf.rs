@@ -33,7 +33,9 @@ use alloc::string::String;
 use crate::urdf::{LINK_RADIUS, escape_attribute, principal_moments};
 use crate::{LinkInertial, PlanarTwoLink};
 
-/// MuJoCo's time step in the export (s): `sea-sim`'s usual control period, 1 ms.
+/// MuJoCo's time step in the export (s): the control period of `sea-sim`'s paper scenario
+/// (`control_rate = 1000` Hz; `sea-sim` itself integrates that scenario with RK4 at 10 substeps
+/// per period, so use `timestep` 1e-4 to step as it does).
 pub const TIMESTEP: f64 = 1e-3;
 
 /// The MJCF document (XML) of `arm`, named `model_name` (any text: XML's reserved characters
@@ -45,7 +47,7 @@ pub const TIMESTEP: f64 = 1e-3;
 /// |---|---|
 /// | `<mujoco model=…>` | the model, named `model_name` |
 /// | `<compiler angle="radian" inertiafromgeom="false"/>` | angles in radians (MuJoCo's default is degrees); inertials only from `<inertial>` |
-/// | `<option integrator="RK4" timestep=… gravity="0 −g 0"/>` | the classic Runge–Kutta method (`sea-sim`'s) at [`TIMESTEP`]; the arm's gravity along −y |
+/// | `<option integrator="RK4" timestep=… gravity="0 −g 0"/>` | the classic fourth-order Runge–Kutta method, as `sea-sim`'s `rk4` integrator, at [`TIMESTEP`]; the arm's gravity along −y |
 /// | `<body name="link1">`, `<body name="link2" pos="l1 0 0">` | the links, `link2` inside `link1`; frames at the proximal joints, link along +x |
 /// | `<joint type="hinge" axis="0 0 1" …/>` | `joint1`, `joint2`, about +z at the body origin, no damping, armature, friction loss, stiffness or limits |
 /// | `<inertial pos="c 0 0" mass=… diaginertia="ixx iyy izz"/>` | the link's mass, centre of mass `c` (the model's `LinkInertial::com`) and [`principal_moments`], axes along the body's |
