@@ -1,9 +1,8 @@
-//! The MJCF export, read back by a small strict XML reader written here (the workspace has no
-//! MJCF or XML parser among its dependencies): the element tree and attributes the module
-//! documents, masses, link lengths (body positions), centres of mass and inertias against the
-//! arm's parameters for both mass distributions, the planar `M`, `G` and tip position of the
-//! parsed numbers against the crate's, and a check that rejects the export of an arm with any
-//! one parameter changed. The test `paper_arm_files` writes the paper's arm for
+//! The MJCF export, read back with an XML parser (`roxmltree`): the element tree and
+//! attributes the module documents, masses, link lengths (body positions), centres of mass and
+//! inertias against the arm's parameters for both mass distributions, the planar `M`, `G` and
+//! tip position of the parsed numbers against the crate's, and a check that rejects the export
+//! of an arm with any one parameter changed. The test `paper_arm_files` writes the paper's arm for
 //! `tools/urdf_check.py`, which loads it in MuJoCo.
 
 mod common;
@@ -91,123 +90,31 @@ impl Element {
     }
 }
 
-/// Reads an XML document of elements and attributes only — a declaration, comments and
-/// whitespace between tags allowed, any other text, an unclosed or mismatched tag, a duplicate
-/// attribute or an unknown entity refused — and returns its root element.
+/// Reads an XML document (with `roxmltree`, which refuses malformed XML, duplicate
+/// attributes and unknown entities) of elements and attributes only: text other than
+/// whitespace between tags is refused. Returns its root element.
 fn parse(xml: &str) -> Element {
-    let mut rest = xml;
-    let mut stack: Vec<Element> = Vec::new();
-    let mut root = None;
-    loop {
-        let text_end = rest.find('<').unwrap_or(rest.len());
-        let text = &rest[..text_end];
-        assert!(text.trim().is_empty(), "text content {text:?}");
-        rest = &rest[text_end..];
-        if rest.is_empty() {
-            break;
-        }
-        if let Some(after) = rest.strip_prefix("<?") {
-            assert!(stack.is_empty() && root.is_none(), "declaration inside");
-            let end = after.find("?>").expect("unclosed declaration");
-            rest = &after[end + 2..];
-        } else if let Some(after) = rest.strip_prefix("<!--") {
-            let end = after.find("-->").expect("unclosed comment");
-            assert!(!after[..end].contains("--"), "`--` inside a comment");
-            rest = &after[end + 3..];
-        } else if let Some(after) = rest.strip_prefix("</") {
-            let end = after.find('>').expect("unclosed end tag");
-            let name = after[..end].trim_end();
-            let element = stack.pop().expect("end tag without start tag");
-            assert_eq!(element.name, name, "mismatched end tag");
-            rest = &after[end + 1..];
-            close(element, &mut stack, &mut root);
-        } else {
-            let end = rest.find('>').expect("unclosed tag");
-            let mut tag = &rest[1..end];
-            rest = &rest[end + 1..];
-            let empty = tag.ends_with('/');
-            if empty {
-                tag = &tag[..tag.len() - 1];
-            }
-            let element = start_tag(tag);
-            if empty {
-                close(element, &mut stack, &mut root);
-            } else {
-                stack.push(element);
-            }
-        }
-    }
-    assert!(stack.is_empty(), "unclosed elements");
-    root.expect("no root element")
+    let doc = roxmltree::Document::parse(xml).unwrap_or_else(|e| panic!("not XML: {e}"));
+    element(doc.root_element())
 }
 
-fn close(element: Element, stack: &mut [Element], root: &mut Option<Element>) {
-    if let Some(parent) = stack.last_mut() {
-        parent.children.push(element);
-    } else {
-        assert!(root.is_none(), "two root elements");
-        *root = Some(element);
-    }
-}
-
-/// `name key="value" …` (double quotes only, as the export writes).
-fn start_tag(tag: &str) -> Element {
-    let name_end = tag.find(char::is_whitespace).unwrap_or(tag.len());
-    let name = &tag[..name_end];
-    assert!(
-        !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'),
-        "element name {name:?}"
-    );
-    let mut attrs: Vec<(String, String)> = Vec::new();
-    let mut rest = tag[name_end..].trim_start();
-    while !rest.is_empty() {
-        let eq = rest.find("=\"").expect("attribute without =\"");
-        let key = &rest[..eq];
-        assert!(
-            key.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'),
-            "attribute name {key:?}"
-        );
-        let value_end = rest[eq + 2..].find('"').expect("unclosed attribute value");
-        let raw = &rest[eq + 2..eq + 2 + value_end];
-        assert!(
-            !attrs.iter().any(|(k, _)| k == key),
-            "duplicate attribute {key}"
-        );
-        attrs.push((key.to_owned(), unescape(raw)));
-        let after = &rest[eq + 2 + value_end + 1..];
-        assert!(
-            after.is_empty() || after.starts_with(char::is_whitespace),
-            "attributes not separated: {after:?}"
-        );
-        rest = after.trim_start();
+fn element(node: roxmltree::Node<'_, '_>) -> Element {
+    let mut children = Vec::new();
+    for child in node.children() {
+        if child.is_element() {
+            children.push(element(child));
+        } else if let Some(text) = child.text() {
+            assert!(text.trim().is_empty(), "text content {text:?}");
+        }
     }
     Element {
-        name: name.to_owned(),
-        attrs,
-        children: Vec::new(),
+        name: node.tag_name().name().to_owned(),
+        attrs: node
+            .attributes()
+            .map(|a| (a.name().to_owned(), a.value().to_owned()))
+            .collect(),
+        children,
     }
-}
-
-/// An attribute value with XML's five predefined entities replaced; `<` and a stray `&` refused.
-fn unescape(raw: &str) -> String {
-    assert!(!raw.contains('<'), "unescaped < in {raw:?}");
-    let mut out = String::new();
-    let mut rest = raw;
-    while let Some(amp) = rest.find('&') {
-        out.push_str(&rest[..amp]);
-        let semi = rest[amp..].find(';').expect("unterminated entity") + amp;
-        out.push(match &rest[amp + 1..semi] {
-            "amp" => '&',
-            "lt" => '<',
-            "gt" => '>',
-            "quot" => '"',
-            "apos" => '\'',
-            other => panic!("unknown entity &{other};"),
-        });
-        rest = &rest[semi + 1..];
-    }
-    out.push_str(rest);
-    out
 }
 
 /// The numbers read back from a document, after `tree_errors` found the documented tree.
