@@ -2,7 +2,7 @@
 
 use core::arch::x86_64::*;
 
-use super::simd::{POW2_SHIFTER, Simd};
+use super::simd::{POW2_SHIFTER, Simd, short_load, short_store};
 
 /// Token proving AVX2 and FMA are available.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -40,18 +40,26 @@ impl Simd for Avx2 {
     #[inline(always)]
     fn splat(self, x: f64) -> __m256d {
         // SAFETY (this and every intrinsic below): the token proves AVX2 + FMA; pointer
-        // arguments come from slices of at least 4 elements (checked by the slicing).
+        // arguments point to arrays of 4 elements.
         unsafe { _mm256_set1_pd(x) }
     }
     #[inline(always)]
     fn load(self, src: &[f64]) -> __m256d {
-        let src = &src[..4];
-        unsafe { _mm256_loadu_pd(src.as_ptr()) }
+        match src.first_chunk::<4>() {
+            Some(src) => unsafe { _mm256_loadu_pd(src.as_ptr()) },
+            None => unsafe { _mm256_loadu_pd(short_load::<4>(src).as_ptr()) },
+        }
     }
     #[inline(always)]
     fn store(self, dst: &mut [f64], v: __m256d) {
-        let dst = &mut dst[..4];
-        unsafe { _mm256_storeu_pd(dst.as_mut_ptr(), v) }
+        match dst.first_chunk_mut::<4>() {
+            Some(dst) => unsafe { _mm256_storeu_pd(dst.as_mut_ptr(), v) },
+            None => {
+                let mut lanes = [0.0; 4];
+                unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), v) };
+                short_store(dst, &lanes);
+            }
+        }
     }
     #[inline(always)]
     fn add(self, a: __m256d, b: __m256d) -> __m256d {

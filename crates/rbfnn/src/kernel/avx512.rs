@@ -2,7 +2,7 @@
 
 use core::arch::x86_64::*;
 
-use super::simd::{POW2_SHIFTER, Simd};
+use super::simd::{POW2_SHIFTER, Simd, short_load, short_store};
 
 /// Token proving AVX-512F is available.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -39,18 +39,26 @@ impl Simd for Avx512 {
     #[inline(always)]
     fn splat(self, x: f64) -> __m512d {
         // SAFETY (this and every intrinsic below): the token proves AVX-512F; pointer
-        // arguments come from slices of at least 8 elements (checked by the slicing).
+        // arguments point to arrays of 8 elements.
         unsafe { _mm512_set1_pd(x) }
     }
     #[inline(always)]
     fn load(self, src: &[f64]) -> __m512d {
-        let src = &src[..8];
-        unsafe { _mm512_loadu_pd(src.as_ptr()) }
+        match src.first_chunk::<8>() {
+            Some(src) => unsafe { _mm512_loadu_pd(src.as_ptr()) },
+            None => unsafe { _mm512_loadu_pd(short_load::<8>(src).as_ptr()) },
+        }
     }
     #[inline(always)]
     fn store(self, dst: &mut [f64], v: __m512d) {
-        let dst = &mut dst[..8];
-        unsafe { _mm512_storeu_pd(dst.as_mut_ptr(), v) }
+        match dst.first_chunk_mut::<8>() {
+            Some(dst) => unsafe { _mm512_storeu_pd(dst.as_mut_ptr(), v) },
+            None => {
+                let mut lanes = [0.0; 8];
+                unsafe { _mm512_storeu_pd(lanes.as_mut_ptr(), v) };
+                short_store(dst, &lanes);
+            }
+        }
     }
     #[inline(always)]
     fn add(self, a: __m512d, b: __m512d) -> __m512d {

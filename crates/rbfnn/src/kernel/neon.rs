@@ -2,7 +2,7 @@
 
 use core::arch::aarch64::*;
 
-use super::simd::{POW2_SHIFTER, Simd};
+use super::simd::{POW2_SHIFTER, Simd, short_load, short_store};
 
 /// Token proving NEON is available.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -39,18 +39,26 @@ impl Simd for Neon {
     #[inline(always)]
     fn splat(self, x: f64) -> float64x2_t {
         // SAFETY (this and every intrinsic below): the token proves NEON; pointer arguments
-        // come from slices of at least 2 elements (checked by the slicing).
+        // point to arrays of 2 elements.
         unsafe { vdupq_n_f64(x) }
     }
     #[inline(always)]
     fn load(self, src: &[f64]) -> float64x2_t {
-        let src = &src[..2];
-        unsafe { vld1q_f64(src.as_ptr()) }
+        match src.first_chunk::<2>() {
+            Some(src) => unsafe { vld1q_f64(src.as_ptr()) },
+            None => unsafe { vld1q_f64(short_load::<2>(src).as_ptr()) },
+        }
     }
     #[inline(always)]
     fn store(self, dst: &mut [f64], v: float64x2_t) {
-        let dst = &mut dst[..2];
-        unsafe { vst1q_f64(dst.as_mut_ptr(), v) }
+        match dst.first_chunk_mut::<2>() {
+            Some(dst) => unsafe { vst1q_f64(dst.as_mut_ptr(), v) },
+            None => {
+                let mut lanes = [0.0; 2];
+                unsafe { vst1q_f64(lanes.as_mut_ptr(), v) };
+                short_store(dst, &lanes);
+            }
+        }
     }
     #[inline(always)]
     fn add(self, a: float64x2_t, b: float64x2_t) -> float64x2_t {

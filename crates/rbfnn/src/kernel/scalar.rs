@@ -20,11 +20,13 @@ impl Simd for Scalar {
     }
     #[inline(always)]
     fn load(self, src: &[f64]) -> f64 {
-        src[0]
+        src.first().copied().unwrap_or(0.0)
     }
     #[inline(always)]
     fn store(self, dst: &mut [f64], v: f64) {
-        dst[0] = v;
+        if let Some(d) = dst.first_mut() {
+            *d = v;
+        }
     }
     #[inline(always)]
     fn add(self, a: f64, b: f64) -> f64 {

@@ -24,9 +24,12 @@ pub(crate) trait Simd: Copy {
 
     /// All lanes equal to `x`.
     fn splat(self, x: f64) -> Self::V;
-    /// Loads `LANES` values from the front of `src` (`src.len() >= LANES`, checked).
+    /// Loads `LANES` values from the front of `src`; lanes past a shorter `src` are zero
+    /// (`short_load`: the routines pass at least `LANES` values, so that is one untaken
+    /// branch, as a bounds check would be).
     fn load(self, src: &[f64]) -> Self::V;
-    /// Stores `LANES` values to the front of `dst` (`dst.len() >= LANES`, checked).
+    /// Stores `LANES` values to the front of `dst`; lanes past a shorter `dst` are dropped
+    /// (`short_store`, untaken as in [`Simd::load`]).
     fn store(self, dst: &mut [f64], v: Self::V);
 
     /// `a + b`.
@@ -64,6 +67,30 @@ pub(crate) trait Simd: Copy {
     fn round(self, x: Self::V) -> Self::V {
         let shifter = self.splat(ROUND_SHIFTER);
         self.sub(self.add(x, shifter), shifter)
+    }
+}
+
+/// The first `N` values of `src`, zero past its end: a [`Simd::load`] from fewer than `LANES`
+/// values (never taken by the routines; out of line, like the panic of a bounds check).
+#[cfg(any(target_arch = "x86_64", target_arch = "aarch64"))]
+#[cold]
+#[inline(never)]
+pub(crate) fn short_load<const N: usize>(src: &[f64]) -> [f64; N] {
+    let mut values = [0.0; N];
+    for (v, &x) in values.iter_mut().zip(src) {
+        *v = x;
+    }
+    values
+}
+
+/// `dst[i] = values[i]` for the `i < dst.len()`: a [`Simd::store`] to fewer than `LANES`
+/// values (never taken by the routines, out of line as `short_load`).
+#[cfg(any(target_arch = "x86_64", target_arch = "aarch64"))]
+#[cold]
+#[inline(never)]
+pub(crate) fn short_store(dst: &mut [f64], values: &[f64]) {
+    for (d, &v) in dst.iter_mut().zip(values) {
+        *d = v;
     }
 }
 
