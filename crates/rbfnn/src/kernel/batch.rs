@@ -31,7 +31,7 @@ impl<const D: usize> Tile<D> {
     pub(crate) fn new(len: usize, point: impl Fn(usize, usize) -> f64) -> Self {
         let mut axes = [[0.0; TILE]; D];
         for (a, axis) in axes.iter_mut().enumerate() {
-            for (i, x) in axis[..len].iter_mut().enumerate() {
+            for (i, x) in axis.iter_mut().take(len).enumerate() {
                 *x = point(i, a);
             }
         }
@@ -55,13 +55,19 @@ pub(crate) fn direct<S: Simd, const D: usize>(
     tile: &Tile<D>,
     mut out: Columns<'_>,
 ) {
-    for k in 0..out.ncols() {
+    // `neg_q` and every axis of `coords` (`stride > 0` values each) have a value per node.
+    for (k, &q) in neg_q.iter().enumerate().take(out.ncols()) {
         let mut c = [s.splat(0.0); D];
-        for (a, c) in c.iter_mut().enumerate() {
-            *c = s.splat(coords[a * stride + k]);
+        for (c, axis) in c.iter_mut().zip(coords.chunks_exact(stride.max(1))) {
+            *c = s.splat(axis.get(k).copied().unwrap_or(0.0));
         }
-        let q = s.splat(neg_q[k]);
+        let q = s.splat(q);
         let col = out.rb_mut().col_mut(k).as_slice_mut();
+        #[expect(
+            clippy::indexing_slicing,
+            reason = "`i < col.len()`, the tile's points, at most `TILE` (a multiple of `LANES`): \
+                      every axis of the tile holds `TILE` values; `a % 2 < 2`"
+        )]
         for i in (0..col.len()).step_by(S::LANES) {
             let mut acc = [s.splat(0.0); 2];
             for (a, (axis, &c)) in tile.axes.iter().zip(&c).enumerate() {
@@ -90,12 +96,20 @@ pub(crate) fn grid<S: Simd, const D: usize>(
     let n = tile.len;
     let (level, axes) = (plan.level_values(), plan.axes());
     let neg_q = s.splat(plan.neg_q());
+    // Axis `a`'s levels are `at..at + m` of `level`, and `e` has a row per level; the
+    // vectors of the `n ≤ TILE` points are the first `⌈n / LANES⌉` of each row.
+    let vectors = n.div_ceil(S::LANES);
     for (&(at, m), points) in axes.iter().zip(&tile.axes) {
-        for (j, e) in e[at..at + m].iter_mut().enumerate() {
-            let l = s.splat(level[at + j]);
-            for i in (0..n).step_by(S::LANES) {
-                let d = s.sub(s.load(&points[i..]), l);
-                s.store(&mut e[i..], exp_v(s, s.mul(s.mul(d, d), neg_q)));
+        let rows = e.get_mut(at..at + m).unwrap_or_default();
+        let levels = level.get(at..at + m).unwrap_or_default();
+        for (e, &l) in rows.iter_mut().zip(levels) {
+            let l = s.splat(l);
+            let pairs = e
+                .chunks_exact_mut(S::LANES)
+                .zip(points.chunks_exact(S::LANES));
+            for (e, points) in pairs.take(vectors) {
+                let d = s.sub(s.load(points), l);
+                s.store(e, exp_v(s, s.mul(s.mul(d, d), neg_q)));
             }
         }
     }
@@ -103,6 +117,12 @@ pub(crate) fn grid<S: Simd, const D: usize>(
     let mut j = [0usize; D];
     for k in 0..out.ncols() {
         let col = out.rb_mut().col_mut(k).as_slice_mut();
+        #[expect(
+            clippy::indexing_slicing,
+            reason = "`D ≥ 1` (`Centres` has no grid of 0 axes); `j[a] < m_a`, so `at + j[a]` is \
+                      a row of `e` (one per level); `i < n ≤ TILE`, and each row holds `TILE` \
+                      values"
+        )]
         for i in (0..n).step_by(S::LANES) {
             let mut p = s.load(&e[axes[0].0 + j[0]][i..]);
             for (&(at, _), &j) in axes.iter().zip(&j).skip(1) {

@@ -76,7 +76,7 @@ struct Masked {
     last: bool,
 }
 
-/// Appends a 1 at lane `lane` of vector `at` of run `(src, at)`: to the last term if it is
+/// Appends a 1 at lane `lane < MAX_LANES` of vector `at` of run `(src, at)`: to the last term if it is
 /// that run's, else as a new term (ending the previous run if it was another vector's or
 /// `new_run`).
 fn mark<const N: usize>(
@@ -87,13 +87,19 @@ fn mark<const N: usize>(
     new_run: bool,
 ) {
     match terms.last_mut() {
-        Some(t) if (t.src, t.at) == (src, at) => t.mask[lane] = 1.0,
+        Some(t) if (t.src, t.at) == (src, at) => {
+            if let Some(m) = t.mask.get_mut(lane) {
+                *m = 1.0;
+            }
+        }
         last => {
             if let Some(t) = last {
                 t.last = new_run || t.at != at;
             }
             let mut mask = [0.0; MAX_LANES];
-            mask[lane] = 1.0;
+            if let Some(m) = mask.get_mut(lane) {
+                *m = 1.0;
+            }
             terms.push(Masked {
                 src,
                 at,
@@ -132,41 +138,47 @@ impl<const D: usize> GridPlan<D> {
         };
         let (mut select, mut selected) = ([(0, 0); D], 0);
         let (mut outer, mut outers) = ([(0, 0); D], 0);
-        for (a, &m) in shape.iter().enumerate() {
+        // Each list gets at most one entry per axis, so none overflows its `D` entries; the
+        // levels fit `level` (their sum was checked above).
+        let put = |list: &mut [(usize, usize); D], count: &mut usize, entry| {
+            if let Some(e) = list.get_mut(*count) {
+                *e = entry;
+            }
+            *count += 1;
+        };
+        for ((a, &m), axis) in shape.iter().enumerate().zip(&mut plan.axis) {
             let at = plan.levels;
-            for (j, level) in plan.level[at..at + m].iter_mut().enumerate() {
+            for (j, level) in plan.level.iter_mut().skip(at).take(m).enumerate() {
                 *level = centres.grid_level(a, j).unwrap_or(f64::NAN);
             }
-            plan.axis[a] = (at, m);
+            *axis = (at, m);
             for j in at..at + m {
                 mark(&mut plan.spread, a, j - j % MAX_LANES, j % MAX_LANES, false);
             }
             if m == 1 {
-                plan.constant[plan.constants] = at;
+                if let Some(c) = plan.constant.get_mut(plan.constants) {
+                    *c = at;
+                }
                 plan.constants += 1;
             } else if plan.outer_len == 1 && plan.stages == 0 && plan.table * m <= MAX_LANES {
-                select[selected] = (at, m);
-                selected += 1;
+                put(&mut select, &mut selected, (at, m));
                 plan.table *= m;
             } else if plan.stages == 0 && plan.table == MAX_LANES && plan.outer_len * m <= MAX_OUTER
             {
                 if plan.outer_stages == 0 && plan.outer_table * m <= MAX_LANES {
-                    outer[outers] = (at, m);
-                    outers += 1;
+                    put(&mut outer, &mut outers, (at, m));
                     plan.outer_table *= m;
                 } else {
-                    plan.outer_stage[plan.outer_stages] = (at, m);
-                    plan.outer_stages += 1;
+                    put(&mut plan.outer_stage, &mut plan.outer_stages, (at, m));
                 }
                 plan.outer_len *= m;
             } else {
-                plan.stage[plan.stages] = (at, m);
-                plan.stages += 1;
+                put(&mut plan.stage, &mut plan.stages, (at, m));
             }
             plan.levels += m;
         }
-        plan.select = select_runs(&select[..selected], plan.table);
-        plan.outer = select_runs(&outer[..outers], plan.outer_table);
+        plan.select = select_runs(select.get(..selected).unwrap_or_default(), plan.table);
+        plan.outer = select_runs(outer.get(..outers).unwrap_or_default(), plan.outer_table);
         if let Some(t) = plan.spread.last_mut() {
             t.last = true;
         }
@@ -179,7 +191,8 @@ impl<const D: usize> GridPlan<D> {
 impl<const D: usize> GridPlan<D> {
     /// The levels of all axes, concatenated (see [`GridPlan::axes`]).
     pub(crate) fn level_values(&self) -> &[f64] {
-        &self.level[..self.levels]
+        // `levels ≤ MAX_GRID_LEVELS` (checked by `GridPlan::new`).
+        self.level.get(..self.levels).unwrap_or(&self.level)
     }
 
     /// `(offset, m_a)` of each axis's levels in [`GridPlan::level_values`].
@@ -251,15 +264,28 @@ pub(crate) fn grid_basis<S: Simd, const D: usize>(
         z,
         #[inline(always)]
         |at, zs| {
-            for (&z, i) in zs.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
-                let d = s.sub(z, s.load(&g.level[at + i..]));
-                s.store(&mut e[at + i..], exp_v(s, s.mul(s.mul(d, d), neg_q)));
+            // `at` is a multiple of `MAX_LANES` below the levels' count, which is at most
+            // `MAX_GRID_LEVELS` (a multiple of `MAX_LANES`): the vector is within both.
+            let span = at..at + MAX_LANES;
+            let (Some(level), Some(e)) = (g.level.get(span.clone()), e.get_mut(span)) else {
+                return;
+            };
+            for ((&z, level), e) in zs
+                .iter()
+                .zip(level.chunks_exact(S::LANES))
+                .zip(e.chunks_exact_mut(S::LANES))
+            {
+                let d = s.sub(z, s.load(level));
+                s.store(e, exp_v(s, s.mul(s.mul(d, d), neg_q)));
             }
         },
     );
-    let seed = g.constant[..g.constants]
+    let seed = g
+        .constant
         .iter()
-        .fold(1.0, |p, &at| p * e[at]);
+        .take(g.constants)
+        .filter_map(|&at| e.get(at))
+        .fold(1.0, |p, &f| p * f);
     let t = select_product(s, &g.select, &e, seed);
     let mut len = g.table;
     if g.outer_len > 1 {
@@ -267,25 +293,28 @@ pub(crate) fn grid_basis<S: Simd, const D: usize>(
         // straight from the registers.
         len *= g.outer_len;
         let u = outer_table(s, g, &e);
-        for (block, &u) in out[..len].chunks_exact_mut(MAX_LANES).zip(&u) {
+        let blocks = out.chunks_exact_mut(MAX_LANES).take(len / MAX_LANES);
+        for (block, &u) in blocks.zip(&u) {
             let u = s.splat(u);
-            for (&t, i) in t.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
-                s.store(&mut block[i..], s.mul(t, u));
+            for (&t, block) in t.iter().zip(block.chunks_exact_mut(S::LANES)) {
+                s.store(block, s.mul(t, u));
             }
         }
-    } else if out.len() >= MAX_LANES {
-        for (&t, i) in t.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
-            s.store(&mut out[i..], t);
+    } else if let Some(head) = out.get_mut(..MAX_LANES) {
+        for (&t, head) in t.iter().zip(head.chunks_exact_mut(S::LANES)) {
+            s.store(head, t);
         }
     } else {
         let mut tmp = [0.0; MAX_LANES];
-        for (&t, i) in t.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
-            s.store(&mut tmp[i..], t);
+        for (&t, tmp) in t.iter().zip(tmp.chunks_exact_mut(S::LANES)) {
+            s.store(tmp, t);
         }
-        out[..len].copy_from_slice(&tmp[..len]);
+        for (out, &t) in out.iter_mut().take(len).zip(&tmp) {
+            *out = t;
+        }
     }
-    for &(at, m) in &g.stage[..g.stages] {
-        stage(s, out, len, &e[at..at + m]);
+    for &(at, m) in g.stage.iter().take(g.stages) {
+        stage(s, out, len, e.get(at..at + m).unwrap_or_default());
         len *= m;
     }
 }
@@ -330,12 +359,13 @@ fn outer_table<S: Simd, const D: usize>(
 ) -> [f64; MAX_OUTER] {
     let mut u = [0.0; MAX_OUTER];
     let a = select_product(s, &g.outer, e, 1.0);
-    for (&a, i) in a.iter().zip((0..MAX_LANES).step_by(S::LANES)) {
-        s.store(&mut u[i..], a);
+    let head = u.chunks_exact_mut(S::LANES).take(MAX_LANES / S::LANES);
+    for (&a, u) in a.iter().zip(head) {
+        s.store(u, a);
     }
     let mut len = g.outer_table;
-    for &(at, m) in &g.outer_stage[..g.outer_stages] {
-        stage(s, &mut u, len, &e[at..at + m]);
+    for &(at, m) in g.outer_stage.iter().take(g.outer_stages) {
+        stage(s, &mut u, len, e.get(at..at + m).unwrap_or_default());
         len *= m;
     }
     u
@@ -354,9 +384,10 @@ fn runs<S: Simd>(
     let zero = s.splat(0.0);
     let mut acc = [zero; MAX_LANES];
     for t in terms {
-        let x = s.splat(v[t.src]);
-        for (acc, i) in acc.iter_mut().zip((0..MAX_LANES).step_by(S::LANES)) {
-            *acc = s.mul_add(x, s.load(&t.mask[i..]), *acc);
+        // `src` is an axis of `z` or a level of `e` (see `Masked`).
+        let x = s.splat(v.get(t.src).copied().unwrap_or(0.0));
+        for (acc, mask) in acc.iter_mut().zip(t.mask.chunks_exact(S::LANES)) {
+            *acc = s.mul_add(x, s.load(mask), *acc);
         }
         if t.last {
             done(t.at, &acc);
@@ -373,9 +404,14 @@ fn stage<S: Simd>(s: S, buf: &mut [f64], len: usize, f: &[f64]) {
     let Some((&f0, rest)) = f.split_first() else {
         return;
     };
-    let (head, mut tail) = buf.split_at_mut(len);
+    // `buf` holds the `f.len()` blocks (the plan's node count).
+    let Some((head, mut tail)) = buf.split_at_mut_checked(len) else {
+        return;
+    };
     for &fj in rest {
-        let (block, after) = tail.split_at_mut(len);
+        let Some((block, after)) = tail.split_at_mut_checked(len) else {
+            break;
+        };
         scale(s, block, head, fj);
         tail = after;
     }

@@ -13,25 +13,33 @@ pub(crate) const MAX_LANES: usize = 8;
 /// Loads `LANES` values of `src` from `i`, zero-padding past its end.
 #[inline(always)]
 fn load_padded<S: Simd>(s: S, src: &[f64], i: usize) -> S::V {
-    if i + S::LANES <= src.len() {
-        s.load(&src[i..])
+    let src = src.get(i..).unwrap_or_default();
+    if S::LANES <= src.len() {
+        s.load(src)
     } else {
-        let mut tmp = [0.0; MAX_LANES];
-        tmp[..src.len() - i].copy_from_slice(&src[i..]);
-        s.load(&tmp)
+        s.load(&pad(src))
     }
 }
 
 /// Stores the lanes of `v` to `dst` from `i`, dropping those past its end.
 #[inline(always)]
 pub(crate) fn store_padded<S: Simd>(s: S, dst: &mut [f64], i: usize, v: S::V) {
-    if i + S::LANES <= dst.len() {
-        s.store(&mut dst[i..], v);
+    let dst = dst.get_mut(i..).unwrap_or_default();
+    if S::LANES <= dst.len() {
+        s.store(dst, v);
     } else {
         let mut tmp = [0.0; MAX_LANES];
         s.store(&mut tmp, v);
-        let n = dst.len() - i;
-        dst[i..].copy_from_slice(&tmp[..n]);
+        copy_prefix(dst, &tmp);
+    }
+}
+
+/// `dst[i] = src[i]` for `i < dst.len()` (`src` at least as long): the partial last vector
+/// back from its zero-padded copy.
+#[inline(always)]
+fn copy_prefix(dst: &mut [f64], src: &[f64]) {
+    for (d, &x) in dst.iter_mut().zip(src) {
+        *d = x;
     }
 }
 
@@ -62,9 +70,14 @@ pub(crate) fn basis<S: Simd, const D: usize>(
 ) {
     let mut zs = [s.splat(0.0); D];
     let mut axes: [&[f64]; D] = [&[]; D];
-    for (a, (za, axis)) in zs.iter_mut().zip(&mut axes).enumerate() {
-        *za = s.splat(z[a]);
-        *axis = &coords[a * stride..(a + 1) * stride];
+    // `coords` has `D·stride` values (`stride > 0`: the padded layout of `Centres`).
+    for ((za, axis), (&z, coords)) in zs
+        .iter_mut()
+        .zip(&mut axes)
+        .zip(z.iter().zip(coords.chunks_exact(stride.max(1))))
+    {
+        *za = s.splat(z);
+        *axis = coords;
     }
     // Phase 1: the arguments (short dependency chains), phase 2: their exps in place, so
     // that the out-of-order window holds more independent exps (measured faster than one
@@ -73,6 +86,12 @@ pub(crate) fn basis<S: Simd, const D: usize>(
         s,
         out,
         #[inline(always)]
+        #[expect(
+            clippy::indexing_slicing,
+            reason = "`k` is a vector start of `out`, and each axis and `neg_q` hold `out.len()` \
+                      rounded up to `MAX_LANES` values (the padded layout, checked when the \
+                      network is built); `a % 2 < 2`"
+        )]
         |k| {
             // Two partial sums (even and odd axes) halve the dependency chain.
             let mut acc = [s.splat(0.0); 2];
@@ -99,8 +118,7 @@ fn exp_in_place<S: Simd>(s: S, x: &mut [f64]) {
         let v = exp_v(s, s.load(&pad(x)));
         let mut tmp = [0.0; MAX_LANES];
         s.store(&mut tmp, v);
-        let n = x.len();
-        x.copy_from_slice(&tmp[..n]);
+        copy_prefix(x, &tmp);
     }
 }
 
@@ -115,6 +133,11 @@ pub(crate) fn all_finite<S: Simd>(s: S, x: &[f64]) -> bool {
     let tail = walk_vectors::<S>(
         x.len(),
         #[inline(always)]
+        #[expect(
+            clippy::indexing_slicing,
+            reason = "`walk_vectors` gives the whole vectors of `x.len()` values: whole blocks \
+                      of `blocks`, offsets of `rest`; `u < 2`"
+        )]
         |at, u| {
             let v = s.load(match at {
                 At::Block(b, o) => &blocks[b][o..],
@@ -123,10 +146,11 @@ pub(crate) fn all_finite<S: Simd>(s: S, x: &[f64]) -> bool {
             acc[u] = s.mul_add(v, zero, acc[u]);
         },
     );
-    if tail < rest.len() {
-        acc[0] = s.mul_add(s.load(&pad(&rest[tail..])), zero, acc[0]);
+    let [mut acc0, acc1] = acc;
+    if let Some(rest) = rest.get(tail..).filter(|rest| !rest.is_empty()) {
+        acc0 = s.mul_add(s.load(&pad(rest)), zero, acc0);
     }
-    s.reduce_sum(s.add(acc[0], acc[1])) == 0.0
+    s.reduce_sum(s.add(acc0, acc1)) == 0.0
 }
 
 /// `out[i] = exp(x[i])`; `x.len() == out.len()` (checked by the caller).
@@ -187,12 +211,24 @@ fn walk_vectors<S: Simd>(n: usize, mut f: impl FnMut(At, usize)) -> usize {
 /// the lanes of the two accumulators' sum.
 #[inline(always)]
 pub(crate) fn dot<S: Simd>(s: S, w: &[f64], phi: &[f64]) -> f64 {
+    // Both `n` long (the callers pass `phi.len() ≥ w.len()`: the block's nodes, checked).
+    let n = w.len().min(phi.len());
+    let (w, phi) = (
+        w.get(..n).unwrap_or_default(),
+        phi.get(..n).unwrap_or_default(),
+    );
     let ((w_blocks, w_rest), (p_blocks, p_rest)) =
-        (w.as_chunks::<BLOCK>(), phi[..w.len()].as_chunks::<BLOCK>());
+        (w.as_chunks::<BLOCK>(), phi.as_chunks::<BLOCK>());
     let mut acc = [s.splat(0.0); 2];
     let tail = walk_vectors::<S>(
         w.len(),
         #[inline(always)]
+        #[expect(
+            clippy::indexing_slicing,
+            reason = "`walk_vectors` gives the whole vectors of `w.len()` values, which `w` and \
+                      `phi` both hold (cut to it above): whole blocks, offsets of the rests; \
+                      `u < 2`"
+        )]
         |at, u| {
             let (w, p) = match at {
                 At::Block(b, o) => (&w_blocks[b][o..], &p_blocks[b][o..]),
@@ -201,18 +237,20 @@ pub(crate) fn dot<S: Simd>(s: S, w: &[f64], phi: &[f64]) -> f64 {
             acc[u] = s.mul_add(s.load(w), s.load(p), acc[u]);
         },
     );
-    if tail < w_rest.len() {
-        let (w, p) = (pad(&w_rest[tail..]), pad(&p_rest[tail..]));
-        acc[0] = s.mul_add(s.load(&w), s.load(&p), acc[0]);
+    let [mut acc0, acc1] = acc;
+    if let (Some(w), Some(p)) = (w_rest.get(tail..), p_rest.get(tail..))
+        && !w.is_empty()
+    {
+        acc0 = s.mul_add(s.load(&pad(w)), s.load(&pad(p)), acc0);
     }
-    s.reduce_sum(s.add(acc[0], acc[1]))
+    s.reduce_sum(s.add(acc0, acc1))
 }
 
 /// `x` (at most [`MAX_LANES`] values) zero-padded to a whole vector.
 #[inline(always)]
 fn pad(x: &[f64]) -> [f64; MAX_LANES] {
     let mut tmp = [0.0; MAX_LANES];
-    tmp[..x.len()].copy_from_slice(x);
+    copy_prefix(&mut tmp, x);
     tmp
 }
 
@@ -243,7 +281,13 @@ pub(crate) fn weight_pass<'w, S: Simd, const N: usize>(
     let n = phi.len();
     let mut cut = ins;
     for x in &mut cut {
-        *x = &x[..n];
+        #[expect(
+            clippy::indexing_slicing,
+            reason = "the callers pass inputs of at least `phi.len()` values (per-node \
+                      coefficients of `phi`'s chunk)"
+        )]
+        let short = &x[..n];
+        *x = short;
     }
     let group = Group {
         s,
@@ -292,6 +336,13 @@ where
     /// and a vector operation in a closure they call would leave the `#[target_feature]`
     /// function.
     #[inline(always)]
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "`weight_pass`'s callers pass rows of at least `phi.len()` values (the \
+                  block's nodes, checked), cut to it here, as the inputs are by `weight_pass`; \
+                  `walk_vectors` gives the whole vectors of that length: whole blocks, offsets \
+                  of the rests, the partial vector at `tail ≤` their length; `u < 2`"
+    )]
     fn run<'w, const R: usize>(
         &self,
         rows: &mut impl Iterator<Item = &'w mut [f64]>,
