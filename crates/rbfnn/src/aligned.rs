@@ -46,9 +46,10 @@ impl AlignedVec {
     /// `len` zeros.
     ///
     /// # Panics
-    /// If the allocation fails or its size overflows, like `vec!`.
+    /// If the allocation fails or its size overflows, like `vec!` (a size that overflows
+    /// saturates, which `vec!` refuses as a capacity overflow).
     pub(crate) fn zeros(len: usize) -> Self {
-        let buf = vec![0.0; len.checked_add(ALIGN_SLACK).expect("capacity overflow")];
+        let buf = vec![0.0; len.saturating_add(ALIGN_SLACK)];
         Self::aligned(buf, len)
     }
 
@@ -79,13 +80,19 @@ impl AlignedVec {
     #[inline]
     #[must_use]
     pub fn as_slice(&self) -> &[f64] {
-        &self.buf[self.start..self.start + self.len]
+        // In range: `buf` has `len + ALIGN_SLACK` values and `start ≤ ALIGN_SLACK`.
+        self.buf
+            .get(self.start..self.start + self.len)
+            .unwrap_or_default()
     }
 
     /// The values, mutable.
     #[inline]
     pub fn as_mut_slice(&mut self) -> &mut [f64] {
-        &mut self.buf[self.start..self.start + self.len]
+        // In range, as in `as_slice`.
+        self.buf
+            .get_mut(self.start..self.start + self.len)
+            .unwrap_or_default()
     }
 }
 

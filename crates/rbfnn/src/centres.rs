@@ -87,7 +87,15 @@ impl<const D: usize, S: Storage> Centres<D, S> {
                 index,
             });
         }
-        Self::from_axes_fn(points.len(), None, |a, k| points[k][a], storage)
+        // `coord` is called for `k < points.len()` and `a < D` only; NaN never shows.
+        let coord = |a: usize, k: usize| {
+            points
+                .get(k)
+                .and_then(|p| p.get(a))
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
+        Self::from_axes_fn(points.len(), None, coord, storage)
     }
 
     /// Builds the padded arrays from `coord(axis, node)` (inputs already validated finite)
@@ -135,13 +143,27 @@ impl<const D: usize, S: Storage> Centres<D, S> {
     /// Axis `a` of every node, `[c_0[a], …, c_{L−1}[a]]` (unpadded); `None` if `a ≥ D`.
     #[must_use]
     pub fn axis(&self, a: usize) -> Option<&[f64]> {
-        (a < D).then(|| &self.coords.as_ref()[a * self.stride..a * self.stride + self.len])
+        if a >= D {
+            return None;
+        }
+        let start = a * self.stride;
+        self.coords.as_ref().get(start..start + self.len)
     }
 
     /// Centre `c_k`; `None` if `k ≥ L`.
     #[must_use]
     pub fn point(&self, k: usize) -> Option<[f64; D]> {
-        (k < self.len).then(|| core::array::from_fn(|a| self.coords.as_ref()[a * self.stride + k]))
+        if k >= self.len {
+            return None;
+        }
+        let mut c = [0.0; D];
+        for (c, axis) in c
+            .iter_mut()
+            .zip(self.coords.as_ref().chunks_exact(self.stride))
+        {
+            *c = *axis.get(k)?;
+        }
+        Some(c)
     }
 
     /// The number of levels of each axis if these centres are a tensor grid (see
@@ -156,11 +178,14 @@ impl<const D: usize, S: Storage> Centres<D, S> {
     #[must_use]
     pub fn grid_level(&self, a: usize, j: usize) -> Option<f64> {
         let shape = self.grid?;
-        if a >= D || j >= shape[a] {
+        if j >= *shape.get(a)? {
             return None;
         }
-        let below: usize = shape[..a].iter().product();
-        Some(self.coords.as_ref()[a * self.stride + j * below])
+        let below: usize = shape.iter().take(a).product();
+        self.coords
+            .as_ref()
+            .get(a * self.stride + j * below)
+            .copied()
     }
 
     /// The padded SoA array (`D·stride` values) and its stride.
@@ -211,12 +236,10 @@ mod serde_impl {
         fn serialize<Z: Serializer>(&self, serializer: Z) -> Result<Z::Ok, Z::Error> {
             let repr = match self.grid {
                 Some(shape) => CentresRepr::Grid {
-                    levels: (0..D)
-                        .map(|a| {
-                            (0..shape[a])
-                                .filter_map(|j| self.grid_level(a, j))
-                                .collect()
-                        })
+                    levels: shape
+                        .iter()
+                        .enumerate()
+                        .map(|(a, &m)| (0..m).filter_map(|j| self.grid_level(a, j)).collect())
                         .collect(),
                 },
                 None => CentresRepr::Points {
@@ -239,8 +262,13 @@ mod serde_impl {
         let check_dim = |n: usize| crate::check_len("centre axes", D, n);
         match repr {
             CentresRepr::Grid { levels } => {
-                check_dim(levels.len())?;
-                let levels: [Vec<f64>; D] = core::array::from_fn(|a| levels[a].clone());
+                let n = levels.len();
+                let levels: [Vec<f64>; D] =
+                    levels.try_into().map_err(|_| RbfError::LengthMismatch {
+                        what: "centre axes",
+                        expected: D,
+                        got: n,
+                    })?;
                 Centres::grid_from_levels(levels)
             }
             CentresRepr::Points { axes } => {
@@ -250,7 +278,14 @@ mod serde_impl {
                     crate::check_len("centre axis", len, axis.len())?;
                 }
                 crate::check_finite("centre coordinate", axes.concat().as_slice())?;
-                Centres::from_axes_fn(len, None, |a, k| axes[a][k], heap)
+                // `coord` is called for `a < D` and `k < len` only; NaN never shows.
+                let coord = |a: usize, k: usize| {
+                    axes.get(a)
+                        .and_then(|axis| axis.get(k))
+                        .copied()
+                        .unwrap_or(f64::NAN)
+                };
+                Centres::from_axes_fn(len, None, coord, heap)
             }
         }
     }

@@ -81,16 +81,17 @@ pub(crate) fn exp_v<S: Simd>(s: S, x: S::V) -> S::V {
 /// scaled by `|r|³ ≤ 0.042`). 13 vector operations.
 #[inline(always)]
 fn polynomial<S: Simd>(s: S, r: S::V) -> S::V {
-    let c = |n: usize| s.splat(COEFFICIENTS[n]);
-    let pair = |n: usize| s.mul_add(c(n + 1), r, c(n));
+    let [c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11] = COEFFICIENTS;
+    let c = |x: f64| s.splat(x);
+    let pair = |lo: f64, hi: f64| s.mul_add(c(hi), r, c(lo));
     let r2 = s.mul(r, r);
     let r4 = s.mul(r2, r2);
-    let s0 = s.mul_add(pair(5), r2, pair(3));
-    let s1 = s.mul_add(pair(9), r2, pair(7));
-    let u = s.mul_add(s.mul_add(c(11), r4, s1), r4, s0);
-    let u = s.mul_add(u, r, c(2));
-    let u = s.mul_add(u, r, c(1));
-    s.mul_add(u, r, c(0))
+    let s0 = s.mul_add(pair(c5, c6), r2, pair(c3, c4));
+    let s1 = s.mul_add(pair(c9, c10), r2, pair(c7, c8));
+    let u = s.mul_add(s.mul_add(c(c11), r4, s1), r4, s0);
+    let u = s.mul_add(u, r, c(c2));
+    let u = s.mul_add(u, r, c(c1));
+    s.mul_add(u, r, c(c0))
 }
 
 /// `eˣ` by the crate's own algorithm on the scalar path (no FMA): the reference the vector

@@ -77,9 +77,12 @@ impl<const D: usize, S: Storage> Centres<D, S> {
             axis.check(a)?;
         }
         let shape = axes.map(|axis| axis.levels);
+        // `coord` is called for `a < D` only, each axis checked (levels ≥ 1, so no division
+        // by zero); NaN never shows.
         let coord = |a: usize, k: usize| {
-            let below: usize = shape[..a].iter().product();
-            axes[a].level((k / below) % shape[a])
+            let below: usize = shape.iter().take(a).product();
+            axes.get(a)
+                .map_or(f64::NAN, |axis| axis.level((k / below) % axis.levels))
         };
         Self::from_axes_fn(len, Some(shape), coord, storage)
     }
@@ -121,14 +124,20 @@ impl<const D: usize> Centres<D> {
             if values.iter().any(|v| !v.is_finite()) {
                 return fail("levels must be finite");
             }
-            if values.windows(2).any(|w| w[0] >= w[1]) {
+            if values.windows(2).any(|w| matches!(w, [lo, hi] if lo >= hi)) {
                 return fail("levels must be strictly increasing");
             }
         }
-        let shape = core::array::from_fn(|a| levels[a].len());
+        let shape = levels.each_ref().map(Vec::len);
+        // `coord` is called for `a < D` only, each axis checked non-empty (so no division by
+        // zero); NaN never shows.
         let coord = |a: usize, k: usize| {
-            let below: usize = levels[..a].iter().map(Vec::len).product();
-            levels[a][(k / below) % levels[a].len()]
+            let below: usize = shape.iter().take(a).product();
+            levels
+                .get(a)
+                .and_then(|axis| axis.get((k / below) % axis.len()))
+                .copied()
+                .unwrap_or(f64::NAN)
         };
         Self::from_axes_fn(len, Some(shape), coord, crate::centres::heap)
     }

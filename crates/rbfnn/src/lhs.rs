@@ -66,6 +66,13 @@ impl<const D: usize> Centres<D> {
                 .collect();
             axes.push(axis);
         }
-        Self::from_axes_fn(n, None, |a, k| axes[a][k], heap)
+        // `coord` is called for `a < D` and `k < n` only; NaN never shows.
+        let coord = |a: usize, k: usize| {
+            axes.get(a)
+                .and_then(|axis| axis.get(k))
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
+        Self::from_axes_fn(n, None, coord, heap)
     }
 }

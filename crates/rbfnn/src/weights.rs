@@ -142,19 +142,22 @@ impl<S: Storage> WeightBlock<S> {
     /// `w_output[node]`, or `None` past the block.
     #[must_use]
     pub fn weight(&self, output: usize, node: usize) -> Option<f64> {
-        (output < self.outputs && node < self.nodes)
-            .then(|| self.scale * self.v.as_ref()[output * self.nodes + node])
+        if output >= self.outputs || node >= self.nodes {
+            return None;
+        }
+        let v = self.v.as_ref().get(output * self.nodes + node)?;
+        Some(self.scale * v)
     }
 
-    /// The weights of `w_output`, node by node.
-    ///
-    /// # Panics
-    /// If `output >= outputs()` (an index, like slice indexing).
+    /// The weights of `w_output`, node by node; none if `output >= outputs()`.
     pub fn weights(&self, output: usize) -> impl ExactSizeIterator<Item = f64> + '_ {
         let scale = self.scale;
-        self.v.as_ref()[output * self.nodes..(output + 1) * self.nodes]
-            .iter()
-            .map(move |v| scale * v)
+        let row = if output < self.outputs {
+            self.v.as_ref().chunks_exact(self.nodes.max(1)).nth(output)
+        } else {
+            None
+        };
+        row.unwrap_or_default().iter().map(move |v| scale * v)
     }
 
     /// All weights, row-major (`w_i[k]` at `i·nodes + k`).
@@ -322,11 +325,13 @@ impl<S: Storage> WeightBlock<S> {
         let after = c.decay * before;
         // `max(1)`: a block of zero nodes has no weights to visit (`chunks` needs a size).
         let rows = self.v.as_mut().chunks_exact_mut(self.nodes.max(1));
+        // `i < outputs`, which is `out.len()` and `signals.len()` (checked by the callers).
         let mut emit = |i, y| {
-            if let Some(out) = out.as_deref_mut() {
-                out[i] = before * y;
+            if let Some(o) = out.as_deref_mut().and_then(|out| out.get_mut(i)) {
+                *o = before * y;
             }
         };
+        let signal = |i: usize| signals.get(i).copied().unwrap_or(0.0);
         if SCALE_RANGE.contains(&after.abs()) {
             let h = c.step / after;
             self.scale = after;
@@ -336,7 +341,7 @@ impl<S: Storage> WeightBlock<S> {
                 phi,
                 [],
                 #[inline(always)]
-                |i| -h * signals[i],
+                |i| -h * signal(i),
                 #[inline(always)]
                 |v, p, [], drive| s.mul_add(p, drive, v),
                 &mut emit,
@@ -350,7 +355,7 @@ impl<S: Storage> WeightBlock<S> {
                 phi,
                 [],
                 #[inline(always)]
-                |i| -c.step * signals[i],
+                |i| -c.step * signal(i),
                 #[inline(always)]
                 |v, p, [], drive| s.mul_add(p, drive, s.mul(v, decay)),
                 &mut emit,
@@ -370,25 +375,27 @@ impl<S: Storage> WeightBlock<S> {
         signals: &[f64],
         mut out: Option<&mut [f64]>,
     ) {
-        let (start, end) = (chunk.start, chunk.end);
-        let n = end - start;
+        // `start..end` is within `nodes` (a chunk of `phi`, which has `nodes` values: checked
+        // by the callers), and `i < outputs`, which is `out.len()` and `signals.len()`.
+        let range = chunk.start..chunk.end;
         let scale = self.scale;
         ops::weight_pass(
             s,
             self.v.as_mut().chunks_exact_mut(self.nodes.max(1)).map(
                 #[inline(always)]
-                |v| &mut v[start..end],
+                |v| v.get_mut(range.clone()).unwrap_or_default(),
             ),
-            &phi[start..end],
-            [&chunk.decay[..n], &chunk.g[..n]],
+            phi.get(range.clone()).unwrap_or_default(),
+            // Cut to the chunk's length by `weight_pass`.
+            [&chunk.decay, &chunk.g],
             #[inline(always)]
-            |i| signals[i] / scale,
+            |i| signals.get(i).copied().unwrap_or(0.0) / scale,
             #[inline(always)]
             |v, _, [d, g], signal| s.mul_add(g, signal, s.mul(v, d)),
             #[inline(always)]
             |i, y| {
-                if let Some(out) = out.as_deref_mut() {
-                    out[i] += scale * y;
+                if let Some(o) = out.as_deref_mut().and_then(|out| out.get_mut(i)) {
+                    *o += scale * y;
                 }
             },
         );
@@ -434,10 +441,17 @@ impl NodeChunk {
     fn compute(&mut self, law: &AdaptLaw, gamma: &[f64], dt: f64, phi: &[f64], start: usize) {
         self.start = start;
         self.end = (start + COEFF_CHUNK).min(phi.len());
-        for (j, k) in (self.start..self.end).enumerate() {
-            let c = law.coefficients(gamma[k], dt);
-            self.decay[j] = c.decay;
-            self.g[j] = -c.step * phi[k];
+        // `gamma` and `phi` have one value per node (checked by the callers).
+        let range = self.start..self.end;
+        let nodes = gamma
+            .get(range.clone())
+            .unwrap_or_default()
+            .iter()
+            .zip(phi.get(range).unwrap_or_default());
+        for ((decay, g), (&gamma, &phi)) in self.decay.iter_mut().zip(&mut self.g).zip(nodes) {
+            let c = law.coefficients(gamma, dt);
+            *decay = c.decay;
+            *g = -c.step * phi;
         }
     }
 }

@@ -432,6 +432,10 @@ fn weights_stay_the_same_through_clone_and_serde() {
     let copy = block.clone();
     assert_eq!(copy.to_vec(), w);
     assert!(copy.weights(2).eq(w[42..].iter().copied()));
+    // Past the block: no weights (as `weight` is `None`), not a panic.
+    assert_eq!(copy.weights(3).len(), 0);
+    assert_eq!(copy.weights(usize::MAX).len(), 0);
+    assert_eq!(copy.weight(3, 0), None);
     let json = serde_json::to_string(&copy).unwrap();
     let back: WeightBlock = serde_json::from_str(&json).unwrap();
     assert_eq!(back, block);
