@@ -70,14 +70,15 @@ pub(crate) fn basis<S: Simd, const D: usize>(
 ) {
     let mut zs = [s.splat(0.0); D];
     let mut axes: [&[f64]; D] = [&[]; D];
-    // `coords` has `D·stride` values (`stride > 0`: the padded layout of `Centres`).
-    for ((za, axis), (&z, coords)) in zs
-        .iter_mut()
-        .zip(&mut axes)
-        .zip(z.iter().zip(coords.chunks_exact(stride.max(1))))
-    {
-        *za = s.splat(z);
-        *axis = coords;
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "`a < D` and `coords` has `D·stride` values (the padded layout of `Centres`); \
+                  the same axes by `chunks_exact(stride)` made the direct NN step ~11 % slower \
+                  on AVX2"
+    )]
+    for (a, (za, axis)) in zs.iter_mut().zip(&mut axes).enumerate() {
+        *za = s.splat(z[a]);
+        *axis = &coords[a * stride..(a + 1) * stride];
     }
     // Phase 1: the arguments (short dependency chains), phase 2: their exps in place, so
     // that the out-of-order window holds more independent exps (measured faster than one
