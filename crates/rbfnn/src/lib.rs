@@ -59,8 +59,22 @@
 //! assert!(g_hat.norm() > 0.0);
 //! # Ok::<(), rbfnn::RbfError>(())
 //! ```
+//!
+//! The library cannot panic on its own account: it denies `unwrap`, `expect`, `panic!`,
+//! `unreachable!` and unchecked indexing (clippy's restriction lints); the few places that
+//! keep an index say at the site why it holds.
 
 #![cfg_attr(not(feature = "std"), no_std)]
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic,
+        clippy::unreachable,
+        clippy::indexing_slicing
+    )
+)]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("rbfnn needs its `std` feature (the default) or, without std, its `libm` feature");
