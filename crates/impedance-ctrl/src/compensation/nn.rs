@@ -327,6 +327,33 @@ fn factors<const N: usize>(input: &CompensationInput<N>) -> [Option<&SVector<f64
     [Some(&input.a_dot), Some(&input.a), None]
 }
 
+/// The stacked signals of adaptation (17), N at a time as the predictions: `s_i Ȧ_j`,
+/// `s_i A_j`, `s_i`, with `Ȧ` and `A` of `regressor`.
+fn fill_signals<const N: usize>(
+    signals: &mut [f64],
+    regressor: &CompensationInput<N>,
+    s: &SVector<f64, N>,
+) {
+    let mut blocks = signals.chunks_exact_mut(N);
+    for factor in factors(regressor) {
+        match factor {
+            Some(v) => {
+                for (row, si) in blocks.by_ref().take(N).zip(s.iter()) {
+                    for (out, vj) in row.iter_mut().zip(v.iter()) {
+                        *out = si * vj;
+                    }
+                }
+            }
+            None => {
+                let g = blocks.next().unwrap_or_default();
+                for (out, si) in g.iter_mut().zip(s.iter()) {
+                    *out = *si;
+                }
+            }
+        }
+    }
+}
+
 impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D> {
     type Scratch = NnScratch<N>;
 
@@ -393,31 +420,23 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
         let Some(input) = scratch.input.filter(|_| self.adapt) else {
             return Ok(());
         };
-        let regressor = CompensationInput {
+        let lagged = CompensationInput {
             a: self.previous_a.unwrap_or(input.a),
             ..input
         };
-        // The stacked signals, N at a time as the predictions: `s_i Ȧ_j`, `s_i A_j`, `s_i`.
-        let mut blocks = scratch.signals.chunks_exact_mut(N);
-        for factor in factors(&regressor) {
-            match factor {
-                Some(v) => {
-                    for (row, si) in blocks.by_ref().take(N).zip(adaptation.signal.iter()) {
-                        for (out, vj) in row.iter_mut().zip(v.iter()) {
-                            *out = si * vj;
-                        }
-                    }
-                }
-                None => {
-                    let g = blocks.next().unwrap_or_default();
-                    for (out, si) in g.iter_mut().zip(adaptation.signal.iter()) {
-                        *out = *si;
-                    }
-                }
-            }
+        fill_signals(&mut scratch.signals, &lagged, &adaptation.signal);
+        let update = self
+            .weights
+            .adapt(&scratch.phi, &scratch.signals, &self.law, adaptation.dt);
+        if update.is_err() && lagged.a != input.a {
+            // The step before's `A` made the signals overflow (an extreme sample before this
+            // one): this step's own, so that no one sample can stall the adaptation for good.
+            fill_signals(&mut scratch.signals, &input, &adaptation.signal);
+            self.weights
+                .adapt(&scratch.phi, &scratch.signals, &self.law, adaptation.dt)?;
+        } else {
+            update?;
         }
-        self.weights
-            .adapt(&scratch.phi, &scratch.signals, &self.law, adaptation.dt)?;
         self.previous_a = Some(input.a);
         Ok(())
     }
