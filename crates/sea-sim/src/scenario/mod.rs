@@ -438,19 +438,12 @@ impl Scenario {
         }
         let sensors = self.sensors();
         if sensors.tell_controller {
-            // The controller's limits are one bound for every axis: the tighter joint's.
-            let (limit, slew) = match v.actuation {
-                Actuation::JointSea => (
-                    sensors.joint_actuator_limit[0].min(sensors.joint_actuator_limit[1]),
-                    sensors.joint_actuator_slew[0].min(sensors.joint_actuator_slew[1]),
-                ),
-                Actuation::Sea | Actuation::Rigid => {
-                    (sensors.actuator_limit, sensors.actuator_slew)
-                }
-            };
-            // 0 = none.
-            ctrl.output_limit = Some(limit).filter(|&l| l > 0.0).or(ctrl.output_limit);
-            ctrl.output_slew_limit = Some(slew).filter(|&r| r > 0.0).or(ctrl.output_slew_limit);
+            // The rig's limits in the variant's command units (infinite where none); the
+            // controller's are one bound for every axis: the tighter axis's.
+            let actuator = sensors.settings(v.actuation).actuator;
+            let finite = |v: f64| Some(v).filter(|v| v.is_finite());
+            ctrl.output_limit = finite(actuator.limit.min()).or(ctrl.output_limit);
+            ctrl.output_slew_limit = finite(actuator.slew.min()).or(ctrl.output_slew_limit);
         }
         let mut nn = c.nn.clone();
         if let Some(o) = c.overrides.get(&v.to_string()) {
