@@ -111,8 +111,8 @@ pub use signals::{ActuatorState, Diagnostics, Measurement, Reference, Transmissi
 pub use spec::{Compensation, ControllerSpec};
 pub use start_blend::StartBlend;
 
-#[cfg(feature = "serde")]
 /// `true`, the serde default of the `force_feedback` and `adapt` switches.
+#[cfg(feature = "serde")]
 pub(crate) fn default_true() -> bool {
     true
 }
