@@ -59,9 +59,8 @@ no_std_in_graph rbfnn --no-default-features --features libm,alloc,serde
 # its test (finite commands, a step that allocates nothing) and its commands those of a std
 # build with libm's functions bit for bit (the network on the scalar kernel in both).
 ctrl=(--manifest-path crates/impedance-ctrl/embedded/Cargo.toml --target-dir "${CARGO_TARGET_DIR:-target}")
-ctrl_nostd=(-p impedance-ctrl --no-default-features --features libm)
-cargo build "${ctrl_nostd[@]}" --target "$target"
-cargo build "${ctrl_nostd[@]}" --features serde --target "$target"
+# (The check crate's build is the library's without serde.)
+cargo build -p impedance-ctrl --no-default-features --features libm,serde --target "$target"
 cargo build "${ctrl[@]}" --target "$target"
 no_std_in_graph impedance-ctrl --no-default-features --features libm,serde
 no_std_in_graph impedance-ctrl-embedded-check --manifest-path crates/impedance-ctrl/embedded/Cargo.toml
