@@ -14,30 +14,6 @@ use sea_dynamics::mjcf::{TIMESTEP, to_mjcf};
 use sea_dynamics::urdf::{LINK_RADIUS, principal_moments, to_urdf};
 use sea_dynamics::{Kinematics, LinkDynamics, MassDistribution, PlanarTwoLink, TwoLinkParams};
 
-/// The paper's arm and an unlike one, each with both mass distributions.
-fn arms() -> Vec<PlanarTwoLink> {
-    let mut out = Vec::new();
-    for dist in [
-        MassDistribution::UniformRods,
-        MassDistribution::DistalPointMasses,
-    ] {
-        out.push(common::paper_arm(dist));
-        out.push(PlanarTwoLink::new(other_params(dist)).unwrap());
-    }
-    out
-}
-
-fn other_params(mass_distribution: MassDistribution) -> TwoLinkParams {
-    TwoLinkParams {
-        m1: 3.7,
-        m2: 0.123,
-        l1: 0.45,
-        l2: 1.9,
-        gravity: 1.62,
-        mass_distribution,
-    }
-}
-
 /// An XML element: name, attributes in document order, child elements (no text content).
 #[derive(Debug)]
 struct Element {
@@ -334,7 +310,7 @@ fn mismatches(xml: &str, p: &TwoLinkParams) -> Vec<String> {
 
 #[test]
 fn document_is_the_arms() {
-    for arm in arms() {
+    for arm in common::export_arms() {
         let xml = to_mjcf(&arm, "two_link");
         assert_eq!(parse(&xml).attr("model"), "two_link");
         let errors = mismatches(&xml, arm.params());
@@ -346,7 +322,7 @@ fn document_is_the_arms() {
 /// crate's own `LinkInertial` masses and centres of mass.
 #[test]
 fn inertials_are_the_urdf_exports() {
-    for arm in arms() {
+    for arm in common::export_arms() {
         let (_, model) = read(&parse(&to_mjcf(&arm, "two_link")));
         for (i, link) in arm.links().iter().enumerate() {
             assert_eq!(model.mass[i], link.mass);
@@ -363,7 +339,7 @@ fn inertials_are_the_urdf_exports() {
 /// check, so a wrong number in the export would fail it too).
 #[test]
 fn a_wrong_parameter_is_caught() {
-    for arm in arms() {
+    for arm in common::export_arms() {
         let p = *arm.params();
         let xml = to_mjcf(&arm, "two_link");
         let flipped = match p.mass_distribution {
@@ -429,7 +405,7 @@ fn a_wrong_parameter_is_caught() {
 /// spheres' constant `2/5 m ρ²` terms only (as in the URDF export).
 #[test]
 fn planar_dynamics_are_the_models() {
-    for arm in arms() {
+    for arm in common::export_arms() {
         let (_, model) = read(&parse(&to_mjcf(&arm, "two_link")));
         let p = arm.params();
         let reference = common::Reference {

@@ -10,29 +10,7 @@ use std::collections::HashMap;
 
 use nalgebra::{Matrix2, RowVector2, Vector2};
 use sea_dynamics::urdf::to_urdf;
-use sea_dynamics::{Kinematics, LinkDynamics, MassDistribution, PlanarTwoLink, TwoLinkParams};
-
-fn arms() -> Vec<PlanarTwoLink> {
-    let mut out = Vec::new();
-    for dist in [
-        MassDistribution::UniformRods,
-        MassDistribution::DistalPointMasses,
-    ] {
-        out.push(common::paper_arm(dist));
-        out.push(
-            PlanarTwoLink::new(TwoLinkParams {
-                m1: 3.7,
-                m2: 0.123,
-                l1: 0.45,
-                l2: 1.9,
-                gravity: 1.62,
-                mass_distribution: dist,
-            })
-            .unwrap(),
-        );
-    }
-    out
-}
+use sea_dynamics::{Kinematics, LinkDynamics, MassDistribution, PlanarTwoLink};
 
 /// A link's `<inertial>` (all zero for a link without one) and its visual cylinder.
 struct Inertial {
@@ -181,7 +159,7 @@ impl Parsed {
 
 #[test]
 fn document_has_the_documented_tree() {
-    for arm in arms() {
+    for arm in common::export_arms() {
         let parsed = parse(&to_urdf(&arm, "two_link"));
         assert_eq!(parsed.name, "two_link");
         let mut links: Vec<_> = parsed.inertials.keys().cloned().collect();
@@ -220,7 +198,7 @@ const MJ_MINVAL: f64 = 1e-15;
 /// `iyy = izz = m l² / 12`; a point mass a sphere of radius 1 µm, `2/5 m ρ²` about every axis.
 #[test]
 fn masses_lengths_and_inertias() {
-    for arm in arms() {
+    for arm in common::export_arms() {
         let parsed = parse(&to_urdf(&arm, "two_link"));
         let p = arm.params();
         for (i, (name, length, mass)) in [("link1", p.l1, p.m1), ("link2", p.l2, p.m2)]
@@ -279,7 +257,7 @@ fn planar_dynamics_are_the_models() {
             Vector2::new(0.37 * t - 6.0, 5.0 - 0.29 * t)
         })
         .collect();
-    for arm in arms() {
+    for arm in common::export_arms() {
         let parsed = parse(&to_urdf(&arm, "two_link"));
         let p = arm.params();
         let link = |n: &str| &parsed.inertials[n];
@@ -330,7 +308,7 @@ fn reloaded_chain_gives_the_same_dynamics() {
         Vector2::new(-2.0, -0.7),
         Vector2::new(2.9, 3.0),
     ];
-    for arm in arms() {
+    for arm in common::export_arms() {
         let parsed = parse(&to_urdf(&arm, "two_link"));
         for q in qs {
             let t = arm.dynamics(&q, &Vector2::zeros()).unwrap();

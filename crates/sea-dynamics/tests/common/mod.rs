@@ -19,6 +19,30 @@ pub fn paper_arm(dist: MassDistribution) -> PlanarTwoLink {
     .unwrap()
 }
 
+/// The arms the URDF and MJCF export tests read back: the paper's and an unlike one, each with
+/// both mass distributions.
+pub fn export_arms() -> Vec<PlanarTwoLink> {
+    let mut out = Vec::new();
+    for dist in [
+        MassDistribution::UniformRods,
+        MassDistribution::DistalPointMasses,
+    ] {
+        out.push(paper_arm(dist));
+        out.push(
+            PlanarTwoLink::new(TwoLinkParams {
+                m1: 3.7,
+                m2: 0.123,
+                l1: 0.45,
+                l2: 1.9,
+                gravity: 1.62,
+                mass_distribution: dist,
+            })
+            .unwrap(),
+        );
+    }
+    out
+}
+
 /// Random, physically sensible arm parameters, both mass distributions.
 pub fn arb_params() -> impl Strategy<Value = TwoLinkParams> {
     (
