@@ -35,4 +35,5 @@ pub mod provenance;
 pub mod reference;
 pub mod rig;
 pub mod scenario;
+pub mod sweep;
 pub mod trace;

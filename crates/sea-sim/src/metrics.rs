@@ -122,7 +122,7 @@ pub struct Metrics<const N: usize> {
 }
 
 /// The finished metrics of one run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct RunMetrics {
     /// RMS of `‖e‖` in free space after the transient (m); null without such samples.
     pub tracking_rms_free_m: Option<f64>,

@@ -64,6 +64,11 @@ impl Provenance {
 /// The hash of [`Provenance::scenario_hash`].
 pub fn scenario_hash(scenario: &Scenario) -> String {
     let text = toml::to_string(&scenario.config).expect("a scenario serialises to TOML");
+    fnv1a_hex(&text)
+}
+
+/// 64-bit FNV-1a hash of `text`, as 16 hex digits.
+pub(crate) fn fnv1a_hex(text: &str) -> String {
     let mut h = fnv::FnvHasher::default();
     h.write(text.as_bytes());
     format!("{:016x}", h.finish())

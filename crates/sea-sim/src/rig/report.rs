@@ -11,7 +11,7 @@ use crate::closed_loop::{LoopSample, Observer};
 use crate::scenario::{FamilyKind, PlantMismatch, Scenario, ScenarioError, Variant};
 
 /// The actuator's metrics of one run, on the plant's true input.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ActuatorMetrics {
     /// Max `max_i |u_i|` of the input the plant received.
     pub applied_max: f64,

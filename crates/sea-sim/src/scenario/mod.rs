@@ -167,8 +167,9 @@ impl PlantMismatch {
     }
 }
 
-/// Summary of one variant's run (one object of `summary.json`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// Summary of one variant's run (one object of `summary.json`); the default is an empty one,
+/// whose keys are those of every summary.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct VariantSummary {
     /// Variant name.
     pub name: String,
@@ -638,7 +639,7 @@ impl Scenario {
 
 /// The TOML reader's message on one line; a missing key is not placed at the table's first
 /// character (for the top level, line 1, column 1) but named with its table's line.
-fn parse_message(e: &toml::de::Error, text: &str) -> String {
+pub(crate) fn parse_message(e: &toml::de::Error, text: &str) -> String {
     if !e.message().starts_with("missing field") {
         return e.to_string().trim_end().replace('\n', " ");
     }

@@ -82,6 +82,20 @@ impl Variant {
         Self::all().into_iter().find(|v| v.to_string() == name)
     }
 
+    /// The variants `names` names, in that order; all ten when `names` is empty.
+    pub fn select(names: &[String]) -> Result<Vec<Variant>, super::ScenarioError> {
+        if names.is_empty() {
+            return Ok(Self::all().to_vec());
+        }
+        names
+            .iter()
+            .map(|n| {
+                Self::from_name(n)
+                    .ok_or_else(|| super::ScenarioError::UnknownVariant { name: n.clone() })
+            })
+            .collect()
+    }
+
     /// The valid names, comma-separated (for error messages).
     pub fn valid_names() -> String {
         Self::all().map(|v| v.to_string()).join(", ")
