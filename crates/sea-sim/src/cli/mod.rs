@@ -127,6 +127,9 @@ pub enum CliError {
     /// The output cannot be written where it was asked for.
     #[error("--out: {0}")]
     Output(#[from] sea_sim::output::OutputError),
+    /// A sweep could not be planned or run.
+    #[error(transparent)]
+    Sweep(Box<sea_sim::sweep::SweepError>),
     /// A size is over its limit.
     #[error("{flag}: {source}")]
     Limit {

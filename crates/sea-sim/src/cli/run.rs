@@ -39,41 +39,30 @@ pub struct RunArgs {
     sensors: Option<String>,
 }
 
+/// The rig `--sensors NAME` names.
+pub(super) fn parse_preset(name: &str) -> Result<Preset, CliError> {
+    Preset::from_name(name).ok_or_else(|| {
+        let valid = Preset::ALL.map(Preset::name).join(", ");
+        CliError::Usage(format!(
+            "--sensors `{name}`: unknown preset; valid presets: {valid}"
+        ))
+    })
+}
+
 /// Puts `scenario` on the rig `preset`, if one is named.
-pub(super) fn set_sensors(scenario: &mut Scenario, preset: Option<&str>) -> Result<(), CliError> {
+fn set_sensors(scenario: &mut Scenario, preset: Option<&str>) -> Result<(), CliError> {
     if let Some(name) = preset {
-        let preset = Preset::from_name(name).ok_or_else(|| {
-            let valid = Preset::ALL.map(Preset::name).join(", ");
-            CliError::Usage(format!(
-                "--sensors `{name}`: unknown preset; valid presets: {valid}"
-            ))
-        })?;
-        scenario.set_sensors(preset);
+        scenario.set_sensors(parse_preset(name)?);
     }
     Ok(())
 }
 
 /// The scenario of `config`, or the embedded paper scenario.
-pub(super) fn load(config: Option<&Path>) -> Result<Scenario, CliError> {
+fn load(config: Option<&Path>) -> Result<Scenario, CliError> {
     Ok(match config {
         Some(path) => Scenario::load(path)?,
         None => Scenario::paper(),
     })
-}
-
-/// The variants named, or all.
-pub(super) fn select(names: &[String]) -> Result<Vec<Variant>, CliError> {
-    if names.is_empty() {
-        return Ok(Variant::all().to_vec());
-    }
-    names
-        .iter()
-        .map(|n| {
-            Variant::from_name(n).ok_or_else(|| {
-                sea_sim::scenario::ScenarioError::UnknownVariant { name: n.clone() }.into()
-            })
-        })
-        .collect()
 }
 
 pub fn run(args: RunArgs, out: &mut dyn Write) -> Result<Status, CliError> {
@@ -82,7 +71,7 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> Result<Status, CliError> {
         scenario.set_duration(d)?;
     }
     set_sensors(&mut scenario, args.sensors.as_deref())?;
-    let variants = select(&args.variants)?;
+    let variants = Variant::select(&args.variants)?;
     let inputs: Vec<&Path> = args.config.as_deref().into_iter().collect();
     let dir = OutputDir::prepare(&args.out, args.force, &inputs)?;
     let steps = scenario.loop_config().steps;
