@@ -118,7 +118,7 @@ impl RowParts<'_> {
     }
 }
 
-/// A summary as a JSON object, its keys in serialisation order.
+/// A summary as a JSON object, its keys in `serde_json::Map`'s order (sorted).
 fn object(summary: &VariantSummary) -> Result<Map<String, Value>, serde_json::Error> {
     serde_json::from_value(serde_json::to_value(summary)?)
 }
