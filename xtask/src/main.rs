@@ -65,10 +65,10 @@ fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
-/// Runs this task again from a release build (the simulations run in process, far too slow
-/// unoptimised); `None` when this already is one.
+/// Runs this task again from a release build when this build is unoptimised (the simulations
+/// run in process); `None` when it is optimised, as the workspace's dev profile is.
 fn in_release() -> Option<ExitCode> {
-    if !cfg!(debug_assertions) {
+    if !cfg!(unoptimised) {
         return None;
     }
     let status = std::process::Command::new(env!("CARGO"))
