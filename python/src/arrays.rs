@@ -2,14 +2,15 @@
 //! float64 array), results written into new arrays or into a caller's `out=` array.
 
 use nalgebra::{SMatrix, SVector};
-use numpy::{AllowTypeChange, PyArray1, PyArrayLikeDyn, PyArrayMethods, ToPyArray};
+use numpy::ndarray::{ArrayView, Dimension};
+use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLikeDyn, PyArrayMethods, ToPyArray};
 use pyo3::prelude::*;
 
-use crate::error::Error;
+use crate::error::{Error, to_py};
 
-/// An array-like argument: a float64 array is borrowed as it is, anything else (a list, an
-/// integer array) converted by NumPy first.
-pub type ArrayArg<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+/// An array-like argument: a float64 array of the expected dimension is read in place,
+/// anything else (a list, an integer array) converted by NumPy first.
+pub type ArrayArg<'py> = Bound<'py, PyAny>;
 
 /// The `R × C` matrix in `a` (row-major as NumPy sees it), which must have shape `shape`
 /// (`[R]` for a vector, `[R, C]` for a matrix); `name` names the argument in the error.
@@ -18,7 +19,30 @@ pub fn matrix<const R: usize, const C: usize>(
     shape: &[usize],
     a: &ArrayArg<'_>,
 ) -> PyResult<SMatrix<f64, R, C>> {
-    let view = a.as_array();
+    // The fast path, a float64 array of the right dimension: no conversion, static shapes.
+    match shape.len() {
+        1 => {
+            if let Ok(a) = a.cast::<PyArray1<f64>>() {
+                return fill(name, shape, a.try_readonly().map_err(to_py)?.as_array());
+            }
+        }
+        2 => {
+            if let Ok(a) = a.cast::<PyArray2<f64>>() {
+                return fill(name, shape, a.try_readonly().map_err(to_py)?.as_array());
+            }
+        }
+        _ => {}
+    }
+    let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = a.extract()?;
+    fill(name, shape, a.as_array())
+}
+
+/// The `R × C` matrix in `view`, which must have shape `shape`.
+fn fill<const R: usize, const C: usize, D: Dimension>(
+    name: &str,
+    shape: &[usize],
+    view: ArrayView<'_, f64, D>,
+) -> PyResult<SMatrix<f64, R, C>> {
     if view.shape() != shape {
         return Err(Error::new_err(format!(
             "`{name}` must have shape {shape:?}, got {:?}",
@@ -50,7 +74,7 @@ pub fn write_vector<'py, const N: usize>(
         return Ok(PyArray1::from_slice(py, v.as_slice()));
     };
     {
-        let mut w = out.try_readwrite().map_err(crate::error::to_py)?;
+        let mut w = out.try_readwrite().map_err(to_py)?;
         let mut view = w.as_array_mut();
         if view.len() != N {
             return Err(Error::new_err(format!(
