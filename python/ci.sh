@@ -2,8 +2,8 @@
 # The Python bindings' check: a virtual environment at VENV_DIR (made, or reused when it is
 # there), the test requirements (python/requirements-test.txt), the bindings installed as a
 # user installs them (`pip install ./python`, a release build by maturin in the cargo target
-# dir), the import, then pytest on python/tests (which builds the release `sea-sim` and the
-# `replay` example it compares with).
+# dir), the import, then pytest on python/tests (which builds the release `sea-sim` and
+# `sea-impedance-replay` it compares with).
 #
 #     python/ci.sh VENV_DIR
 set -euo pipefail

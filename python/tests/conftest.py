@@ -16,13 +16,14 @@ def _target_dir() -> Path:
 
 @pytest.fixture(scope="session")
 def rust_programs() -> dict[str, Path]:
-    """`sea-sim` and the `replay` example of the bindings' crate, release builds: the Rust
-    side of the bit-for-bit comparisons, independent of the bindings."""
+    """`sea-sim` and `sea-impedance-replay` (python/replay), release builds: the Rust side of
+    the bit-for-bit comparisons, independent of the bindings. Built as `cargo xtask` builds
+    `sea-sim` (the replay program adds no dependency feature), so that a target dir that has
+    it, or the wheel's dependencies, builds little."""
     subprocess.run(
-        ["cargo", "build", "--release", "--quiet", "-p", "sea-sim", "--bin", "sea-sim",
-         "-p", "sea-impedance-py", "--example", "replay"],
+        ["cargo", "build", "--release", "--quiet", "-p", "sea-sim", "-p", "sea-impedance-replay"],
         cwd=REPO,
         check=True,
     )
     release = _target_dir() / "release"
-    return {"sea-sim": release / "sea-sim", "replay": release / "examples" / "replay"}
+    return {"sea-sim": release / "sea-sim", "replay": release / "sea-impedance-replay"}

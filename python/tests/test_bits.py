@@ -1,6 +1,6 @@
 """The bindings give the Rust programs' numbers bit for bit: a scenario run against
 `sea-sim run`'s trace files and summary, and the controller stepped on a recorded sequence
-against the `replay` example (impedance-ctrl alone)."""
+against `sea-impedance-replay` (python/replay: impedance-ctrl alone)."""
 
 import csv
 import json

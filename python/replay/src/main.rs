@@ -1,11 +1,11 @@
-//! The Rust side of the bindings' bit-for-bit test (`tests/test_bits.py`): the controller of a
-//! `ControllerSpec` stepped on a recorded sequence of joint-space samples, through
-//! `impedance-ctrl` alone (not through the bindings), each command printed in Rust's
+//! The Rust side of the bindings' bit-for-bit test (`python/tests/test_bits.py`): the
+//! controller of a `ControllerSpec` stepped on a recorded sequence of joint-space samples,
+//! through `impedance-ctrl` alone (not through the bindings), each command printed in Rust's
 //! shortest round-trip form.
 //!
-//! `replay SPEC.toml DT < samples.csv > commands.csv`: each input line holds 16 numbers,
-//! `q`, `q̇`, `ϑ`, `ϑ̇`, the force, `x_d`, `ẋ_d`, `ẍ_d` (two each; the paper's plant: the
-//! task-level SEA on the paper's arm); each output line `τ_x,τ_y`.
+//! `sea-impedance-replay SPEC.toml DT < samples.csv > commands.csv`: each input line holds 16
+//! numbers, `q`, `q̇`, `ϑ`, `ϑ̇`, the force, `x_d`, `ẋ_d`, `ẍ_d` (two each; the paper's plant:
+//! the task-level SEA on the paper's arm); each output line `τ_x,τ_y`.
 
 use std::io::{BufRead, Write};
 
@@ -18,7 +18,7 @@ use sea_dynamics::{PlanarTwoLink, SeaState};
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let [_, spec, dt] = args.as_slice() else {
-        return Err("usage: replay SPEC.toml DT < samples.csv".into());
+        return Err("usage: sea-impedance-replay SPEC.toml DT < samples.csv".into());
     };
     let spec: ControllerSpec = toml::from_str(&std::fs::read_to_string(spec)?)?;
     if spec.compensation != Compensation::Network {
