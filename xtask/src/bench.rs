@@ -18,6 +18,8 @@ use serde_json::Value;
 use crate::Error;
 use crate::sim::{self, SeaSim};
 
+mod python;
+
 /// The criterion programs of `benches/benches/`, in the order they run.
 const PROGRAMS: [&str; 2] = ["rbf", "controller_step"];
 
@@ -101,8 +103,12 @@ impl Load {
     }
 }
 
-/// Runs the benchmarks and writes the report.
-pub fn run(root: &Path, quick: bool) -> Result<(), Error> {
+/// Runs the benchmarks and writes the report; with `python_only`, only its Python section
+/// ([`python`]), the rest of the report kept.
+pub fn run(root: &Path, quick: bool, python_only: bool) -> Result<(), Error> {
+    if python_only {
+        return python::update_report(root, quick, &Host::read().describe());
+    }
     // Criterion's folder keeps every benchmark ever run there; the report must show this
     // run's only, so it starts empty.
     let criterion = sim::target_dir(root).join("criterion");
@@ -141,7 +147,9 @@ pub fn run(root: &Path, quick: bool) -> Result<(), Error> {
         load_step: loads[1],
     };
     let closed_loop = closed_loop_speed(root)?;
-    let md = report.render(closed_loop)?;
+    let mut md = report.render(closed_loop)?;
+    md.push('\n');
+    md.push_str(&python::section(root, quick, &host.describe())?);
     fs::write(root.join("docs/performance.md"), md)?;
     println!("wrote docs/performance.md");
     Ok(())

@@ -8,7 +8,9 @@
 //!   network, its C floor, the batch path, the pulp weight pass; `controller_step.rs`: the
 //!   whole control step against the network's step) and the closed-loop timing, and writes
 //!   `docs/performance.md` with the ratios, the host CPU and the load averages; a benchmark
-//!   the report needs that the run lacks is an error naming it.
+//!   the report needs that the run lacks is an error naming it. Its last section times the
+//!   Python bindings (`python/bench/bench_step.py`) when `sea_impedance` imports, and says
+//!   "skipped: …" otherwise; `bench --python` rewrites that section alone.
 
 mod bench;
 mod claims;
@@ -54,6 +56,9 @@ enum Task {
         /// Shorter criterion measurements.
         #[arg(long)]
         quick: bool,
+        /// Only the Python bindings' timing: rewrite that section of docs/performance.md.
+        #[arg(long)]
+        python: bool,
     },
 }
 
@@ -100,7 +105,7 @@ fn main() -> ExitCode {
             strict,
             self_check,
         } => validate::run(&root, quick, strict, self_check),
-        Task::Bench { quick } => bench::run(&root, quick).map(|()| true),
+        Task::Bench { quick, python } => bench::run(&root, quick, python).map(|()| true),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,
