@@ -187,6 +187,7 @@ impl Arm {
         sea_dynamics::urdf::to_urdf(&self.arm, robot_name)
     }
 
+    /// `Arm(m1=…, m2=…, l1=…, l2=…, gravity=…)`.
     fn __repr__(&self) -> String {
         let p = self.arm.params();
         format!(

@@ -169,6 +169,7 @@ impl Scenario {
         Ok(out)
     }
 
+    /// `Scenario(name=…, origin=…, duration=…)`.
     fn __repr__(&self) -> String {
         format!(
             "Scenario(name={:?}, origin={:?}, duration={:?})",
