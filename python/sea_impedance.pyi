@@ -72,8 +72,9 @@ class Arm:
 class Controller:
     """An impedance controller on the two-link arm, built from the TOML of the Rust
     `ControllerSpec` (`compensation`, `[controller]`, `[nn]`), stepped on joint-space
-    states. `step` allocates nothing in Rust; with `out=` it allocates nothing in Python
-    either."""
+    states. `step` reads its inputs into stack vectors and the Rust step allocates nothing
+    (rust-numpy's borrow check of each array makes one small allocation); with `out=` no new
+    array is made."""
 
     def __init__(
         self,

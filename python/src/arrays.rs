@@ -1,5 +1,6 @@
-//! NumPy arrays in and out: fixed shapes read into stack vectors (no allocation for a
-//! float64 array), results written into new arrays or into a caller's `out=` array.
+//! NumPy arrays in and out: fixed shapes read into stack vectors (a float64 array without
+//! conversion; rust-numpy's borrow check of it makes one small allocation), results written
+//! into new arrays or into a caller's `out=` array.
 
 use nalgebra::{SMatrix, SVector};
 use numpy::ndarray::{ArrayView, Dimension};
