@@ -11,6 +11,9 @@
 //! * [`WeightBlock`] holds one weight vector per output; [`WeightBlock::predict_adapt`]
 //!   predicts and takes one [`AdaptLaw`] step in one pass; [`RbfNet::predict_adapt`] shares
 //!   one basis evaluation among several blocks (the NN law's hot path);
+//!   [`WeightBlock::predict_adapt_into`] and [`RbfNet::predict_adapt_into`] ([`StagedStep`])
+//!   take the same step out of place, into a shadow block that a caller swaps in once the
+//!   rest of its step has succeeded;
 //! * `WeightBlock::fit_ridge` (feature `fit`) fits weights by ridge least squares.
 //!
 //! The SIMD kernel ([`Kernel`]) picks AVX-512F, AVX2+FMA, NEON or scalar code at run time
@@ -111,7 +114,7 @@ pub use centres::{Centres, MAX_NODES};
 pub use error::RbfError;
 #[cfg(feature = "fit")]
 pub use fit::{ErrorStats, Solver};
-pub use fused::BlockStep;
+pub use fused::{BlockStep, StagedStep};
 pub use grid::GridAxis;
 pub use kernel::{Isa, Kernel};
 pub use net::{MAX_GRID_LEVELS, RbfNet};

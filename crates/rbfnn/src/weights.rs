@@ -237,6 +237,50 @@ impl<S: Storage> WeightBlock<S> {
         Ok(())
     }
 
+    /// [`WeightBlock::predict_adapt`] out of place, a *staged* step: `out[i] = w_iᵀ φ` with
+    /// this block's weights, and the weights after the step written to `next` (a shadow of
+    /// the same shape, whose values on entry are not read), in the same single pass; this
+    /// block is unchanged. `next` then equals, bit for bit, what [`WeightBlock::adapt`] makes
+    /// of a copy of this block (its instruction set included), so a caller that must be able
+    /// to drop the step (e.g. when the rest of a control step fails) commits it by swapping
+    /// the two, `core::mem::swap(&mut block, &mut next)`: O(1) for heap ([`AlignedVec`]) or
+    /// borrowed storage, which swap their pointers, not their values.
+    ///
+    /// # Errors
+    /// As [`WeightBlock::predict_adapt`], plus [`RbfError::LengthMismatch`] for a `next` of
+    /// another shape. On error neither block has changed.
+    pub fn predict_adapt_into<T: Storage>(
+        &self,
+        phi: &[f64],
+        signals: &[f64],
+        law: &AdaptLaw,
+        dt: f64,
+        out: &mut [f64],
+        next: &mut WeightBlock<T>,
+    ) -> Result<(), RbfError> {
+        self.check_step(phi, signals, law, dt)?;
+        check_len("out", self.outputs, out.len())?;
+        self.check_shadow(next)?;
+        self.check_phi(phi)?;
+        let step = law.step(dt);
+        let mut io = Shadow::new(self, next);
+        dispatch!(self.kernel, |s| step_with(
+            s,
+            &mut io,
+            phi,
+            signals,
+            &step,
+            Some(&mut *out)
+        ));
+        Ok(())
+    }
+
+    /// `next` has this block's shape (outputs, then nodes).
+    pub(crate) fn check_shadow<T: Storage>(&self, next: &WeightBlock<T>) -> Result<(), RbfError> {
+        check_len("shadow outputs", self.outputs, next.outputs)?;
+        check_len("shadow nodes", self.nodes, next.nodes)
+    }
+
     /// Everything [`WeightBlock::adapt`] checks except `φ`'s values.
     pub(crate) fn check_step(
         &self,
@@ -275,131 +319,215 @@ impl<S: Storage> WeightBlock<S> {
         step: &Step<'_>,
         out: Option<&mut [f64]>,
     ) {
-        dispatch!(self.kernel, |s| self.step_with(s, phi, signals, step, out));
+        dispatch!(self.kernel, |s| step_with(s, self, phi, signals, step, out));
+    }
+}
+
+/// Where a weight step reads the weights and writes the update: one block in place
+/// ([`WeightBlock`] itself), or a block into a shadow of the same shape ([`Shadow`]: a staged
+/// step, the source unchanged). Both run the same pass ([`ops::weight_pass`]).
+pub(crate) trait BlockIo {
+    /// One row as the pass takes it.
+    type Row<'r>: ops::WeightRow<'r>
+    where
+        Self: 'r;
+
+    /// The scale of the weights on entry (`w = scale · v`).
+    fn scale(&self) -> f64;
+
+    /// Sets the scale of the updated weights.
+    fn set_scale(&mut self, scale: f64);
+
+    /// The rows, in output order (the source's values on entry, the destination's place).
+    fn rows(&mut self) -> impl ExactSizeIterator<Item = Self::Row<'_>>;
+}
+
+impl<S: Storage> BlockIo for WeightBlock<S> {
+    type Row<'r>
+        = &'r mut [f64]
+    where
+        S: 'r;
+
+    #[inline(always)]
+    fn scale(&self) -> f64 {
+        self.scale
     }
 
-    /// [`WeightBlock::step_unchecked`] with the vector operations of `s`, for callers
-    /// already inside [`dispatch!`] (the fused step of [`crate::RbfNet::predict_adapt`]).
     #[inline(always)]
-    pub(crate) fn step_with<V: Simd>(
-        &mut self,
-        s: V,
-        phi: &[f64],
-        signals: &[f64],
-        step: &Step<'_>,
-        mut out: Option<&mut [f64]>,
-    ) {
-        match *step {
-            Step::Uniform(c) => self.uniform_step(s, phi, signals, c, out),
-            Step::PerNode { law, gamma, dt } => {
-                if let Some(out) = out.as_deref_mut() {
-                    out.fill(0.0);
-                }
-                NodeChunk::for_each(
-                    law,
-                    gamma,
-                    dt,
-                    phi,
-                    #[inline(always)]
-                    |chunk| self.chunk_step(s, chunk, phi, signals, out.as_deref_mut()),
-                );
-            }
-        }
+    fn set_scale(&mut self, scale: f64) {
+        self.scale = scale;
     }
 
-    /// A scalar-gain step `w ← d·w − h·φ s_i`, predictions (pre-update) into `out`. With
-    /// `scale' = d·scale` in [`SCALE_RANGE`], the decay goes to the scale and each stored
-    /// vector takes one fused multiply-add, `v_i ← v_i − (h s_i / scale')·φ`; otherwise the
-    /// scale is folded in, `v_i ← scale'·v_i − h s_i·φ` with `scale ← 1` (also the path for
-    /// `d ≤ 0`, which forward Euler gives when `Γσ dt ≥ 1`).
     #[inline(always)]
-    fn uniform_step<V: Simd>(
-        &mut self,
-        s: V,
-        phi: &[f64],
-        signals: &[f64],
-        c: StepCoefficients,
-        mut out: Option<&mut [f64]>,
-    ) {
-        let before = self.scale;
-        let after = c.decay * before;
+    fn rows(&mut self) -> impl ExactSizeIterator<Item = &mut [f64]> {
         // `max(1)`: a block of zero nodes has no weights to visit (`chunks` needs a size).
-        let rows = self.v.as_mut().chunks_exact_mut(self.nodes.max(1));
-        // `i < outputs`, which is `out.len()` and `signals.len()` (checked by the callers).
-        let mut emit = |i, y| {
-            if let Some(o) = out.as_deref_mut().and_then(|out| out.get_mut(i)) {
-                *o = before * y;
+        self.v.as_mut().chunks_exact_mut(self.nodes.max(1))
+    }
+}
+
+/// A staged step's blocks: the weights are read from `from` and the update written to `to`,
+/// of the same shape (checked by the callers), which takes `from`'s instruction set.
+pub(crate) struct Shadow<'a, S: Storage, T: Storage> {
+    from: &'a WeightBlock<S>,
+    to: &'a mut WeightBlock<T>,
+}
+
+impl<'a, S: Storage, T: Storage> Shadow<'a, S, T> {
+    /// `from` stepped into `to` (whose shape the caller has checked).
+    #[inline(always)]
+    pub(crate) fn new(from: &'a WeightBlock<S>, to: &'a mut WeightBlock<T>) -> Self {
+        to.kernel = from.kernel;
+        Self { from, to }
+    }
+}
+
+impl<S: Storage, T: Storage> BlockIo for Shadow<'_, S, T> {
+    type Row<'r>
+        = (&'r [f64], &'r mut [f64])
+    where
+        Self: 'r;
+
+    #[inline(always)]
+    fn scale(&self) -> f64 {
+        self.from.scale
+    }
+
+    #[inline(always)]
+    fn set_scale(&mut self, scale: f64) {
+        self.to.scale = scale;
+    }
+
+    #[inline(always)]
+    fn rows(&mut self) -> impl ExactSizeIterator<Item = (&[f64], &mut [f64])> {
+        let nodes = self.from.nodes.max(1);
+        self.from
+            .v
+            .as_ref()
+            .chunks_exact(nodes)
+            .zip(self.to.v.as_mut().chunks_exact_mut(nodes))
+    }
+}
+
+/// [`WeightBlock::step_unchecked`] on `io` with the vector operations of `s`, for callers
+/// already inside [`dispatch!`] (the fused step of [`crate::RbfNet::predict_adapt`]).
+#[inline(always)]
+pub(crate) fn step_with<V: Simd, B: BlockIo>(
+    s: V,
+    io: &mut B,
+    phi: &[f64],
+    signals: &[f64],
+    step: &Step<'_>,
+    mut out: Option<&mut [f64]>,
+) {
+    match *step {
+        Step::Uniform(c) => uniform_step(s, io, phi, signals, c, out),
+        Step::PerNode { law, gamma, dt } => {
+            if let Some(out) = out.as_deref_mut() {
+                out.fill(0.0);
             }
-        };
-        let signal = |i: usize| signals.get(i).copied().unwrap_or(0.0);
-        if SCALE_RANGE.contains(&after.abs()) {
-            let h = c.step / after;
-            self.scale = after;
-            ops::weight_pass(
-                s,
-                rows,
+            NodeChunk::for_each(
+                law,
+                gamma,
+                dt,
                 phi,
-                [],
                 #[inline(always)]
-                |i| -h * signal(i),
-                #[inline(always)]
-                |v, p, [], drive| s.mul_add(p, drive, v),
-                &mut emit,
-            );
-        } else {
-            let decay = s.splat(after);
-            self.scale = 1.0;
-            ops::weight_pass(
-                s,
-                rows,
-                phi,
-                [],
-                #[inline(always)]
-                |i| -c.step * signal(i),
-                #[inline(always)]
-                |v, p, [], drive| s.mul_add(p, drive, s.mul(v, decay)),
-                &mut emit,
+                |chunk| chunk_step(s, io, chunk, phi, signals, out.as_deref_mut()),
             );
         }
     }
+}
 
-    /// The per-node (diagonal-gain) update of the nodes of `chunk`, predictions added to
-    /// `out` (zeroed by the caller before the first chunk). The decay differs per node, so
-    /// the scale stays and the drive is divided by it: `v_ik ← d_k·v_ik − h_k φ_k (s_i / scale)`.
-    #[inline(always)]
-    pub(crate) fn chunk_step<V: Simd>(
-        &mut self,
-        s: V,
-        chunk: &NodeChunk,
-        phi: &[f64],
-        signals: &[f64],
-        mut out: Option<&mut [f64]>,
-    ) {
-        // `start..end` is within `nodes` (a chunk of `phi`, which has `nodes` values: checked
-        // by the callers), and `i < outputs`, which is `out.len()` and `signals.len()`.
-        let range = chunk.start..chunk.end;
-        let scale = self.scale;
+/// A scalar-gain step `w ← d·w − h·φ s_i`, predictions (pre-update) into `out`. With
+/// `scale' = d·scale` in [`SCALE_RANGE`], the decay goes to the scale and each stored
+/// vector takes one fused multiply-add, `v_i ← v_i − (h s_i / scale')·φ`; otherwise the
+/// scale is folded in, `v_i ← scale'·v_i − h s_i·φ` with `scale ← 1` (also the path for
+/// `d ≤ 0`, which forward Euler gives when `Γσ dt ≥ 1`).
+#[inline(always)]
+fn uniform_step<V: Simd, B: BlockIo>(
+    s: V,
+    io: &mut B,
+    phi: &[f64],
+    signals: &[f64],
+    c: StepCoefficients,
+    mut out: Option<&mut [f64]>,
+) {
+    let before = io.scale();
+    let after = c.decay * before;
+    // `i < outputs`, which is `out.len()` and `signals.len()` (checked by the callers).
+    let mut emit = |i, y| {
+        if let Some(o) = out.as_deref_mut().and_then(|out| out.get_mut(i)) {
+            *o = before * y;
+        }
+    };
+    let signal = |i: usize| signals.get(i).copied().unwrap_or(0.0);
+    if SCALE_RANGE.contains(&after.abs()) {
+        let h = c.step / after;
+        io.set_scale(after);
         ops::weight_pass(
             s,
-            self.v.as_mut().chunks_exact_mut(self.nodes.max(1)).map(
-                #[inline(always)]
-                |v| v.get_mut(range.clone()).unwrap_or_default(),
-            ),
-            phi.get(range.clone()).unwrap_or_default(),
-            // Cut to the chunk's length by `weight_pass`.
-            [&chunk.decay, &chunk.g],
+            io.rows(),
+            phi,
+            [],
             #[inline(always)]
-            |i| signals.get(i).copied().unwrap_or(0.0) / scale,
+            |i| -h * signal(i),
             #[inline(always)]
-            |v, _, [d, g], signal| s.mul_add(g, signal, s.mul(v, d)),
+            |v, p, [], drive| s.mul_add(p, drive, v),
+            &mut emit,
+        );
+    } else {
+        let decay = s.splat(after);
+        io.set_scale(1.0);
+        ops::weight_pass(
+            s,
+            io.rows(),
+            phi,
+            [],
             #[inline(always)]
-            |i, y| {
-                if let Some(o) = out.as_deref_mut().and_then(|out| out.get_mut(i)) {
-                    *o += scale * y;
-                }
-            },
+            |i| -c.step * signal(i),
+            #[inline(always)]
+            |v, p, [], drive| s.mul_add(p, drive, s.mul(v, decay)),
+            &mut emit,
         );
     }
+}
+
+/// The per-node (diagonal-gain) update of the nodes of `chunk`, predictions added to
+/// `out` (zeroed by the caller before the first chunk). The decay differs per node, so
+/// the scale stays and the drive is divided by it: `v_ik ← d_k·v_ik − h_k φ_k (s_i / scale)`.
+#[inline(always)]
+pub(crate) fn chunk_step<V: Simd, B: BlockIo>(
+    s: V,
+    io: &mut B,
+    chunk: &NodeChunk,
+    phi: &[f64],
+    signals: &[f64],
+    mut out: Option<&mut [f64]>,
+) {
+    // `start..end` is within `nodes` (a chunk of `phi`, which has `nodes` values: checked
+    // by the callers), and `i < outputs`, which is `out.len()` and `signals.len()`.
+    let range = chunk.start..chunk.end;
+    let scale = io.scale();
+    io.set_scale(scale);
+    ops::weight_pass(
+        s,
+        io.rows().map(
+            #[inline(always)]
+            |v| ops::WeightRow::sub(v, range.clone()),
+        ),
+        phi.get(range.clone()).unwrap_or_default(),
+        // Cut to the chunk's length by `weight_pass`.
+        [&chunk.decay, &chunk.g],
+        #[inline(always)]
+        |i| signals.get(i).copied().unwrap_or(0.0) / scale,
+        #[inline(always)]
+        |v, _, [d, g], signal| s.mul_add(g, signal, s.mul(v, d)),
+        #[inline(always)]
+        |i, y| {
+            if let Some(o) = out.as_deref_mut().and_then(|out| out.get_mut(i)) {
+                *o += scale * y;
+            }
+        },
+    );
 }
 
 /// The coefficients of a diagonal-gain step for one chunk of nodes `start..end`, computed

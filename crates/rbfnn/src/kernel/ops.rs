@@ -170,7 +170,7 @@ const BLOCK: usize = 2 * MAX_LANES;
 
 /// Where a vector of [`walk_vectors`] starts.
 #[derive(Clone, Copy)]
-enum At {
+pub(crate) enum At {
     /// Offset `.1` in block `.0` of [`BLOCK`] values: callers index `as_chunks` arrays,
     /// whose lengths the compiler knows, so the main loop carries no bounds checks.
     Block(usize, usize),
@@ -262,17 +262,193 @@ const fn rows_per_pass<S: Simd>() -> usize {
     if S::LANES >= 8 { 5 } else { 4 }
 }
 
+/// A weight row as [`weight_pass`] takes it: one slice updated in place (`&mut [f64]`), or a
+/// source row that is only read and a destination row that receives the update
+/// (`(&[f64], &mut [f64])`, a staged step: the source keeps its weights). Both go through
+/// the same pass, so the two give the same bits.
+pub(crate) trait WeightRow<'w>: Default {
+    /// The row cut to the pass's length, as [`Group::run`] walks it.
+    type Cut: CutRow;
+
+    /// Values `range` of the row (empty if it is not within the row).
+    fn sub(self, range: core::ops::Range<usize>) -> Self;
+
+    /// The first `n` values, in whole blocks of [`BLOCK`] and the rest; the row holds at least
+    /// `n` values (the callers' rows have the block's node count, checked).
+    fn cut(self, n: usize) -> Self::Cut;
+}
+
+/// A row of a [`weight_pass`] cut to its length ([`WeightRow::cut`]): where the weights on
+/// entry are read and the updated ones written, vector by vector.
+pub(crate) trait CutRow: Default {
+    /// The vector at `at` of the weights on entry.
+    fn load<S: Simd>(&self, s: S, at: At) -> S::V;
+    /// Writes the updated vector at `at`.
+    fn store<S: Simd>(&mut self, s: S, at: At, v: S::V);
+    /// The partial last vector, from `tail` in the rest: the weights on entry zero-padded.
+    fn load_tail<S: Simd>(&self, s: S, tail: usize) -> S::V;
+    /// Writes the lanes of the updated partial last vector that are in the row.
+    fn store_tail<S: Simd>(&mut self, s: S, tail: usize, v: S::V);
+}
+
+/// One row read and written in place: its whole blocks and the rest.
+#[derive(Default)]
+pub(crate) struct InPlace<'w>(&'w mut [[f64; BLOCK]], &'w mut [f64]);
+
+/// A source row read and a destination row of the same length written: blocks and rest of
+/// each.
+#[derive(Default)]
+pub(crate) struct Staged<'w> {
+    from: (&'w [[f64; BLOCK]], &'w [f64]),
+    to: InPlace<'w>,
+}
+
+impl<'w> WeightRow<'w> for &'w mut [f64] {
+    type Cut = InPlace<'w>;
+
+    #[inline(always)]
+    fn sub(self, range: core::ops::Range<usize>) -> Self {
+        self.get_mut(range).unwrap_or_default()
+    }
+
+    #[inline(always)]
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "the row holds at least `n` values (the callers' rows have the block's \
+                  nodes, checked); slicing to `n` lets the compiler drop the bounds checks of \
+                  the loop"
+    )]
+    fn cut(self, n: usize) -> InPlace<'w> {
+        let (blocks, rest) = self[..n].as_chunks_mut::<BLOCK>();
+        InPlace(blocks, rest)
+    }
+}
+
+impl<'w> WeightRow<'w> for (&'w [f64], &'w mut [f64]) {
+    type Cut = Staged<'w>;
+
+    #[inline(always)]
+    fn sub(self, range: core::ops::Range<usize>) -> Self {
+        (
+            self.0.get(range.clone()).unwrap_or_default(),
+            self.1.sub(range),
+        )
+    }
+
+    #[inline(always)]
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "both rows hold at least `n` values (the callers' rows have the blocks' \
+                  nodes, checked equal); slicing to `n` lets the compiler drop the bounds \
+                  checks of the loop"
+    )]
+    fn cut(self, n: usize) -> Staged<'w> {
+        Staged {
+            from: self.0[..n].as_chunks::<BLOCK>(),
+            to: self.1.cut(n),
+        }
+    }
+}
+
+impl CutRow for InPlace<'_> {
+    #[inline(always)]
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "`at` is a whole vector of the row's length (`walk_vectors`): a whole block, \
+                  or an offset of the rest"
+    )]
+    fn load<S: Simd>(&self, s: S, at: At) -> S::V {
+        s.load(match at {
+            At::Block(b, o) => &self.0[b][o..],
+            At::Rest(i) => &self.1[i..],
+        })
+    }
+
+    #[inline(always)]
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "`at` is a whole vector of the row's length, as in `load`"
+    )]
+    fn store<S: Simd>(&mut self, s: S, at: At, v: S::V) {
+        s.store(
+            match at {
+                At::Block(b, o) => &mut self.0[b][o..],
+                At::Rest(i) => &mut self.1[i..],
+            },
+            v,
+        );
+    }
+
+    #[inline(always)]
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "`tail ≤` the rest's length (`walk_vectors`)"
+    )]
+    fn load_tail<S: Simd>(&self, s: S, tail: usize) -> S::V {
+        s.load(&pad(&self.1[tail..]))
+    }
+
+    #[inline(always)]
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "`tail ≤` the rest's length, which is under `MAX_LANES` from `tail` on"
+    )]
+    fn store_tail<S: Simd>(&mut self, s: S, tail: usize, v: S::V) {
+        let w = &mut self.1[tail..];
+        let mut tmp = [0.0; MAX_LANES];
+        s.store(&mut tmp, v);
+        let m = w.len();
+        w.copy_from_slice(&tmp[..m]);
+    }
+}
+
+impl CutRow for Staged<'_> {
+    #[inline(always)]
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "`at` is a whole vector of the row's length (`walk_vectors`), which the \
+                  source has as the destination does"
+    )]
+    fn load<S: Simd>(&self, s: S, at: At) -> S::V {
+        s.load(match at {
+            At::Block(b, o) => &self.from.0[b][o..],
+            At::Rest(i) => &self.from.1[i..],
+        })
+    }
+
+    #[inline(always)]
+    fn store<S: Simd>(&mut self, s: S, at: At, v: S::V) {
+        self.to.store(s, at, v);
+    }
+
+    #[inline(always)]
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "`tail ≤` the rest's length (`walk_vectors`)"
+    )]
+    fn load_tail<S: Simd>(&self, s: S, tail: usize) -> S::V {
+        s.load(&pad(&self.from.1[tail..]))
+    }
+
+    #[inline(always)]
+    fn store_tail<S: Simd>(&mut self, s: S, tail: usize, v: S::V) {
+        self.to.store_tail(s, tail, v);
+    }
+}
+
 /// The fused predict + adapt of a weight block: for every row `w_r` (each of `phi.len()`
 /// values), `emit(r, Σ_k w_rk φ_k)` with the weights on entry (summed as [`dot`] sums), and,
 /// vector by vector, `w_r ← update(w_r, φ, ins, c_r)` with `c_r = splat(row_coef(r))` and
 /// `ins` the matching vectors of the per-node inputs (each at least `phi.len()` long).
 ///
 /// One pass over the weights, reading each `w` vector once; rows go in groups of
-/// [`rows_per_pass`] that share every load of `φ` and `ins`.
+/// [`rows_per_pass`] that share every load of `φ` and `ins`. The rows ([`WeightRow`]) are
+/// updated in place or written to a destination (the source then unchanged): the same
+/// operations in the same order either way.
 #[inline(always)]
-pub(crate) fn weight_pass<'w, S: Simd, const N: usize>(
+pub(crate) fn weight_pass<'w, S: Simd, W: WeightRow<'w>, const N: usize>(
     s: S,
-    rows: impl ExactSizeIterator<Item = &'w mut [f64]>,
+    rows: impl ExactSizeIterator<Item = W>,
     phi: &[f64],
     ins: [&[f64]; N],
     row_coef: impl Fn(usize) -> f64,
@@ -301,11 +477,11 @@ pub(crate) fn weight_pass<'w, S: Simd, const N: usize>(
     while rows.len() > 0 {
         let coef = |j| row_coef(first + j);
         let y: &[f64] = match rows.len().min(rows_per_pass::<S>()) {
-            1 => &group.run::<1>(&mut rows, coef),
-            2 => &group.run::<2>(&mut rows, coef),
-            3 => &group.run::<3>(&mut rows, coef),
-            4 => &group.run::<4>(&mut rows, coef),
-            _ => &group.run::<5>(&mut rows, coef),
+            1 => &group.run::<W, 1>(&mut rows, coef),
+            2 => &group.run::<W, 2>(&mut rows, coef),
+            3 => &group.run::<W, 3>(&mut rows, coef),
+            4 => &group.run::<W, 4>(&mut rows, coef),
+            _ => &group.run::<W, 5>(&mut rows, coef),
         };
         for (j, &y) in y.iter().enumerate() {
             emit(first + j, y);
@@ -323,9 +499,6 @@ struct Group<'a, S: Simd, const N: usize, U> {
     update: &'a U,
 }
 
-/// One row of a group: its whole blocks and the rest.
-type Row<'w> = (&'w mut [[f64; BLOCK]], &'w mut [f64]);
-
 impl<S: Simd, const N: usize, U> Group<'_, S, N, U>
 where
     U: Fn(S::V, S::V, [S::V; N], S::V) -> S::V,
@@ -339,23 +512,23 @@ where
     #[inline(always)]
     #[expect(
         clippy::indexing_slicing,
-        reason = "`weight_pass`'s callers pass rows of at least `phi.len()` values (the \
-                  block's nodes, checked), cut to it here, as the inputs are by `weight_pass`; \
-                  `walk_vectors` gives the whole vectors of that length: whole blocks, offsets \
-                  of the rests, the partial vector at `tail ≤` their length; `u < 2`"
+        reason = "`walk_vectors` gives the whole vectors of `phi.len()` values, to which the \
+                  inputs are cut by `weight_pass` and the rows by `WeightRow::cut`: whole \
+                  blocks, offsets of the rests, the partial vector at `tail ≤` their length; \
+                  `u < 2`"
     )]
-    fn run<'w, const R: usize>(
+    fn run<'w, W: WeightRow<'w>, const R: usize>(
         &self,
-        rows: &mut impl Iterator<Item = &'w mut [f64]>,
+        rows: &mut impl Iterator<Item = W>,
         coef: impl Fn(usize) -> f64,
     ) -> [f64; R] {
         let (s, n) = (self.s, self.phi.len());
-        let mut w: [Row<'w>; R] = core::array::from_fn(|_| (&mut [][..], &mut [][..]));
-        // Every row sliced to `n` (the caller passes at least `R` rows; a missing one would
-        // panic here), so the compiler knows all have `phi`'s blocks: no bounds checks in
-        // the loop.
+        let mut w: [W::Cut; R] = core::array::from_fn(|_| W::Cut::default());
+        // Every row cut to `n` (the caller passes at least `R` rows; a missing one would
+        // panic in the cut), so the compiler knows all have `phi`'s blocks: no bounds checks
+        // in the loop.
         for w in &mut w {
-            *w = rows.next().unwrap_or_default()[..n].as_chunks_mut::<BLOCK>();
+            *w = rows.next().unwrap_or_default().cut(n);
         }
         let mut c = [s.splat(0.0); R];
         for (j, c) in c.iter_mut().enumerate() {
@@ -383,17 +556,10 @@ where
                 // waits for it (4K aliasing).
                 let mut old = [s.splat(0.0); R];
                 for (old, w) in old.iter_mut().zip(w.iter()) {
-                    *old = s.load(match at {
-                        At::Block(b, o) => &w.0[b][o..],
-                        At::Rest(i) => &w.1[i..],
-                    });
+                    *old = w.load(s, at);
                 }
                 for (((w, acc), &c), &old) in w.iter_mut().zip(&mut acc).zip(&c).zip(&old) {
-                    let w = match at {
-                        At::Block(b, o) => &mut w.0[b][o..],
-                        At::Rest(i) => &mut w.1[i..],
-                    };
-                    s.store(w, self.vector(old, p, x, c, &mut acc[u]));
+                    w.store(s, at, self.vector(old, p, x, c, &mut acc[u]));
                 }
             },
         );
@@ -405,12 +571,8 @@ where
             }
             let p = s.load(&pad(&p_rest[tail..]));
             for ((w, acc), &c) in w.iter_mut().zip(&mut acc).zip(&c) {
-                let w = &mut w.1[tail..];
-                let mut tmp = [0.0; MAX_LANES];
-                let new = self.vector(s.load(&pad(w)), p, x, c, &mut acc[0]);
-                s.store(&mut tmp, new);
-                let m = w.len();
-                w.copy_from_slice(&tmp[..m]);
+                let new = self.vector(w.load_tail(s, tail), p, x, c, &mut acc[0]);
+                w.store_tail(s, tail, new);
             }
         }
         let mut y = [0.0; R];
