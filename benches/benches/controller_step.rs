@@ -2,8 +2,8 @@
 //! the paper's SEA plant and on the rigid arm, beside the network's own predict-and-adapt
 //! step (the fused `RbfNet::predict_adapt` with the law's adaptation law, signals and
 //! weights) measured in the same run: the NN law's step should cost at most 1.3× its network.
-//! The NN compensation as the controller stages it (`estimate`, then `adapt` at commit) is
-//! timed alone too, so the step splits into the network's share and the rest of the law.
+//! The NN compensation as the controller stages it (`estimate_staged`, then `adapt` at
+//! commit) is timed alone too, so the step splits into the network's share and the rest of the law.
 //! Ids: `controller_step/{model,nn}_{sea,rigid}`, `controller_step/network_predict_adapt`,
 //! `controller_step/nn_staged_compensation`.
 //!
@@ -251,16 +251,20 @@ fn network_step(nn: &NnCompensation<2, 9>, inputs: Vec<NetworkInput>) -> Call {
     })
 }
 
-/// The NN compensation as the controller stages it: `estimate` (changing only the scratch),
-/// then `adapt` with the same signal as [`network_step`] (what the commit stage does).
+/// The NN compensation as the controller stages it: `estimate_staged` (the prediction and
+/// the update into the scratch's shadow weights in one pass, the weights unchanged), then
+/// `adapt` with the same signal as [`network_step`] (what the commit stage does: the shadow
+/// swapped in).
 fn staged_compensation(mut nn: NnCompensation<2, 9>, inputs: Vec<NetworkInput>) -> Call {
     let mut scratch = nn.scratch();
     let mut k = 0;
     Box::new(move || {
         let (input, _, s) = &inputs[k % inputs.len()];
         k += 1;
-        let estimate = nn.estimate(black_box(input), &mut scratch).expect("valid");
         let adaptation = Adaptation { signal: *s, dt: DT };
+        let estimate = nn
+            .estimate_staged(black_box(input), &adaptation, &mut scratch)
+            .expect("valid");
         nn.adapt(&adaptation, &mut scratch).expect("valid");
         black_box(estimate.h);
     })

@@ -11,11 +11,14 @@
 //!    on exact measurements is the law alone;
 //! 3. **signals**: the reference the law tracks (soft start), the link signals `e, ė, A, Ȧ, z`
 //!    and this sample's link gain;
-//! 4. **compensation**: `h = M Ȧ + C A + G` from the model or the network, changing nothing;
+//! 4. **compensation**: `h = M Ȧ + C A + G` from the model or the network, changing nothing
+//!    (where the adaptation signal is already known, the network's update is computed with
+//!    the estimate, in one pass, and held in the scratch: [`LinkCompensation::estimate_staged`]);
 //! 5. **law**: the command, the adaptation signal and the state after the step
 //!    ([`crate::law`]);
-//! 6. **commit**: the output check and limit, then the network's adaptation and the new
-//!    state, applied only when everything before has succeeded.
+//! 6. **commit**: the output check and limit, then the network's adaptation (the staged
+//!    update swapped in, or computed now) and the new state, applied only when everything
+//!    before has succeeded.
 //!
 //! An error in any stage leaves the controller (network weights included) exactly as it was.
 
@@ -241,12 +244,20 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         // estimate, signals
         let stage = self.sensed(sample, r, dt)?;
         self.law.check(&stage.m)?;
-        // compensation
-        let compensation = self
-            .compensation
-            .estimate(&stage.link.input, &mut self.scratch)?;
-        // law
+        // compensation: with the adaptation staged in the scratch where its signal is already
+        // known (one pass over the weights; commit swaps it in), else the estimate alone
         let signals = stage.signals(dt);
+        let compensation = match self.law.early_adaptation(&signals, &self.state.actuator) {
+            Some(signal) => self.compensation.estimate_staged(
+                &stage.link.input,
+                &Adaptation { signal, dt },
+                &mut self.scratch,
+            ),
+            None => self
+                .compensation
+                .estimate(&stage.link.input, &mut self.scratch),
+        }?;
+        // law
         let step = self
             .law
             .step(&signals, &compensation, &self.state.actuator)?;

@@ -2,16 +2,21 @@
 //! the step commits. A step that fails after the network was evaluated (a command that
 //! overflows) leaves the weights and every other state as they were; the network stepped
 //! alone, as the law steps it, gives the fused step's predictions and weights (its `Ĉ` rows
-//! driven by the `A` of the step before).
+//! driven by the `A` of the step before). Staging the update with the estimate
+//! (`estimate_staged`, what the controller does where the signal is known before the
+//! estimate) gives the same commands and weights, bit for bit, as estimating and then
+//! adapting.
 
 mod common;
 
 use impedance_ctrl::{
-    Adaptation, ControlError, Form, ImpedanceController, Learning, LinkCompensation, Measurement,
-    NnCompensation, Reference,
+    Adaptation, CompensationInput, ControlError, Estimate, Form, ImpedanceController, JointSpace,
+    Learning, LinkCompensation, Measurement, NnCompensation, NnConfig, NnCoordinates, NnInputScale,
+    Reference,
 };
 use nalgebra::Vector2;
 use rbfnn::BlockStep;
+use sea_dynamics::{FreeSpace, Wall};
 
 fn sample(k: usize) -> (Measurement<2>, Reference<2>) {
     let m = common::rigid_line_sample(k, Vector2::new(0.0, 1.0));
@@ -119,4 +124,168 @@ fn the_network_stepped_alone_is_the_fused_step() {
         assert_eq!(nn.weights(), &fused, "step {k}");
     }
     assert!(nn.weight_norms().iter().all(|&n| n > 0.0));
+}
+
+/// `L` without its staging: the trait's default `estimate_staged` (the estimate alone), so
+/// the controller adapts in a second pass at commit, as before staging.
+#[derive(Debug, Clone)]
+struct Unstaged<L>(L);
+
+impl<L: LinkCompensation<2>> LinkCompensation<2> for Unstaged<L> {
+    type Scratch = L::Scratch;
+
+    fn scratch(&self) -> L::Scratch {
+        self.0.scratch()
+    }
+
+    fn estimate(
+        &self,
+        input: &CompensationInput<2>,
+        scratch: &mut L::Scratch,
+    ) -> Result<Estimate<2>, ControlError> {
+        self.0.estimate(input, scratch)
+    }
+
+    fn adapt(
+        &mut self,
+        adaptation: &Adaptation<2>,
+        scratch: &mut L::Scratch,
+    ) -> Result<(), ControlError> {
+        self.0.adapt(adaptation, scratch)
+    }
+
+    fn learning(&self) -> Option<&dyn Learning> {
+        self.0.learning()
+    }
+}
+
+fn weight_bits(nn: &NnCompensation<2, 9>) -> Vec<u64> {
+    nn.weights().iter().map(f64::to_bits).collect()
+}
+
+/// Every law (consistent and literal, SEA and rigid), in free space and against the wall, with
+/// the network in the law's and in the joint coordinates: the staged controller and the
+/// unstaged one end in the same state and with the same weights, bit for bit.
+#[test]
+fn the_staged_controller_steps_as_the_unstaged_one() {
+    let reference = |t: f64| Reference {
+        q: Vector2::new(0.8 + 0.05 * t.sin(), 0.35 + 0.05 * t.cos()),
+        qd: Vector2::new(0.05 * t.cos(), -0.05 * t.sin()),
+        qdd: Vector2::new(-0.05 * t.sin(), -0.05 * t.cos()),
+    };
+    let x0 = Vector2::new(0.8, 0.3);
+    for form in [Form::Consistent, Form::Literal] {
+        for sea in [true, false] {
+            let law = common::config(form, sea).validate::<2>().unwrap();
+            let what = format!("{form:?}, sea {sea}");
+            let nn = NnCompensation::<2, 9>::new(&common::nn_config()).unwrap();
+            let mut staged = ImpedanceController::new(law, nn.clone());
+            let mut unstaged = ImpedanceController::new(law, Unstaged(nn));
+            let a = common::run(&mut staged, Wall::paper(), x0, reference, 0.6);
+            let b = common::run(&mut unstaged, Wall::paper(), x0, reference, 0.6);
+            assert_eq!(
+                a.final_x.map(f64::to_bits),
+                b.final_x.map(f64::to_bits),
+                "{what}"
+            );
+            assert_eq!(a.max_command.to_bits(), b.max_command.to_bits(), "{what}");
+            assert_eq!(
+                weight_bits(staged.compensation()),
+                weight_bits(&unstaged.compensation().0),
+                "{what}"
+            );
+            assert!(staged.compensation().weight_norms()[2] > 0.0, "{what}");
+            // In joint coordinates (the signal mapped by J⁻¹ before staging).
+            let joint_nn = NnCompensation::<2, 9>::new(
+                &common::nn_config()
+                    .with_coordinates(NnCoordinates::Joint)
+                    .with_scale(NnInputScale::default().with_position(vec![0.3, 1.2], 1.5)),
+            )
+            .unwrap();
+            let joints = JointSpace::new(common::task(), joint_nn);
+            let mut staged = ImpedanceController::new(law, joints.clone());
+            let mut unstaged = ImpedanceController::new(law, Unstaged(joints));
+            let a = common::run(&mut staged, FreeSpace, x0, reference, 0.3);
+            let b = common::run(&mut unstaged, FreeSpace, x0, reference, 0.3);
+            assert_eq!(
+                a.final_x.map(f64::to_bits),
+                b.final_x.map(f64::to_bits),
+                "{what}"
+            );
+            assert_eq!(
+                weight_bits(staged.compensation().inner()),
+                weight_bits(unstaged.compensation().0.inner()),
+                "{what}, joints"
+            );
+        }
+    }
+}
+
+/// The compensation on its own: a staged step is applied only for the request it was staged
+/// with, on the weights it was staged from; any other request, or weights replaced in
+/// between, take the plain update at the last estimate's point.
+#[test]
+fn a_staged_update_applies_only_to_its_own_request() {
+    let cfg: NnConfig = common::nn_config();
+    let mut staged = NnCompensation::<2, 9>::new(&cfg).unwrap();
+    let mut plain = staged.clone();
+    let (mut s_scratch, mut p_scratch) = (staged.scratch(), plain.scratch());
+    for k in 0..120 {
+        let (m, r) = sample(k);
+        let input = CompensationInput {
+            q: m.x,
+            q_dot: m.x_dot,
+            a: r.qd + Vector2::new(k as f64 * 0.002, 0.0),
+            a_dot: r.qdd,
+        };
+        let signal = m.x_dot - r.qd;
+        let asked = Adaptation { signal, dt: 1e-3 };
+        // Every third step commits another signal (or dt) than the one staged.
+        let committed = match k % 3 {
+            0 => asked,
+            1 => Adaptation {
+                signal: signal * 0.5,
+                dt: 1e-3,
+            },
+            _ => Adaptation { signal, dt: 2e-3 },
+        };
+        let h_staged = staged
+            .estimate_staged(&input, &asked, &mut s_scratch)
+            .unwrap()
+            .h;
+        let h_plain = plain.estimate(&input, &mut p_scratch).unwrap().h;
+        assert_eq!(
+            h_staged.map(f64::to_bits),
+            h_plain.map(f64::to_bits),
+            "step {k}"
+        );
+        if k == 60 {
+            // New weights between the estimate and the commit: the staged step is stale.
+            let w = plain.weights().clone();
+            staged.set_weights(w.clone()).unwrap();
+            plain.set_weights(w).unwrap();
+        }
+        staged.adapt(&committed, &mut s_scratch).unwrap();
+        plain.adapt(&committed, &mut p_scratch).unwrap();
+        assert_eq!(weight_bits(&staged), weight_bits(&plain), "step {k}");
+    }
+    // With adaptation off, staging is the estimate alone and the commit changes nothing.
+    staged.set_adapting(false);
+    let before = weight_bits(&staged);
+    let (m, r) = sample(200);
+    let input = CompensationInput {
+        q: m.x,
+        q_dot: m.x_dot,
+        a: r.qd,
+        a_dot: r.qdd,
+    };
+    let asked = Adaptation {
+        signal: m.x_dot - r.qd,
+        dt: 1e-3,
+    };
+    staged
+        .estimate_staged(&input, &asked, &mut s_scratch)
+        .unwrap();
+    staged.adapt(&asked, &mut s_scratch).unwrap();
+    assert_eq!(weight_bits(&staged), before);
 }

@@ -80,6 +80,21 @@ impl<S, const N: usize> JointSpaceScratch<S, N> {
     }
 }
 
+/// The task estimate `h = J⁻ᵀ h_q` (and inertia `J⁻ᵀ M J⁻¹`) of the joint-space `estimate`,
+/// `J⁻¹` kept in `scratch` for the adaptation.
+fn task_estimate<S, const N: usize>(
+    scratch: &mut JointSpaceScratch<S, N>,
+    j_inv: SMatrix<f64, N, N>,
+    estimate: &Estimate<N>,
+) -> Estimate<N> {
+    scratch.j_inv = j_inv;
+    let j_inv_t = j_inv.transpose();
+    Estimate {
+        h: j_inv_t * estimate.h,
+        inertia: estimate.inertia.map(|m| j_inv_t * m * j_inv),
+    }
+}
+
 impl<K, L, const N: usize> LinkCompensation<N> for JointSpace<K, L, N>
 where
     K: InverseKinematics<N> + Clone,
@@ -103,12 +118,26 @@ where
     ) -> Result<Estimate<N>, ControlError> {
         let (joint, j_inv) = self.joint_input(input)?;
         let estimate = self.inner.estimate(&joint, &mut scratch.inner)?;
-        scratch.j_inv = j_inv;
-        let j_inv_t = j_inv.transpose();
-        Ok(Estimate {
-            h: j_inv_t * estimate.h,
-            inertia: estimate.inertia.map(|m| j_inv_t * m * j_inv),
-        })
+        Ok(task_estimate(scratch, j_inv, &estimate))
+    }
+
+    /// As [`JointSpace::estimate`], the inner compensation staging its adaptation driven by
+    /// `J⁻¹ s` (what [`JointSpace::adapt`] asks of it).
+    fn estimate_staged(
+        &self,
+        input: &CompensationInput<N>,
+        adaptation: &Adaptation<N>,
+        scratch: &mut Self::Scratch,
+    ) -> Result<Estimate<N>, ControlError> {
+        let (joint, j_inv) = self.joint_input(input)?;
+        let joint_adaptation = Adaptation {
+            signal: j_inv * adaptation.signal,
+            ..*adaptation
+        };
+        let estimate = self
+            .inner
+            .estimate_staged(&joint, &joint_adaptation, &mut scratch.inner)?;
+        Ok(task_estimate(scratch, j_inv, &estimate))
     }
 
     /// The adaptation of `L` driven by `J⁻¹ s`.

@@ -10,7 +10,9 @@
 //! the buffers one evaluation fills. [`LinkCompensation::estimate`] changes only the scratch;
 //! the weight update of a learning compensation is a separate call,
 //! [`LinkCompensation::adapt`], which the controller makes only once the rest of the step has
-//! succeeded (so an error leaves the weights as they were).
+//! succeeded (so an error leaves the weights as they were). Where the adaptation signal is
+//! known before the estimate, [`LinkCompensation::estimate_staged`] computes the update with
+//! the estimate, into the scratch, and [`LinkCompensation::adapt`] then only applies it.
 
 mod joint_space;
 mod model;
@@ -63,7 +65,8 @@ pub trait LinkCompensation<const N: usize> {
     /// The buffers one evaluation fills (and the adaptation step reads).
     type Scratch: Clone + core::fmt::Debug;
 
-    /// Fresh scratch for this compensation (allocates; made once, outside the loop).
+    /// Fresh scratch for this compensation (allocates; made once, outside the loop). A
+    /// scratch serves the compensation that made it (or the one that last filled it).
     fn scratch(&self) -> Self::Scratch;
 
     /// The estimate at `input`. Changes nothing but `scratch`, which then holds what
@@ -74,9 +77,25 @@ pub trait LinkCompensation<const N: usize> {
         scratch: &mut Self::Scratch,
     ) -> Result<Estimate<N>, ControlError>;
 
+    /// [`LinkCompensation::estimate`], and the adaptation step `adaptation` at `input`
+    /// (the paper's (17)) computed and held in `scratch` ("staged"), for a caller that knows
+    /// the signal before the estimate: [`LinkCompensation::adapt`] with the same request then
+    /// applies it, and the result is that of `estimate` then `adapt`, bit for bit. Changes
+    /// nothing but `scratch`. The default (a fixed model, nothing to adapt) is `estimate`.
+    fn estimate_staged(
+        &self,
+        input: &CompensationInput<N>,
+        adaptation: &Adaptation<N>,
+        scratch: &mut Self::Scratch,
+    ) -> Result<Estimate<N>, ControlError> {
+        let _ = adaptation;
+        self.estimate(input, scratch)
+    }
+
     /// One adaptation step (the paper's (17)) at the point of the last
-    /// [`LinkCompensation::estimate`] into `scratch`. A fixed model has nothing to adapt (the
-    /// default). Fails without changing anything.
+    /// [`LinkCompensation::estimate`] (or [`LinkCompensation::estimate_staged`]) into
+    /// `scratch`; if that staged this very step, it is applied as staged. A fixed model has
+    /// nothing to adapt (the default). Fails without changing anything.
     fn adapt(
         &mut self,
         adaptation: &Adaptation<N>,

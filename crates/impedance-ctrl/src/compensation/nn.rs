@@ -12,8 +12,8 @@
 use alloc::{format, vec, vec::Vec};
 use nalgebra::SVector;
 use rbfnn::{
-    AdaptLaw, BasisBuffer, Centres, Discretisation, Gain, GridAxis, Kernel, RbfNet, WeightBlock,
-    Widths,
+    AdaptLaw, BasisBuffer, Centres, Discretisation, Gain, GridAxis, Kernel, RbfNet, StagedStep,
+    WeightBlock, Widths,
 };
 use sea_dynamics::math::sqrt;
 
@@ -173,6 +173,9 @@ pub struct NnCompensation<const N: usize, const D: usize> {
     /// `A` of the last adaptation step: the factor of the `Ĉ` rows' signals one sample late,
     /// so that it shares no force-noise sample with `z` (see [`LinkCompensation::adapt`]).
     previous_a: Option<SVector<f64, N>>,
+    /// Counts the changes of the weights (adaptation steps, [`NnCompensation::set_weights`],
+    /// [`NnCompensation::with_kernel`]): a step staged at another count is stale.
+    generation: u64,
 }
 
 /// The buffers of one network evaluation ([`LinkCompensation::Scratch`] of
@@ -187,6 +190,35 @@ pub struct NnScratch<const N: usize> {
     predictions: Vec<f64>,
     /// The input of the last estimate (its `A`, `Ȧ` multiply the rows' signals).
     input: Option<CompensationInput<N>>,
+    /// The weights after the adaptation step staged by the last estimate, if it staged one
+    /// ([`LinkCompensation::estimate_staged`]); swapped in by [`LinkCompensation::adapt`].
+    shadow: WeightBlock,
+    /// What the step in `shadow` was staged with.
+    staged: Option<StagedUpdate<N>>,
+}
+
+/// The request and weights a staged update was computed for: [`LinkCompensation::adapt`]
+/// swaps it in only for the same request (bit for bit) on the same weights.
+#[derive(Debug, Clone, Copy)]
+struct StagedUpdate<const N: usize> {
+    adaptation: Adaptation<N>,
+    /// [`NnCompensation`]'s `generation` when staged.
+    generation: u64,
+}
+
+impl<const N: usize> StagedUpdate<N> {
+    /// Whether this is the update `adaptation` asks for on weights of `generation`: the same
+    /// bits of `s` and `dt` (`==` would take `−0` for `0`).
+    fn is_for(&self, adaptation: &Adaptation<N>, generation: u64) -> bool {
+        let staged = &self.adaptation;
+        generation == self.generation
+            && staged.dt.to_bits() == adaptation.dt.to_bits()
+            && staged
+                .signal
+                .iter()
+                .zip(adaptation.signal.iter())
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+    }
 }
 
 /// The stacked rows of `M̂` (`N²`), `Ĉ` (`N²`) and `Ĝ` (`N`) for `N` link coordinates.
@@ -254,6 +286,7 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
             weights: WeightBlock::zeros(2 * N * N + N, nodes),
             net,
             previous_a: None,
+            generation: 0,
         })
     }
 
@@ -266,6 +299,7 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
         Self {
             net: self.net.with_kernel(kernel),
             weights: self.weights.with_kernel(kernel),
+            generation: self.generation.wrapping_add(1),
             ..self
         }
     }
@@ -288,7 +322,8 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
     }
 
     /// Replaces the weights (e.g. to replay a run with frozen final weights, or to start from
-    /// a fit), laid out as [`NnCompensation::weights`].
+    /// a fit), laid out as [`NnCompensation::weights`]. They run on the network's instruction
+    /// set ([`NnCompensation::with_kernel`]), whatever `weights` was made with.
     pub fn set_weights(&mut self, weights: WeightBlock) -> Result<(), ControlError> {
         let (nodes, outputs) = (self.net.nodes(), 2 * N * N + N);
         if weights.nodes() != nodes || weights.outputs() != outputs {
@@ -297,7 +332,8 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
                 format!("must be {outputs} outputs (M, C, G stacked) × {nodes} nodes"),
             ));
         }
-        self.weights = weights;
+        self.weights = weights.with_kernel(self.net.kernel());
+        self.generation = self.generation.wrapping_add(1);
         Ok(())
     }
 
@@ -354,6 +390,29 @@ fn fill_signals<const N: usize>(
     }
 }
 
+/// `h = M̂ Ȧ + Ĉ A + Ĝ` from the stacked predictions, N at a time: the N rows of `M̂` (times
+/// `Ȧ`), of `Ĉ` (times `A`), then `Ĝ`.
+fn link_estimate<const N: usize>(input: &CompensationInput<N>, predictions: &[f64]) -> Estimate<N> {
+    let mut h = SVector::<f64, N>::zeros();
+    let mut blocks = predictions.chunks_exact(N);
+    for factor in factors(input) {
+        match factor {
+            Some(v) => {
+                for (hi, row) in h.iter_mut().zip(blocks.by_ref().take(N)) {
+                    *hi += row.iter().zip(v.iter()).map(|(p, vj)| p * vj).sum::<f64>();
+                }
+            }
+            None => {
+                let g = blocks.next().unwrap_or_default();
+                for (hi, gi) in h.iter_mut().zip(g) {
+                    *hi += gi;
+                }
+            }
+        }
+    }
+    Estimate { h, inertia: None }
+}
+
 impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D> {
     type Scratch = NnScratch<N>;
 
@@ -363,48 +422,90 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
             signals: vec![0.0; 2 * N * N + N],
             predictions: vec![0.0; 2 * N * N + N],
             input: None,
+            shadow: self.weights.clone(),
+            staged: None,
         }
     }
 
     /// `h = M̂ Ȧ + Ĉ A + Ĝ` with the current weights: the basis `φ(Z)` once
     /// ([`RbfNet::basis_into`]), one pass over the stacked weights
-    /// ([`WeightBlock::predict_into`]).
+    /// ([`WeightBlock::predict_into`]). Stages nothing.
     fn estimate(
         &self,
         input: &CompensationInput<N>,
         scratch: &mut NnScratch<N>,
     ) -> Result<Estimate<N>, ControlError> {
+        scratch.staged = None;
         let z = self.network_input(input);
         self.net.basis_into(&z, &mut scratch.phi)?;
         self.weights
             .predict_into(&scratch.phi, &mut scratch.predictions)?;
         scratch.input = Some(*input);
-        // The stacked predictions, N at a time: the N rows of M̂ (times Ȧ), of Ĉ (times A),
-        // then Ĝ.
-        let mut h = SVector::<f64, N>::zeros();
-        let mut blocks = scratch.predictions.chunks_exact(N);
-        for factor in factors(input) {
-            match factor {
-                Some(v) => {
-                    for (hi, row) in h.iter_mut().zip(blocks.by_ref().take(N)) {
-                        *hi += row.iter().zip(v.iter()).map(|(p, vj)| p * vj).sum::<f64>();
-                    }
-                }
-                None => {
-                    let g = blocks.next().unwrap_or_default();
-                    for (hi, gi) in h.iter_mut().zip(g) {
-                        *hi += gi;
-                    }
-                }
-            }
+        Ok(link_estimate(input, &scratch.predictions))
+    }
+
+    /// The estimate, and the adaptation step (17) at this point staged in the scratch's
+    /// shadow weights, in one pass over the weights ([`RbfNet::predict_adapt_into`]): the
+    /// predictions `ŷ_i = w_iᵀ φ` use the weights on entry (those of `t_k`, which `h` needs),
+    /// and the same loads of `w_i` give their step of `ẇ_i = −Γ(φ s_i + σ w_i)` over `dt`
+    /// (update (17), [`docs/math.md`](crate::math) §4) into the shadow, with the signals of
+    /// [`LinkCompensation::adapt`] (the `Ĉ` rows with the step before's `A`). One pass is
+    /// possible because the signal `s` does not depend on `h`: the laws adapt on `z` or on
+    /// `η` against the command filter of the step before, both known before the estimate
+    /// (the controller calls [`LinkCompensation::estimate`] where it is not, and `adapt`
+    /// then takes a second pass). The weights themselves do not change:
+    /// [`LinkCompensation::adapt`] with the same request swaps the shadow in (O(1)), so a
+    /// step that fails after the estimate leaves them as they were.
+    ///
+    /// With adaptation off this is [`LinkCompensation::estimate`]: the prediction pass only.
+    /// If the fused step refuses the request (signals that overflow), nothing is staged and
+    /// this too is the plain estimate; [`LinkCompensation::adapt`] then runs its own update
+    /// (with its fallback to this step's `A`) and reports its error.
+    fn estimate_staged(
+        &self,
+        input: &CompensationInput<N>,
+        adaptation: &Adaptation<N>,
+        scratch: &mut NnScratch<N>,
+    ) -> Result<Estimate<N>, ControlError> {
+        if !self.adapt {
+            return self.estimate(input, scratch);
         }
-        Ok(Estimate { h, inertia: None })
+        let lagged = CompensationInput {
+            a: self.previous_a.unwrap_or(input.a),
+            ..*input
+        };
+        fill_signals(&mut scratch.signals, &lagged, &adaptation.signal);
+        let z = self.network_input(input);
+        let staged = self.net.predict_adapt_into(
+            &z,
+            adaptation.dt,
+            &mut scratch.phi,
+            &mut [StagedStep {
+                from: &self.weights,
+                to: &mut scratch.shadow,
+                law: &self.law,
+                signals: &scratch.signals,
+                out: &mut scratch.predictions,
+            }],
+        );
+        if staged.is_err() {
+            return self.estimate(input, scratch);
+        }
+        scratch.input = Some(*input);
+        scratch.staged = Some(StagedUpdate {
+            adaptation: *adaptation,
+            generation: self.generation,
+        });
+        Ok(link_estimate(input, &scratch.predictions))
     }
 
     /// Adaptation (17) at the basis of the last estimate: `ẇ_M,ij = −Γ(φ s_i Ȧ_j + σ w_M,ij)`,
     /// `ẇ_C,ij = −Γ(φ s_i A_j + σ w_C,ij)`, `ẇ_G,i = −Γ(φ s_i + σ w_G,i)`, one pass over the
     /// stacked weights ([`WeightBlock::adapt`]; the same update, bit for bit, as the fused
     /// [`RbfNet::predict_adapt`]). Nothing to do with adaptation off or before any estimate.
+    /// When the last estimate staged this very step ([`LinkCompensation::estimate_staged`]
+    /// with the same `s` and `dt`, on the same weights), its shadow is swapped in instead:
+    /// no second pass.
     ///
     /// The `Ĉ` rows take `A` of the step before (`A(t_{k−1})`; on the first step `A(t_k)`):
     /// `A = ẋ_d − D_d⁻¹(K_d e + τ_f)` and the law's `z = ẋ − A` carry the same force sample
@@ -420,6 +521,16 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
         let Some(input) = scratch.input.filter(|_| self.adapt) else {
             return Ok(());
         };
+        if scratch
+            .staged
+            .take()
+            .is_some_and(|staged| staged.is_for(adaptation, self.generation))
+        {
+            core::mem::swap(&mut self.weights, &mut scratch.shadow);
+            self.previous_a = Some(input.a);
+            self.generation = self.generation.wrapping_add(1);
+            return Ok(());
+        }
         let lagged = CompensationInput {
             a: self.previous_a.unwrap_or(input.a),
             ..input
@@ -438,6 +549,7 @@ impl<const N: usize, const D: usize> LinkCompensation<N> for NnCompensation<N, D
             update?;
         }
         self.previous_a = Some(input.a);
+        self.generation = self.generation.wrapping_add(1);
         Ok(())
     }
 

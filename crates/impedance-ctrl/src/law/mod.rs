@@ -210,6 +210,29 @@ impl<const N: usize> Law<N> {
         })
     }
 
+    /// The signal the weights adapt on (update (17), [`docs/math.md`](crate::math) §4), where
+    /// it is known before the compensation: `z` (every law but the literal SEA law) is a link
+    /// signal; `η` of the literal SEA law is known from the second step on, against the
+    /// command filter of the step before (`None` at the first step, whose `ϑ_d(0)` needs `h`,
+    /// and without the actuator state). The same bits as [`LawStep::adaptation`], so that the
+    /// compensation can stage the update with its estimate.
+    pub(crate) fn early_adaptation(
+        &self,
+        s: &Signals<'_, N>,
+        actuator: &ActuatorLoop<N>,
+    ) -> Option<SVector<f64, N>> {
+        match self {
+            Self::LiteralSea(l) => {
+                s.m.actuator
+                    .as_ref()
+                    .and_then(|act| l.sea.running_eta(act, actuator))
+            }
+            Self::ConsistentSea(_) | Self::ConsistentRigid(_) | Self::LiteralRigid(_) => {
+                Some(s.link.z)
+            }
+        }
+    }
+
     /// `ϑ_d(0)` for an SEA law (`None` for a rigid one).
     pub(crate) fn initial_actuator_position(
         &self,

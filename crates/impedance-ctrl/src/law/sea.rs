@@ -180,6 +180,28 @@ impl<const N: usize> SeaTerms<N> {
         let filter = state
             .filter
             .unwrap_or_else(|| self.filter.started_at(&start()));
+        self.errors_against(act, filter)
+    }
+
+    /// `η` of the step, where it is known before the link compensation: against the running
+    /// filter of `state` (from the second step on; `None` at the first, whose `ϑ_d(0)` needs
+    /// `h`). The same bits as [`SeaTerms::errors`] give.
+    pub(crate) fn running_eta(
+        &self,
+        act: &ActuatorState<N>,
+        state: &ActuatorLoop<N>,
+    ) -> Option<SVector<f64, N>> {
+        state
+            .filter
+            .map(|filter| self.errors_against(act, filter).eta)
+    }
+
+    /// The errors against `filter`.
+    fn errors_against(
+        &self,
+        act: &ActuatorState<N>,
+        filter: CommandFilter<N>,
+    ) -> ActuatorSignals<N> {
         let (theta_d, theta_d_dot) = filter
             .current()
             .unwrap_or((SVector::zeros(), SVector::zeros()));
