@@ -498,10 +498,10 @@ impl Report<'_> {
              10 stacked weight rows), against the network's own predict-and-adapt step \
              (`RbfNet::predict_adapt` with the law's adaptation law, signals and weights) \
              measured in the same run, {}. `nn_staged_compensation` is the NN compensation \
-             as the controller stages it: `estimate` (the basis and a prediction pass over \
-             the weights, changing nothing), then `adapt` at commit (an update pass at the \
-             basis kept in the scratch); the network's fused step predicts and adapts in one \
-             pass. Target: the NN law's whole step ≤ {TARGET_RATIO}× the network's step.\n",
+             as the controller stages it: `estimate_staged` (the basis, then one pass over the \
+             weights that predicts and writes the updated weights into a shadow block, \
+             changing nothing), then `adapt` at commit (the shadow swapped in); the \
+             network's fused step predicts and adapts in place, in one pass. Target: the NN law's whole step ≤ {TARGET_RATIO}× the network's step.\n",
             self.conditions(self.load_step),
         )?;
         let first = self.paired.first();
