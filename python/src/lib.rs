@@ -1,9 +1,11 @@
 //! Python bindings of the workspace, importable as `sea_impedance`: the impedance controller
 //! ([`controller`]), its adaptive network ([`network`]), the paper's two-link arm
-//! ([`arm`]) and the closed-loop scenarios ([`scenario`]), with NumPy arrays in and out.
+//! ([`arm`]), the closed-loop scenarios ([`scenario`]) and sweeps of them ([`sweep`]), with
+//! NumPy arrays in and out. The extension is `sea_impedance._native`, re-exported by the
+//! package `sea_impedance` (`sea_impedance/__init__.py`).
 //!
 //! Every error is raised as `sea_impedance.Error` (a `ValueError`) carrying the Rust message
-//! ([`error`]). The stubs `sea_impedance.pyi` beside this crate document the Python API.
+//! ([`error`]). The stubs `sea_impedance/_native.pyi` beside this crate document the Python API.
 
 use pyo3::prelude::*;
 
@@ -14,15 +16,17 @@ pub mod error;
 pub mod network;
 pub mod scenario;
 pub mod spec;
+pub mod sweep;
 
-/// The `sea_impedance` module.
+/// The extension module `sea_impedance._native`.
 #[pymodule]
-fn sea_impedance(m: &Bound<'_, PyModule>) -> PyResult<()> {
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("Error", m.py().get_type::<error::Error>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<controller::Controller>()?;
     m.add_class::<network::Network>()?;
     m.add_class::<arm::Arm>()?;
     m.add_class::<scenario::Scenario>()?;
+    m.add_class::<sweep::SweepPlan>()?;
     Ok(())
 }

@@ -189,3 +189,31 @@ class Scenario:
         `summary.json` (the provenance's command line is `sys.argv`), the trace columns
         named as in the CSV files (`t`, `x`, `y`, `x_d`, …, `w_G`; NaN for an empty
         cell)."""
+
+class SweepPlan:
+    """A checked `sea-sim` sweep (its spec as `sea-sim sweep --print-spec` writes it): `len()`
+    runs numbered in the order of the CSV, each run's record computed from its index alone,
+    the same on any thread or machine."""
+
+    @staticmethod
+    def from_toml(text: str, origin: str = "<sweep spec>") -> "SweepPlan":
+        """The plan of the sweep spec in the TOML document `text`; `origin` names it in
+        errors. An unknown key, variant, parameter or scenario, a parameter twice or without
+        values, or more runs than `max_runs` raise :class:`Error`."""
+    def __len__(self) -> int:
+        """The number of runs."""
+    def len(self) -> int:
+        """The number of runs (as `len(plan)`)."""
+    @property
+    def header(self) -> list[str]:
+        """The CSV header."""
+    @property
+    def spec_hash(self) -> str:
+        """The spec's hash (64-bit FNV-1a of its canonical TOML, hex), the `spec_hash` cell
+        of every row."""
+    def run(self, index: int) -> list[str]:
+        """Runs `index` (the GIL released meanwhile) and returns its CSV record, in the order
+        of `header`; an index beyond the sweep raises :class:`Error`."""
+    def csv(self, records: Sequence[Sequence[str]]) -> str:
+        """The CSV text of the header and `records`, in the order given, exactly as
+        `sea-sim sweep` writes them."""
