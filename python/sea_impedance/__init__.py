@@ -2,7 +2,7 @@
 
 The Rust controller (`impedance-ctrl`), the two-link arm model (`sea-dynamics`), the
 closed-loop scenarios and their sweeps (`sea-sim`), from the extension module
-`sea_impedance._native`. Every
+`sea_impedance._native`; :mod:`sea_impedance.sweep` runs a sweep locally or on Dask. Every
 error of the Rust library is raised as :class:`Error`, with its message.
 """
 

@@ -2,7 +2,8 @@
 //! ([`controller`]), its adaptive network ([`network`]), the paper's two-link arm
 //! ([`arm`]), the closed-loop scenarios ([`scenario`]) and sweeps of them ([`sweep`]), with
 //! NumPy arrays in and out. The extension is `sea_impedance._native`, re-exported by the
-//! package `sea_impedance` (`sea_impedance/__init__.py`).
+//! package `sea_impedance` (`sea_impedance/__init__.py`), whose module `sea_impedance.sweep`
+//! runs sweeps locally or on Dask.
 //!
 //! Every error is raised as `sea_impedance.Error` (a `ValueError`) carrying the Rust message
 //! ([`error`]). The stubs `sea_impedance/_native.pyi` beside this crate document the Python API.
