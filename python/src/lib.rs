@@ -6,10 +6,14 @@
 //! runs sweeps locally or on Dask.
 //!
 //! Every error is raised as `sea_impedance.Error` (a `ValueError`) carrying the Rust message
-//! ([`error`]). The stubs `sea_impedance/_native.pyi` beside this crate document the Python API.
+//! ([`error`]). The stubs `sea_impedance/_native.pyi` beside this crate document the Python
+//! API. With the `count-allocations` feature the extension counts its Rust heap allocations
+//! (module `alloc_count`, `sea_impedance._native._rust_allocations()`), for the tests.
 
 use pyo3::prelude::*;
 
+#[cfg(feature = "count-allocations")]
+pub mod alloc_count;
 pub mod arm;
 pub mod arrays;
 pub mod controller;
@@ -29,5 +33,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<arm::Arm>()?;
     m.add_class::<scenario::Scenario>()?;
     m.add_class::<sweep::SweepPlan>()?;
+    #[cfg(feature = "count-allocations")]
+    m.add_function(wrap_pyfunction!(alloc_count::_rust_allocations, m)?)?;
     Ok(())
 }
