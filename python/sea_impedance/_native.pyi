@@ -72,9 +72,9 @@ class Arm:
 class Controller:
     """An impedance controller on the two-link arm, built from the TOML of the Rust
     `ControllerSpec` (`compensation`, `[controller]`, `[nn]`), stepped on joint-space
-    states. `step` reads its inputs into stack vectors and the Rust step allocates nothing
-    (rust-numpy's borrow check of each array makes one small allocation); with `out=` no new
-    array is made."""
+    states. `step` reads float64 arrays in place (any strides) into stack vectors and, with
+    `out=`, makes no Rust allocation and no new array; other array-likes (lists, other
+    dtypes) are converted by NumPy first, which allocates."""
 
     def __init__(
         self,
@@ -101,8 +101,9 @@ class Controller:
         """One control step: the joint-space `state` (shape (4, 2): rows `q`, `q̇`, `ϑ`,
         `ϑ̇`; (2, 2) for a rigid plant), the end-effector `force` (2,), the `reference`
         (3, 2): rows `x_d`, `ẋ_d`, `ẍ_d`) and the sample time `dt` → the command (2,),
-        written into `out` (a float64 array of shape (2,)) when given. On error the
-        controller is unchanged."""
+        written into `out` (a writeable float64 array of shape (2,), checked before the
+        step; :class:`Error` if it is read-only) when given. On error the controller is
+        unchanged."""
     def initial_actuator_position(
         self, state: ArrayLike, force: ArrayLike, reference: ArrayLike, dt: float
     ) -> Optional[Vector]:
@@ -217,3 +218,8 @@ class SweepPlan:
     def csv(self, records: Sequence[Sequence[str]]) -> str:
         """The CSV text of the header and `records`, in the order given, exactly as
         `sea-sim sweep` writes them."""
+
+def _rust_allocations() -> int:
+    """The number of Rust heap allocations the extension has made since it was loaded. Only
+    in a build with the cargo feature `count-allocations` (a counting global allocator, for
+    python/tests/test_allocations.py; CI builds with it); absent otherwise."""

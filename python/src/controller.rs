@@ -15,7 +15,7 @@ use pyo3::types::PyDict;
 use sea_dynamics::{Elbow, PlanarTwoLink, TaskSpace};
 
 use crate::arm::{Arm, elbow};
-use crate::arrays::{ArrayArg, matrix, vector, write_vector};
+use crate::arrays::{ArrayArg, check_out, matrix, vector, write_vector};
 use crate::error::{Error, to_py};
 use crate::spec::parse;
 
@@ -182,8 +182,8 @@ impl Controller {
     /// One control step: the joint-space `state` (shape (4, 2): rows `q`, `q̇`, `ϑ`, `ϑ̇`;
     /// (2, 2) for a rigid plant), the end-effector `force` (2,), the `reference` (3, 2):
     /// rows `x_d`, `ẋ_d`, `ẍ_d`) and the sample time `dt` → the command (2,), written into
-    /// `out` when given (a float64 array of shape (2,), returned). On error the controller is
-    /// unchanged.
+    /// `out` when given (a writeable float64 array of shape (2,), checked before the step,
+    /// returned). On error the controller is unchanged.
     #[pyo3(signature = (state, force, reference, dt, *, out = None))]
     fn step<'py>(
         &mut self,
@@ -196,6 +196,9 @@ impl Controller {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let m = self.measurement(&state, &force)?;
         let r = self::reference(&reference)?;
+        if let Some(out) = &out {
+            check_out::<2>(out)?;
+        }
         let tau = self.inner.step(&m, &r, dt).map_err(to_py)?;
         write_vector(py, &tau, out)
     }
