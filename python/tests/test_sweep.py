@@ -1,5 +1,6 @@
 """Sweeps from Python (`sea_impedance.sweep`): locally, on a Dask LocalCluster, with a worker
-killed mid-sweep and from the command line, each file compared byte for byte with the one
+killed mid-sweep and from the command line (in this process, on a running scheduler and on a
+LocalCluster of its own), each file compared byte for byte with the one
 `sea-sim sweep --spec` writes of the same spec."""
 
 import os
@@ -128,6 +129,24 @@ def test_cli(reference, client, tmp_path):
         assert done.returncode == 0, done.stderr
         assert out.read_bytes() == reference
         out.unlink()
+
+
+def test_cli_local_cluster(reference, tmp_path):
+    """`python -m sea_impedance.sweep --local-cluster 2`: a cluster of two worker processes of
+    its own, started and stopped by the command, and the same file."""
+    spec = tmp_path / "spec.toml"
+    spec.write_text(SPEC)
+    out = tmp_path / "sweep.csv"
+    done = subprocess.run(
+        [sys.executable, "-m", "sea_impedance.sweep", spec, "--out", out, "--chunk", str(CHUNK)]
+        + ["--local-cluster", "2"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    assert out.read_bytes() == reference
+    assert sorted(os.listdir(tmp_path)) == ["spec.toml", "sweep.csv"]
 
 
 def test_cli_reports_a_bad_spec(tmp_path):
