@@ -110,6 +110,10 @@ pub struct CommandFilter<const N: usize> {
     last_input: Option<SVector<f64, N>>,
     /// The input rate of the previous step (for the input acceleration).
     last_rate: Option<SVector<f64, N>>,
+    /// `j`: the limit on the change of the tracker's acceleration per second.
+    jerk_limit: Option<f64>,
+    /// The tracker's acceleration of the previous step (0 at start, the filter at rest).
+    last_acceleration: SVector<f64, N>,
 }
 
 impl<const N: usize> CommandFilter<N> {
@@ -127,6 +131,8 @@ impl<const N: usize> CommandFilter<N> {
             started: false,
             last_input: None,
             last_rate: None,
+            jerk_limit: None,
+            last_acceleration: SVector::zeros(),
         }
     }
 
@@ -152,6 +158,19 @@ impl<const N: usize> CommandFilter<N> {
         self
     }
 
+    /// The same time-optimal filter with the change of its acceleration limited to `j dt` per
+    /// step (`j > 0`, checked by the caller): `p̈_k = clamp(p̈*_k, p̈_{k−1} − j dt,
+    /// p̈_{k−1} + j dt)` with `p̈*_k` the tracker's acceleration. The tracker's bang-bang
+    /// switching between `±r` becomes a ramp of slope `j`: an actuator whose command may change
+    /// by at most `ρ` per second then follows `M_p ϑ̈_d` when `M_p j ≤ ρ`, where without the
+    /// limit each switch asks for a jump of `2 M_p r` (640 N at 320 m/s²) that the slew limit
+    /// spreads over milliseconds the law does not know of ([`docs/math.md`](crate::math) §3.5).
+    /// The linear filter does not use it.
+    pub fn with_jerk_limit(mut self, j: f64) -> Self {
+        self.jerk_limit = Some(j);
+        self
+    }
+
     /// Natural frequency `ω_n` (rad/s).
     pub fn omega(&self) -> f64 {
         self.omega
@@ -171,6 +190,7 @@ impl<const N: usize> CommandFilter<N> {
             started: true,
             last_input: None,
             last_rate: None,
+            last_acceleration: SVector::zeros(),
             ..*self
         }
     }
@@ -196,7 +216,14 @@ impl<const N: usize> CommandFilter<N> {
                 let u_rate = u_rate.unwrap_or_else(SVector::zeros);
                 let (h0, kappa) = (1.0 / self.omega, self.acceleration_feedforward);
                 let tracker = (p - u).zip_map(&(v - u_rate), |e, e_dot| fhan(e, e_dot, r, h0));
-                let a = u_acc.zip_map(&tracker, |acc, f| (kappa * acc + f).clamp(-r, r));
+                let mut a = u_acc.zip_map(&tracker, |acc, f| (kappa * acc + f).clamp(-r, r));
+                if let Some(j) = self.jerk_limit {
+                    let step = j * dt;
+                    a = a.zip_map(&next.last_acceleration, |a, last| {
+                        a.clamp(last - step, last + step)
+                    });
+                }
+                next.last_acceleration = a;
                 // Han's discrete double integrator: position from the old velocity.
                 next.position = p + v * dt;
                 next.velocity = v + a * dt;
@@ -283,10 +310,21 @@ mod tests {
         steps: usize,
         u: impl Fn(f64) -> f64,
     ) -> Vec<FilterOutput<1>> {
+        run_from_rest(
+            CommandFilter::<1>::new(omega, 1.0).with_acceleration_limit(r),
+            steps,
+            u,
+        )
+    }
+
+    /// Runs the filter `f` from rest at 0 towards `u(t)` for `steps` samples of 1 ms.
+    fn run_from_rest(
+        f: CommandFilter<1>,
+        steps: usize,
+        u: impl Fn(f64) -> f64,
+    ) -> Vec<FilterOutput<1>> {
         let dt = 1e-3;
-        let mut f = CommandFilter::<1>::new(omega, 1.0)
-            .with_acceleration_limit(r)
-            .started_at(&SVector::from([0.0]));
+        let mut f = f.started_at(&SVector::from([0.0]));
         (0..steps)
             .map(|k| {
                 let (out, next) = f.advance(&SVector::from([u(k as f64 * dt)]), dt);
@@ -325,6 +363,60 @@ mod tests {
         // It sets off at full acceleration (then brakes inside the boundary layer).
         let first = (0.25 * t_min / 1e-3) as usize;
         assert!(out[..first].iter().all(|o| o.acceleration[0] == r));
+    }
+
+    /// The jerk limit: the acceleration changes by at most `j dt` per sample and stays within
+    /// `±r`. On the large step (where without the limit the start jumps to `r`) the filter
+    /// still arrives within 1 % of the target without overshoot, no later than the unlimited
+    /// one plus `2r/j`; on a ramp that stops (a contact, in `ϑ_d`'s terms), where the
+    /// feedforward of the input's backward-difference acceleration makes the unlimited
+    /// filter jump by `r` in one sample, the limited one ramps and settles on the input.
+    #[test]
+    fn jerk_limit_turns_jumps_into_ramps() {
+        let (r, omega, j, dt) = (300.0, 50.0, 20_000.0, 1e-3);
+        let max_jump = |out: &[FilterOutput<1>]| {
+            out.windows(2)
+                .map(|w| (w[1].acceleration[0] - w[0].acceleration[0]).abs())
+                .chain([out[0].acceleration[0].abs()])
+                .fold(0.0, f64::max)
+        };
+        let within_bounds = |out: &[FilterOutput<1>]| {
+            max_jump(out) <= j * dt * (1.0 + 1e-12)
+                && out
+                    .iter()
+                    .all(|o| o.acceleration[0].abs() <= r * (1.0 + 1e-12))
+        };
+
+        let delta = 2.0;
+        let arrival = |out: &[FilterOutput<1>]| {
+            out.iter()
+                .position(|o| (o.position[0] - delta).abs() < 1e-2 * delta)
+                .expect("arrives") as f64
+                * dt
+        };
+        let step = CommandFilter::<1>::new(omega, 1.0).with_acceleration_limit(r);
+        let unlimited = run_from_rest(step, 800, |_| delta);
+        let limited = run_from_rest(step.with_jerk_limit(j), 800, |_| delta);
+        assert!(max_jump(&unlimited) >= r * (1.0 - 1e-12));
+        assert!(within_bounds(&limited));
+        assert!(
+            limited.iter().all(|o| o.position[0] <= delta + 1e-9),
+            "overshoot"
+        );
+        assert!(arrival(&limited) <= arrival(&unlimited) + 2.0 * r / j);
+
+        let ramp_stop = |t: f64| 0.5 * t.min(0.3);
+        let fed = step.with_acceleration_feedforward(0.6);
+        let unlimited = run_from_rest(fed, 800, ramp_stop);
+        let limited = run_from_rest(fed.with_jerk_limit(j), 800, ramp_stop);
+        assert!(
+            max_jump(&unlimited) >= r * (1.0 - 1e-6),
+            "{}",
+            max_jump(&unlimited)
+        );
+        assert!(within_bounds(&limited));
+        let settled = limited.last().expect("samples").position[0];
+        assert!((settled - ramp_stop(1.0)).abs() < 1e-3, "{settled}");
     }
 
     /// A small step stays in the linear zone: the critically damped response at `ω_n`,

@@ -105,6 +105,12 @@ pub struct FilterConfig {
     /// only with an acceleration limit.
     #[cfg_attr(feature = "serde", serde(default))]
     pub acceleration_feedforward: f64,
+    /// Limit on the rate of each entry of `ϑ̈_d` (m/s³ or rad/s³; none by default), only with
+    /// an acceleration limit ([`crate::CommandFilter::with_jerk_limit`]): `M_p` times it
+    /// bounds the rate of the command's `M_p ϑ̈_d` part, so that an actuator with a slew limit
+    /// `ρ` can follow the tracker's switching when it is at most `ρ/M_p`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub jerk_limit: Option<f64>,
 }
 
 /// The contact-onset gain schedule of the consistent laws ([`ContactOnset`]): `K_1` drops to
@@ -427,6 +433,7 @@ impl Default for FilterConfig {
             zeta: 1.0,
             acceleration_limit: None,
             acceleration_feedforward: 0.0,
+            jerk_limit: None,
         }
     }
 }
@@ -474,6 +481,13 @@ impl FilterConfig {
             zeta: 1.0,
             acceleration_limit: Some(limit),
             acceleration_feedforward: feedforward,
+            jerk_limit: None,
         }
+    }
+
+    /// The same filter with `|d/dt ϑ̈_d| ≤ limit` per entry (time-optimal only).
+    pub fn with_jerk_limit(mut self, limit: f64) -> Self {
+        self.jerk_limit = Some(limit);
+        self
     }
 }

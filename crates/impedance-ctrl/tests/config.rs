@@ -22,7 +22,7 @@ fn field_of(err: ControlError) -> String {
 #[test]
 fn each_bad_setting_names_its_field() {
     type Spoil = fn(&mut ControllerConfig);
-    let cases: [(&str, Spoil); 19] = [
+    let cases: [(&str, Spoil); 21] = [
         ("gains.k1", |c| {
             c.gains.k1 = MatrixSpec::Full(vec![vec![1.0, 2.0], vec![2.0, 1.0]])
         }),
@@ -60,6 +60,14 @@ fn each_bad_setting_names_its_field() {
         ("command_filter.acceleration_feedforward", |c| {
             c.command_filter.acceleration_limit = Some(320.0);
             c.command_filter.acceleration_feedforward = 1.5;
+        }),
+        // Only the time-optimal filter limits its jerk, and the limit is positive.
+        ("command_filter.jerk_limit", |c| {
+            c.command_filter.jerk_limit = Some(50_000.0)
+        }),
+        ("command_filter.jerk_limit", |c| {
+            c.command_filter.acceleration_limit = Some(320.0);
+            c.command_filter.jerk_limit = Some(-1.0);
         }),
         ("output_limit", |c| c.output_limit = Some(0.0)),
         ("output_slew_limit", |c| {

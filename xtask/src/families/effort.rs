@@ -39,6 +39,11 @@ const BOUNDED_DOUBLED: &str = "bounded-effort-limit-doubled";
 const BOUNDED_NN: &str = "bounded-effort-nn-walls";
 const BOUNDED_NN_OFF: &str = "bounded-effort-nn-off";
 const BOUNDED_TRADEOFF: &str = "bounded-effort-tradeoff";
+const BOUNDED_SLEW: &str = "bounded-effort-slew";
+const BOUNDED_SLEW_JERK: &str = "bounded-effort-slew-jerk";
+/// The actuator's slew limit of the `lab` rig (N/s), and the command filter's jerk limit that
+/// matches it: `ρ/M_p` with `M_p` = 1 kg (m/s³).
+const SLEW: f64 = 50_000.0;
 /// The plausibility bounds on peak `|τ|` (N): model law, NN law on the SEA plant.
 const EFFORT_MODEL_SEA: f64 = 350.0;
 const EFFORT_NN_SEA: f64 = 500.0;
@@ -107,6 +112,11 @@ const WALL_WHY: &str =
     "The same gains on walls from 250 to 1000 N/m must keep the residual within 2 %.";
 const BOUNDED_WHY: &str = "The bounded-effort design's accuracy targets: 5 mm and 1.5 % at the paper's \
 wall, 2 % on the others (the NN law: 20 mm, 5 %).";
+const SLEW_WHY: &str = "The bounded-effort design on an actuator whose command changes by at most \
+50 kN/s (the lab rig's slew, exact sensing otherwise): without a jerk limit the tracker's jumps of \
+its acceleration outrun the actuator (reported); with the filter's jerk limit set to the slew over \
+M_p (50 000 m/s³, from the data sheet, not searched) every wall must stay stable and the paper's \
+wall keep the design's targets, 5 mm and 1.5 %.";
 const OWN_LIMIT_WHY: &str = "Reported: the design's peak is its own acceleration limit M_p r = 320 N \
 plus a few newtons at every limit (the NN law: plus 28 N); it restates the design, it does not measure it.";
 const P99_WHY: &str = "An effort figure the limit does not fix: the 99th percentile of |τ| in contact. \
@@ -138,6 +148,13 @@ fn experiments(_: &Settings) -> Vec<Experiment> {
             .sweep("wall_stiffness", SWEEP_WALLS),
         bounded(BOUNDED_NN, &[nn]).sweep("wall_stiffness", SWEEP_WALLS),
         bounded(BOUNDED_NN_OFF, &[nn]).set("nn.adapt", false),
+        bounded(BOUNDED_SLEW, &[model])
+            .set("sensors.actuator_slew", SLEW)
+            .sweep("wall_stiffness", SWEEP_WALLS),
+        bounded(BOUNDED_SLEW_JERK, &[model])
+            .set("sensors.actuator_slew", SLEW)
+            .set("controller.command_filter.jerk_limit", SLEW)
+            .sweep("wall_stiffness", SWEEP_WALLS),
         bounded(BOUNDED_TRADEOFF, &[model])
             .sweep("acc_limit", &[250.0, 320.0, 500.0, 1000.0])
             .sweep("damping", &[4.0, 5.0, 6.0, 7.0, 8.0]),
@@ -292,6 +309,56 @@ fn claims(_: &Settings) -> Vec<ClaimDef> {
             )
             .gate(Bound::AtMost(75.0), &[]),
         );
+    }
+    for &k in SWEEP_WALLS {
+        let at = vec![("wall_stiffness", k)];
+        for (id, label) in [
+            (BOUNDED_SLEW, "no jerk limit"),
+            (BOUNDED_SLEW_JERK, "jerk limit"),
+        ] {
+            let stable = ClaimDef::new(
+                "6 bounded effort, 50 kN/s slew: stable",
+                format!("{model}, {label}, k_w = {k} N/m"),
+                "",
+                SLEW_WHY,
+                move |r: &Results| {
+                    r.run(id, model, &[("wall_stiffness", k)])
+                        .map(|run| f64::from(u8::from(run.summary.stable)))
+                },
+            );
+            out.push(if id == BOUNDED_SLEW_JERK {
+                stable.gate(Bound::AtLeast(1.0), &[])
+            } else {
+                stable
+            });
+        }
+        let setting = format!("{model}, jerk limit, k_w = {k} N/m");
+        let paper_wall = k == 500.0;
+        let residual = ClaimDef::new(
+            "6 bounded effort, 50 kN/s slew: impedance residual",
+            &setting,
+            "%",
+            SLEW_WHY,
+            of(BOUNDED_SLEW_JERK, model, at.clone(), |s| {
+                s.metrics.impedance_residual_rel.map(|r| r * 1e2)
+            }),
+        );
+        let free = ClaimDef::new(
+            "6 bounded effort, 50 kN/s slew: free-space RMS error",
+            &setting,
+            "mm",
+            SLEW_WHY,
+            of(BOUNDED_SLEW_JERK, model, at, |s| {
+                s.metrics.tracking_rms_free_m.map(|m| m * 1e3)
+            }),
+        );
+        if paper_wall {
+            out.push(residual.gate(Bound::AtMost(1.5), &[]));
+            out.push(free.gate(Bound::AtMost(5.0), &[]));
+        } else {
+            out.push(residual);
+            out.push(free);
+        }
     }
     for &k in SWEEP_WALLS {
         out.push(

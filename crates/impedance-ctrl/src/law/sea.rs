@@ -119,6 +119,9 @@ impl SeaSettings<'_> {
             command_filter = command_filter
                 .with_acceleration_limit(a)
                 .with_acceleration_feedforward(filter.acceleration_feedforward);
+            if let Some(j) = filter.jerk_limit {
+                command_filter = command_filter.with_jerk_limit(j);
+            }
         }
         Ok(SeaTerms {
             model,
@@ -234,7 +237,7 @@ impl<const N: usize> SeaTerms<N> {
 
 impl FilterConfig {
     /// The filter's settings checked: `ω_n, ζ > 0`, a positive acceleration limit, `κ ∈ [0, 1]`
-    /// only with the limit, and `ζ = 1` with it.
+    /// and a positive jerk limit only with the limit, and `ζ = 1` with it.
     pub(crate) fn validate(&self) -> Result<FilterConfig, ControlError> {
         let filter = FilterConfig {
             omega: positive("command_filter.omega", self.omega)?,
@@ -244,6 +247,10 @@ impl FilterConfig {
                 .map(|a| positive("command_filter.acceleration_limit", a))
                 .transpose()?,
             acceleration_feedforward: self.acceleration_feedforward,
+            jerk_limit: self
+                .jerk_limit
+                .map(|j| positive("command_filter.jerk_limit", j))
+                .transpose()?,
         };
         let kappa = filter.acceleration_feedforward;
         if !(0.0..=1.0).contains(&kappa) {
@@ -256,6 +263,12 @@ impl FilterConfig {
             return Err(ControlError::config(
                 "command_filter.acceleration_feedforward",
                 "needs acceleration_limit (only the time-optimal filter feeds forward)",
+            ));
+        }
+        if filter.jerk_limit.is_some() && filter.acceleration_limit.is_none() {
+            return Err(ControlError::config(
+                "command_filter.jerk_limit",
+                "needs acceleration_limit (only the time-optimal filter limits its jerk)",
             ));
         }
         if filter.acceleration_limit.is_some() && filter.zeta != 1.0 {
