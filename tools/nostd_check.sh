@@ -72,7 +72,8 @@ python3 tools/compare_bits.py "$bits/ctrl-std-libm.txt" "$bits/ctrl-no-std-libm.
 fi
 $full || exit 0
 cargo test "${embedded[@]}"
-cargo test "${nostd[@]}" --test no_alloc --test exp
+# (Without alloc the integration binary holds tests/no_alloc.rs and tests/exp.rs only.)
+cargo test "${nostd[@]}" --test integration
 cargo test "${nostd[@]}" --features alloc,serde
 cargo run -q "${nostd[@]}" --example step_bits >"$bits/rbf-no-std-libm.txt"
 cargo run -q -p rbfnn --no-default-features --features std,libm-force --example step_bits >"$bits/rbf-std-libm.txt"

@@ -1,8 +1,6 @@
 //! The adaptation law: convergence, σ fixed point, discretisations, fused = separate.
 
-mod common;
-
-use common::{Rng, paper_grid};
+use crate::common::{Rng, paper_grid};
 use rbfnn::{
     AdaptLaw, BlockStep, Centres, Discretisation, Gain, Isa, Kernel, RbfError, RbfNet, WeightBlock,
     Widths,

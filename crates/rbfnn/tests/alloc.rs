@@ -1,45 +1,13 @@
-//! The control-loop paths allocate nothing: a counting global allocator proves it.
+//! The control-loop paths allocate nothing: the binary's counting global allocator
+//! (`common::alloc_count`, which counts the calling thread's allocations) proves it.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
+use crate::common::alloc_count::allocations_during;
 use rbfnn::{
     AdaptLaw, BlockStep, Centres, Discretisation, Gain, GridAxis, Kernel, RbfNet, WeightBlock,
     Widths, centres_len, padded_nodes,
 };
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    f();
-    ALLOCATIONS.load(Ordering::SeqCst) - before
-}
-
-// One test function only: the counter is global and tests run in parallel threads.
+// Each test's count is its own thread's: the other tests run in parallel threads.
 #[test]
 fn single_point_and_fused_paths_do_not_allocate() {
     let mut axes = [GridAxis::new(-1.0, 1.0, 2); 9];

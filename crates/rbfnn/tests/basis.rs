@@ -1,8 +1,6 @@
 //! Basis values on every instruction set against the textbook formula.
 
-mod common;
-
-use common::{Rng, gaussian, paper_grid, within_bound};
+use crate::common::{Rng, gaussian, paper_grid, within_bound};
 use proptest::prelude::*;
 use rbfnn::{Centres, Isa, Kernel, RbfNet, Widths};
 

@@ -1,6 +1,6 @@
 //! Mismatched sizes, bad widths and non-finite inputs are errors, never panics.
 
-mod common;
+use crate::common;
 
 use rbfnn::{Centres, Isa, Kernel, RbfError, RbfNet, WeightBlock, Widths};
 

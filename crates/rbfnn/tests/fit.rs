@@ -1,8 +1,6 @@
 //! Ridge least squares: exact recovery and approximation error.
 
-mod common;
-
-use common::Rng;
+use crate::common::Rng;
 use faer::Mat;
 use rbfnn::{Centres, GridAxis, RbfError, RbfNet, Solver, WeightBlock, Widths};
 

@@ -1,6 +1,6 @@
 //! Centre builders: counts, coordinates, ordering, validation.
 
-mod common;
+use crate::common;
 
 use rbfnn::{Centres, GridAxis, RbfError};
 

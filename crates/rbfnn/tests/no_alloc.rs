@@ -3,9 +3,7 @@
 //! the textbook formula, the fused step against the textbook recursion, wrong buffer sizes
 //! refused by name, and (with `alloc`) the same bits as the heap network.
 
-mod common;
-
-use common::{Rng, gaussian, within_bound};
+use crate::common::{Rng, gaussian, within_bound};
 use rbfnn::{
     AdaptLaw, BlockStep, Centres, Discretisation, Gain, GridAxis, RbfError, RbfNet, WeightBlock,
     Widths, centres_len, padded_nodes,

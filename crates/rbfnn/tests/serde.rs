@@ -1,6 +1,6 @@
 //! Save and load: networks and weight blocks round-trip; invalid files are rejected.
 
-mod common;
+use crate::common;
 
 use rbfnn::{Centres, RbfNet, WeightBlock, Widths};
 

@@ -2,9 +2,7 @@
 //! weights as the in-place step, on every kernel, for every gain and discretisation, through
 //! the scale's rescalings; the source unchanged; errors that change nothing.
 
-mod common;
-
-use common::{Rng, paper_grid};
+use crate::common::{Rng, paper_grid};
 use rbfnn::{
     AdaptLaw, BlockStep, Centres, Discretisation, Gain, Kernel, RbfError, RbfNet, StagedStep,
     WeightBlock, Widths,

@@ -1,5 +1,8 @@
-//! Helpers shared by the integration tests (included with `mod common;`).
+//! Helpers shared by the integration tests (the module `common` of `tests/main.rs`), and the
+//! binary's counting global allocator.
 #![allow(dead_code, reason = "each test file uses a subset")]
+
+pub mod alloc_count;
 
 /// The paper's grid: 2 levels on `[−1, 1]` on 8 axes, a constant bias axis whose one level is
 /// the box's midpoint 0 (as `impedance-ctrl` places it).
