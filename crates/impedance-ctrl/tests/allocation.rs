@@ -1,51 +1,14 @@
-//! The control step allocates nothing: a counting global allocator watches `step`.
+//! The control step allocates nothing: the binary's counting global allocator
+//! (`common::alloc_count`, which counts the calling thread's allocations) watches `step`.
 
-mod common;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use crate::common;
+use crate::common::alloc_count::allocations_during;
 
 use impedance_ctrl::{
     ActuatorState, Form, ImpedanceController, JointSpace, Measurement, ModelCompensation,
     NnCompensation, Reference, Transmission,
 };
 use nalgebra::{Matrix2, Vector2};
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Only allocations of the thread under test count (the test harness runs others).
-    static WATCHED: Cell<bool> = const { Cell::new(false) };
-}
-
-/// Allocations made by `f` on this thread.
-fn allocations_in(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    WATCHED.with(|w| w.set(true));
-    f();
-    WATCHED.with(|w| w.set(false));
-    ALLOCATIONS.load(Ordering::SeqCst) - before
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if WATCHED.with(Cell::get) {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `System.alloc` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 /// Runs three blocks of 100 steps after a warm-up step and returns the fewest allocations a
 /// block made. An allocation in `step` shows in every block (at least 100 each); the best of
@@ -74,7 +37,7 @@ fn allocations_of_steps<L: impedance_ctrl::LinkCompensation<2>>(
     c.step(&m, &r, 1e-3).unwrap();
     (0..3)
         .map(|_| {
-            allocations_in(|| {
+            allocations_during(|| {
                 for k in 0..100 {
                     m.x[0] += 1e-5 * k as f64;
                     std::hint::black_box(c.step(&m, &r, 1e-3).unwrap());
@@ -143,7 +106,7 @@ fn every_law_steps_without_allocating() {
 #[test]
 fn the_counter_sees_an_allocation() {
     assert!(
-        allocations_in(|| {
+        allocations_during(|| {
             std::hint::black_box(vec![1u8; 16]);
         }) > 0
     );

@@ -1,6 +1,6 @@
 //! Bad configurations are rejected with errors that name the field; TOML round trips.
 
-mod common;
+use crate::common;
 
 use impedance_ctrl::{
     ContactOnsetConfig, ControlError, ControllerConfig, Form, Law, MatrixSpec, NnCompensation,

@@ -5,7 +5,7 @@
 //! `K_d e = −τ_f` with `τ_f = k_w (y − 0.4) n` gives
 //! `y* = (K_d y_d + k_w 0.4) / (K_d + k_w)`, `x* = x_d`, force `k_w (y* − 0.4)` along +y.
 
-mod common;
+use crate::common;
 
 use impedance_ctrl::{Form, ImpedanceController, ModelCompensation};
 use nalgebra::Vector2;

@@ -1,6 +1,6 @@
 //! The contact-onset schedule of `K_1`: which gain the laws use, sample by sample.
 
-mod common;
+use crate::common;
 
 use impedance_ctrl::{
     ContactOnsetConfig, Form, ImpedanceController, Measurement, ModelCompensation, Reference,

@@ -1,10 +1,9 @@
 //! Which estimator for positions and for the force: every candidate on the paper path against
 //! the paper's wall, read by the `lab` and `harsh` rigs (`docs/math.md` §6.1). Prints the
-//! table with `cargo test -p impedance-ctrl --test estimation_choice -- --nocapture`.
+//! table with
+//! `cargo test -p impedance-ctrl --test integration estimation_choice -- --nocapture`.
 
-mod estimation_support;
-
-use estimation_support::{DT, HARSH, LAB, Rig, Sample, record, rms_and_lag};
+use crate::estimation_support::{DT, HARSH, LAB, Rig, Sample, record, rms_and_lag};
 use impedance_ctrl::ForceRate;
 use impedance_ctrl::estimation::{AlphaBeta, AlphaBetaGamma, BiasTare, Levant};
 use nalgebra::Vector2;

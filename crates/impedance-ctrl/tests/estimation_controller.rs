@@ -3,7 +3,7 @@
 //! nothing; the backward-difference source differences the positions; an observing stage runs
 //! the law on positions alone; a contact detector times the contact-onset schedule.
 
-mod common;
+use crate::common;
 
 use impedance_ctrl::estimation::{
     ContactConfig, EstimationConfig, EstimationError, ForceSource, RawSample, VelocitySource,

@@ -2,7 +2,7 @@
 //! PD law on the impedance error plus gravity: `τ = G + τ_f − K_1 (ė + D_d⁻¹(K_d e + τ_f))`,
 //! checked against that closed form built here from the settings.
 
-mod common;
+use crate::common;
 
 use approx::assert_relative_eq;
 use impedance_ctrl::{Form, ImpedanceController, ModelCompensation, ModelTerms, Reference};

@@ -8,7 +8,7 @@
 //!   `zᵀ J⁻ᵀ K_p ϑ̃`.
 //! - The literal law refuses a joint measurement with a typed error.
 
-mod common;
+use crate::common;
 
 use impedance_ctrl::{
     ActuatorConfig, ActuatorErrors, ActuatorState, ConsistentSea, ControlError, Form,

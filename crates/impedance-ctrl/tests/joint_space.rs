@@ -5,7 +5,7 @@
 //! `M_x Ȧ + C_x A + G_x` of `sea_dynamics::TaskSpace` (itself checked against the joint-space
 //! dynamics in `sea-dynamics/tests/identities.rs`).
 
-mod common;
+use crate::common;
 
 use impedance_ctrl::compensation::{Adaptation, CompensationInput, Estimate, frozen};
 use impedance_ctrl::{

@@ -6,7 +6,7 @@
 //! `−zᵀK_1 z + zᵀK_p ϑ̃ − ηᵀK_2 η − β ϑ̃ᵀPϑ̃` and be at most
 //! `−½zᵀK_1 z − ϑ̃ᵀ(βP − ½K_p K_1⁻¹ K_p)ϑ̃ − ηᵀK_2 η ≤ 0`.
 
-mod common;
+use crate::common;
 
 use impedance_ctrl::{ActuatorErrors, Form, Law, consistent_virtual_control};
 use nalgebra::Matrix2;

@@ -8,7 +8,7 @@
 //! law's (4×: the network fits the terms only to its approximation error), and far below the
 //! same NN with zero weights (5×).
 
-mod common;
+use crate::common;
 
 use faer::Mat;
 use impedance_ctrl::compensation::CompensationInput;

@@ -2,7 +2,7 @@
 //! law's request is unchanged by them (it does not depend on past outputs), and the command is
 //! `clamp(clamp(c_k, u_{k−1} − ρΔt, u_{k−1} + ρΔt), −τ_max, τ_max)` from `u_{−1} = 0`.
 
-mod common;
+use crate::common;
 
 use impedance_ctrl::{
     ActuatorState, ControllerConfig, Form, ImpedanceController, Measurement, ModelCompensation,

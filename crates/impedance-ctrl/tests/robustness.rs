@@ -1,6 +1,6 @@
 //! Bad input: non-finite measurements leave the controller untouched; outputs are never NaN.
 
-mod common;
+use crate::common;
 
 use impedance_ctrl::{
     ActuatorState, ControlError, Form, ImpedanceController, Measurement, ModelCompensation,

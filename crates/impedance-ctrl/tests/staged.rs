@@ -7,7 +7,7 @@
 //! estimate) gives the same commands and weights, bit for bit, as estimating and then
 //! adapting.
 
-mod common;
+use crate::common;
 
 use impedance_ctrl::{
     Adaptation, CompensationInput, ControlError, Estimate, Form, ImpedanceController, JointSpace,

@@ -6,7 +6,7 @@
 //! accepted gives the same command, bit for bit, at every later step, the same diagnostics,
 //! and (NN) the same weights at the end.
 
-mod common;
+use crate::common;
 
 use impedance_ctrl::{
     ActuatorState, Form, ImpedanceController, LinkCompensation, Measurement, ModelCompensation,

@@ -1,5 +1,8 @@
-//! Shared pieces of the impedance-ctrl tests: the paper's settings and a small closed loop.
+//! Shared pieces of the impedance-ctrl tests: the paper's settings and a small closed loop;
+//! the binary's counting global allocator.
 #![allow(dead_code)]
+
+pub mod alloc_count;
 
 use impedance_ctrl::SeaModel;
 use impedance_ctrl::{

@@ -1,6 +1,6 @@
 //! Synthetic signals and sensor models for the estimation tests: the paper path against the
 //! paper's wall, held on the target impedance, sensed by the `lab` and `harsh` rigs.
-#![allow(dead_code)] // each test binary uses a part
+#![allow(dead_code)] // each test file uses a part
 
 use std::f64::consts::PI;
 
