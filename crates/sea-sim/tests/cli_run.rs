@@ -1,8 +1,6 @@
 //! `sea-sim run` and `sea-sim scenario` as a user calls them.
 
-mod common;
-
-use common::sea_sim;
+use crate::common::sea_sim;
 
 #[test]
 fn run_writes_trace_summary_and_table() {

@@ -1,11 +1,9 @@
 //! The closed loop allocates nothing per step: with the paper's NN law on the SEA plant and on
 //! the joint-SEA plant, exact and with every sensor of the rig on, a run of 2,000 samples
-//! allocates exactly as often as a run of 200 (a counting global allocator, restricted to this
-//! thread).
+//! allocates exactly as often as a run of 200 (the binary's counting global allocator,
+//! `common::alloc_count`, which counts the calling thread's allocations; the loop runs on it).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use crate::common::alloc_count::allocations_during;
 use impedance_ctrl::estimation::{ContactConfig, EstimationConfig, ForceSource, VelocitySource};
 use impedance_ctrl::{ImpedanceController, NnCompensation};
 use sea_dynamics::{Elbow, InverseKinematics, JointSeaPlant, PaperPlant, PlanarTwoLink, Sea, Wall};
@@ -15,31 +13,6 @@ use sea_sim::closed_loop::{
 use sea_sim::reference::HarmonicTrajectory;
 use sea_sim::rig::{Encoder, Preset, Rig, RigSettings, SensorsConfig, Velocities};
 use sea_sim::scenario::{Scenario, Variant};
-
-struct Counting;
-
-thread_local! {
-    static WATCHED: Cell<bool> = const { Cell::new(false) };
-    // Per thread: the two tests run in parallel.
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if WATCHED.with(Cell::get) {
-            ALLOCATIONS.with(|a| a.set(a.get() + 1));
-        }
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `System.alloc` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 /// Sums the measured positions (so the loop's output is used) without storing anything.
 struct Sum(f64);
@@ -114,23 +87,23 @@ fn allocations_of_run<P: LoopPlant<2>>(
     };
     let trajectory = HarmonicTrajectory::paper();
     let mut sum = Sum(0.0);
-    let before = ALLOCATIONS.with(Cell::get);
-    WATCHED.with(|w| w.set(true));
-    let rig = Rig::new(&rig.unwrap_or_else(RigSettings::exact), cfg.period).unwrap();
-    let outcome = run_on(
-        plant,
-        &mut controller,
-        &trajectory,
-        &q0,
-        &cfg,
-        rig,
-        &mut sum,
-        &|_| {},
-    );
-    WATCHED.with(|w| w.set(false));
-    let outcome = outcome.unwrap();
+    let mut outcome = None;
+    let allocations = allocations_during(|| {
+        let rig = Rig::new(&rig.unwrap_or_else(RigSettings::exact), cfg.period).unwrap();
+        outcome = Some(run_on(
+            plant,
+            &mut controller,
+            &trajectory,
+            &q0,
+            &cfg,
+            rig,
+            &mut sum,
+            &|_| {},
+        ));
+    });
+    let outcome = outcome.expect("the run ran").unwrap();
     assert!(outcome.error.is_none() && sum.0.is_finite());
-    ALLOCATIONS.with(Cell::get) - before
+    allocations
 }
 
 #[test]

@@ -1,9 +1,7 @@
 //! The `sea-sim model` commands, run as a user runs them: the built binary, its stdout, its
 //! stderr and its exit status, checked against `sea_dynamics` called directly.
 
-mod common;
-
-use common::sea_sim;
+use crate::common::sea_sim;
 
 use std::process::Output;
 

@@ -1,13 +1,11 @@
 //! Absurd inputs fail fast with a message in the user's words, the exit status tells the
 //! truth, and nothing the user had is changed.
 
-mod common;
-
 use std::fs;
 use std::path::Path;
 use std::process::Output;
 
-use common::sea_sim;
+use crate::common::sea_sim;
 use sea_sim::scenario::PAPER_TOML;
 
 fn stderr(o: &Output) -> String {

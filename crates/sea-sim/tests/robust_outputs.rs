@@ -2,12 +2,12 @@
 //! files and the inputs are never overwritten, a second run into the same place is locked
 //! out, and an interrupted run leaves no temporary files.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::Path;
 
-use common::sea_sim;
+use crate::common::sea_sim;
 
 /// A short `run` of one variant into `out`, with extra arguments.
 fn run(out: &Path, extra: &[&str]) -> std::process::Output {

@@ -1,8 +1,6 @@
 //! `sea-sim simulate`: open loop from a command CSV.
 
-mod common;
-
-use common::sea_sim;
+use crate::common::sea_sim;
 
 #[test]
 fn simulates_every_plant() {

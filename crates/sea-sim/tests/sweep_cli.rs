@@ -2,11 +2,9 @@
 //! `--spec`) writes the file the flags write, and a slice (`--runs`) writes the header and
 //! the same lines as the whole sweep.
 
-mod common;
-
 use std::path::Path;
 
-use common::sea_sim;
+use crate::common::sea_sim;
 
 /// The sweep's flags: a scenario file (so that the spec carries its text), 2 × 2 × 1 runs.
 fn flags() -> Vec<String> {

@@ -1,4 +1,6 @@
-//! Shared pieces of the CLI tests.
+//! Shared pieces of the CLI tests, and the binary's counting global allocator.
+
+pub mod alloc_count;
 
 use std::process::{Command, Output};
 
