@@ -23,5 +23,5 @@ fi
 mkdir -p "$target/urdf-check-mjcf"
 mjcf="$(cd "$target/urdf-check-mjcf" && pwd)"
 # (`--workspace`: the features the workspace's tests resolve, so that their builds are reused.)
-SEA_DYNAMICS_MJCF_DIR="$mjcf" cargo test --quiet --workspace --test mjcf -- --exact paper_arm_files
+SEA_DYNAMICS_MJCF_DIR="$mjcf" cargo test --quiet --workspace --test integration -- --exact mjcf::paper_arm_files
 "$venv/bin/python" tools/urdf_check.py "$sea_sim" "$mjcf"

@@ -3,7 +3,7 @@
 //! mass distributions. Every expected number is worked out in the comments from
 //! m1 = 2.0 kg, m2 = 0.85 kg, l1 = 1.40 m, l2 = 1.24 m, g = 9.81 m/s².
 
-mod common;
+use crate::common;
 
 use std::f64::consts::FRAC_PI_2;
 

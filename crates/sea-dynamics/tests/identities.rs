@@ -3,9 +3,9 @@
 //! along the motion), and the task-space equation of motion equal to the joint-space one
 //! mapped through `J⁻ᵀ`.
 
-mod common;
+use crate::common;
 
-use common::{arb_params, arb_q, arb_q_regular, arb_rate, close};
+use crate::common::{arb_params, arb_q, arb_q_regular, arb_rate, close};
 use nalgebra::{Matrix2, Vector2};
 use proptest::prelude::*;
 use sea_dynamics::{Elbow, InverseKinematics, Kinematics, LinkDynamics, PlanarTwoLink, TaskSpace};

@@ -1,11 +1,9 @@
 //! Forward kinematics, the Jacobian and its rate against finite differences, the inverse
 //! kinematics on both elbow branches, and the typed errors at the edges of the workspace.
 
-mod common;
-
 use std::f64::consts::PI;
 
-use common::{arb_params, arb_q, arb_q_regular, arb_rate, close, wrap};
+use crate::common::{arb_params, arb_q, arb_q_regular, arb_rate, close, wrap};
 use nalgebra::{Matrix2, Vector2};
 use proptest::prelude::*;
 use sea_dynamics::{

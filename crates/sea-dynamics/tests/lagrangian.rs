@@ -5,9 +5,7 @@
 //! written here from the parameters (`common::Reference`), then checks the crate's `M`, `G`
 //! and `C q̇` against them, for both mass distributions.
 
-mod common;
-
-use common::{Reference, arb_params, arb_q, arb_rate, close};
+use crate::common::{Reference, arb_params, arb_q, arb_rate, close};
 use nalgebra::Vector2;
 use proptest::prelude::*;
 use sea_dynamics::{LinkDynamics, PlanarTwoLink};

@@ -5,7 +5,7 @@
 //! of an arm with any one parameter changed. The test `paper_arm_files` writes the paper's arm for
 //! `tools/urdf_check.py`, which loads it in MuJoCo.
 
-mod common;
+use crate::common;
 
 use std::path::PathBuf;
 

@@ -1,9 +1,7 @@
 //! The plants' right-hand sides against their documented equations, evaluated term by term
 //! with the (separately tested) `M`, `C`, `G`, `J`, and the sign of every coupling force.
 
-mod common;
-
-use common::{arb_params, arb_q_regular, arb_rate, close};
+use crate::common::{arb_params, arb_q_regular, arb_rate, close};
 use nalgebra::{Matrix2, Vector2};
 use proptest::prelude::*;
 use sea_dynamics::{

@@ -4,7 +4,7 @@
 //! by a small planar-chain evaluator written here — the same `M`, `G` and tip position as the
 //! crate, with gravity (0, −g, 0).
 
-mod common;
+use crate::common;
 
 use std::collections::HashMap;
 

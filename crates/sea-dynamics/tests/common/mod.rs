@@ -2,7 +2,7 @@
 //! description of the two-link arm's geometry (link centres of mass written from the
 //! parameters, not read back from the crate).
 
-#![allow(dead_code)] // each test binary uses a different subset
+#![allow(dead_code)] // each test file uses a different subset
 
 use std::f64::consts::PI;
 
