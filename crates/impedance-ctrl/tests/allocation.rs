@@ -1,8 +1,8 @@
 //! The control step allocates nothing: the binary's counting global allocator
-//! (`common::alloc_count`, which counts the calling thread's allocations) watches `step`.
+//! (`allocation-counter`'s, which counts the calling thread's allocations) watches `step`.
 
 use crate::common;
-use crate::common::alloc_count::allocations_during;
+use crate::common::allocations_during;
 
 use impedance_ctrl::{
     ActuatorState, Form, ImpedanceController, JointSpace, Measurement, ModelCompensation,

@@ -1,8 +1,8 @@
 //! The estimation stage's step allocates nothing, with every part on: the binary's counting
-//! global allocator (`common::alloc_count`, which counts the calling thread's allocations)
+//! global allocator (`allocation-counter`'s, which counts the calling thread's allocations)
 //! watches it (as `allocation.rs` does for the controller's step).
 
-use crate::common::alloc_count::allocations_during;
+use crate::common::allocations_during;
 use impedance_ctrl::estimation::{
     ContactConfig, EstimationConfig, EstimationStage, ForceSource, RawActuator, RawSample,
     VelocitySource,

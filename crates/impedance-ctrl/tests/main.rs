@@ -2,7 +2,7 @@
 //! crate's generic numeric code instead of one per file). Each file of `tests/` is a module;
 //! select one file's tests by its module, e.g.
 //! `cargo test -p impedance-ctrl --test integration estimation_choice -- --nocapture`. The
-//! binary has one global allocator, counting per thread (`common::alloc_count`).
+//! binary has one global allocator, counting per thread (`allocation-counter`'s).
 
 mod common;
 mod estimation_support;

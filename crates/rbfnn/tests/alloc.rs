@@ -1,7 +1,7 @@
 //! The control-loop paths allocate nothing: the binary's counting global allocator
-//! (`common::alloc_count`, which counts the calling thread's allocations) proves it.
+//! (`allocation-counter`'s, which counts the calling thread's allocations) proves it.
 
-use crate::common::alloc_count::allocations_during;
+use crate::common::allocations_during;
 use rbfnn::{
     AdaptLaw, BlockStep, Centres, Discretisation, Gain, GridAxis, Kernel, RbfNet, WeightBlock,
     Widths, centres_len, padded_nodes,

@@ -1,9 +1,9 @@
 //! The closed loop allocates nothing per step: with the paper's NN law on the SEA plant and on
 //! the joint-SEA plant, exact and with every sensor of the rig on, a run of 2,000 samples
 //! allocates exactly as often as a run of 200 (the binary's counting global allocator,
-//! `common::alloc_count`, which counts the calling thread's allocations; the loop runs on it).
+//! `allocation-counter`'s, which counts the calling thread's allocations; the loop runs on it).
 
-use crate::common::alloc_count::allocations_during;
+use crate::common::allocations_during;
 use impedance_ctrl::estimation::{ContactConfig, EstimationConfig, ForceSource, VelocitySource};
 use impedance_ctrl::{ImpedanceController, NnCompensation};
 use sea_dynamics::{Elbow, InverseKinematics, JointSeaPlant, PaperPlant, PlanarTwoLink, Sea, Wall};
@@ -122,6 +122,8 @@ fn allocations_do_not_grow_with_the_run() {
     ] {
         let short = allocations_of_run(&paper, "nn-consistent-sea", 200, rig);
         let long = allocations_of_run(&paper, "nn-consistent-sea", 2_000, rig);
+        // The counter is installed and sees the run's setup (the rig, the controller's scratch).
+        assert!(short > 0, "no allocation seen at all");
         assert_eq!(
             short, long,
             "paper plant, rig {rig:?}, 200 steps: {short} allocations, 2000 steps: {long}"
@@ -143,6 +145,8 @@ fn joint_sea_allocations_do_not_grow_with_the_run() {
     for rig in [None, Some(every_sensor(v, true))] {
         let short = allocations_of_run(&joint, "nn-consistent-joint-sea", 200, rig);
         let long = allocations_of_run(&joint, "nn-consistent-joint-sea", 2_000, rig);
+        // The counter is installed and sees the run's setup (the rig, the controller's scratch).
+        assert!(short > 0, "no allocation seen at all");
         assert_eq!(
             short, long,
             "joint-SEA plant, rig {rig:?}, 200 steps: {short} allocations, 2000 steps: {long}"

@@ -1,7 +1,7 @@
 //! sea-sim's integration tests, in one test binary (one build and one link of the crate's
 //! generic numeric code instead of one per file). Each file of `tests/` is a module; select one
 //! file's tests by its module, e.g. `cargo test -p sea-sim --test integration sweep_cli::`. The
-//! binary has one global allocator, counting per thread (`common::alloc_count`).
+//! binary has one global allocator, counting per thread (`allocation-counter`'s).
 
 mod common;
 

@@ -2,7 +2,12 @@
 //! binary's counting global allocator.
 #![allow(dead_code, reason = "each test file uses a subset")]
 
-pub mod alloc_count;
+/// The allocations made on the calling thread while `f` runs, counted by the global allocator
+/// the `allocation-counter` dev-dependency installs in the test binary (other threads' are
+/// not seen: the harness runs other tests on other threads).
+pub fn allocations_during(f: impl FnOnce()) -> usize {
+    usize::try_from(allocation_counter::measure(f).count_total).unwrap_or(usize::MAX)
+}
 
 /// The paper's grid: 2 levels on `[−1, 1]` on 8 axes, a constant bias axis whose one level is
 /// the box's midpoint 0 (as `impedance-ctrl` places it).

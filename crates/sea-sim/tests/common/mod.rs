@@ -1,6 +1,11 @@
 //! Shared pieces of the CLI tests, and the binary's counting global allocator.
 
-pub mod alloc_count;
+/// The allocations made on the calling thread while `f` runs, counted by the global allocator
+/// the `allocation-counter` dev-dependency installs in the test binary (other threads' are
+/// not seen: the harness runs other tests on other threads).
+pub fn allocations_during(f: impl FnOnce()) -> usize {
+    usize::try_from(allocation_counter::measure(f).count_total).unwrap_or(usize::MAX)
+}
 
 use std::process::{Command, Output};
 
