@@ -10,7 +10,7 @@ use std::path::Path;
 use sea_sim::scenario::VariantSummary;
 
 use super::accuracy::PAPER;
-use super::{Family, Settings, of};
+use super::{Family, Settings, of, stable};
 use crate::Error;
 use crate::claims::{Bound, ClaimDef, fmt_num};
 use crate::experiment::{Experiment, Outcome, Results, Run};
@@ -224,10 +224,7 @@ fn claims(_: &Settings) -> Vec<ClaimDef> {
             v,
             "",
             LIMITED_WHY,
-            move |r: &Results| {
-                r.run(LIMITED, v, &[])
-                    .map(|run| f64::from(u8::from(run.summary.stable)))
-            },
+            stable(LIMITED, v, vec![]),
         ));
     }
     let model = "model-consistent-sea";
@@ -321,10 +318,7 @@ fn claims(_: &Settings) -> Vec<ClaimDef> {
                 format!("{model}, {label}, k_w = {k} N/m"),
                 "",
                 SLEW_WHY,
-                move |r: &Results| {
-                    r.run(id, model, &[("wall_stiffness", k)])
-                        .map(|run| f64::from(u8::from(run.summary.stable)))
-                },
+                stable(id, model, at.clone()),
             );
             out.push(if id == BOUNDED_SLEW_JERK {
                 stable.gate(Bound::AtLeast(1.0), &[])

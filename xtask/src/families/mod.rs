@@ -75,6 +75,20 @@ pub fn of(
     move |r: &Results| r.stable(exp, &variant, &point).and_then(&f)
 }
 
+/// 1 for a stable nominal run of `variant` in experiment `exp` at `point`, 0 for an unstable
+/// one; `None` when the run is missing.
+pub fn stable(
+    exp: &'static str,
+    variant: impl Into<String>,
+    point: Vec<(&'static str, f64)>,
+) -> impl Fn(&Results) -> Option<f64> + Send + Sync + 'static {
+    let variant = variant.into();
+    move |r: &Results| {
+        r.run(exp, &variant, &point)
+            .map(|run| f64::from(u8::from(run.summary.stable)))
+    }
+}
+
 /// The share of `exp`'s draws (Monte Carlo or family) on which `variant` is stable and
 /// within `free_mm` of free-space RMS and `res_pct` of impedance residual; `None` without
 /// draws.

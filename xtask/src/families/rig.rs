@@ -16,7 +16,7 @@ use std::path::Path;
 use sea_sim::rig::{Preset, rig_rows, rig_table};
 use sea_sim::scenario::{FamilyKind, Scenario};
 
-use super::{Family, Settings};
+use super::{Family, Settings, stable};
 use crate::Error;
 use crate::claims::{Bound, ClaimDef};
 use crate::experiment::{Draws, Experiment, Results};
@@ -79,14 +79,6 @@ fn experiments(s: &Settings) -> Vec<Experiment> {
     out
 }
 
-/// 1 for a stable run of `variant` in `exp`, 0 for an unstable one.
-fn stable(exp: &'static str, variant: &'static str) -> impl Fn(&Results) -> Option<f64> {
-    move |r: &Results| {
-        r.run(exp, variant, &[])
-            .map(|run| f64::from(u8::from(run.summary.stable)))
-    }
-}
-
 fn claims(s: &Settings) -> Vec<ClaimDef> {
     let mut out = Vec::new();
     for &(variant, free_mm, res_pct) in LAB_LIMITS {
@@ -110,7 +102,7 @@ fn claims(s: &Settings) -> Vec<ClaimDef> {
                 variant,
                 "",
                 LAB_WHY,
-                stable(LAB, variant),
+                stable(LAB, variant, vec![]),
             )
             .target(Bound::AtLeast(1.0)),
         );
@@ -155,7 +147,7 @@ fn claims(s: &Settings) -> Vec<ClaimDef> {
                 variant,
                 "",
                 HARSH_WHY,
-                stable(HARSH, variant),
+                stable(HARSH, variant, vec![]),
             )
             .target(Bound::AtLeast(1.0)),
         );

@@ -4,7 +4,7 @@
 //! the run the accuracy claims must fail on (`Break::Substitute`).
 
 use super::accuracy::{ACCURACY, PAPER_NOISY};
-use super::{Family, Settings};
+use super::{Family, Settings, stable};
 use crate::claims::ClaimDef;
 use crate::experiment::{Experiment, Results};
 
@@ -34,10 +34,7 @@ fn claims(_: &Settings) -> Vec<ClaimDef> {
             variant,
             "",
             NOISE_WHY,
-            move |r: &Results| {
-                r.run(PAPER_NOISY, variant, &[])
-                    .map(|run| f64::from(u8::from(run.summary.stable)))
-            },
+            stable(PAPER_NOISY, variant, vec![]),
         ));
         out.push(ClaimDef::new(
             "sensing: free-space RMS with 0.05 N force noise",
