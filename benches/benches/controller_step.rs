@@ -18,48 +18,14 @@ use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::Instant;
 
+use benches::paper_step::{DT, NetworkSample, NetworkStep, network_samples, samples};
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion};
 use impedance_ctrl::{
-    ActuatorConfig, Adaptation, CompensationInput, ControllerConfig, ControllerSpec,
-    ImpedanceController, LinkCompensation, Measurement, ModelCompensation, NnCompensation,
-    PlantKind, Reference,
+    ActuatorConfig, Adaptation, ControllerConfig, ControllerSpec, ImpedanceController,
+    LinkCompensation, Measurement, ModelCompensation, NnCompensation, PlantKind, Reference,
 };
-use nalgebra::Vector2;
-use rbfnn::BlockStep;
-use sea_dynamics::{Elbow, Environment, InverseKinematics, PlanarTwoLink, TaskSpace, Wall};
-
-const DT: f64 = 1e-3;
-
-/// 64 samples along the paper's trajectory (the arm a little off it, the actuators a little
-/// off the arm, touching the wall in part), and their references, cycled through by the timed
-/// loops.
-fn samples(kind: PlantKind) -> Vec<(Measurement<2>, Reference<2>)> {
-    let (arm, wall) = (PlanarTwoLink::paper(), Wall::paper());
-    (0..64)
-        .map(|k| {
-            let t = 2.0 + f64::from(k) * 0.05;
-            let x_d = Vector2::new(0.1 * t.sin() + t.cos(), (0.2 * t).sin() + 0.05);
-            let x = x_d * 0.98;
-            let q = arm
-                .inverse(&x, Elbow::Positive)
-                .expect("inside the workspace");
-            let q_dot = Vector2::new(0.3 * t.cos(), -0.2 * t.sin());
-            // The task-level SEA's ϑ is a task point, the joint SEAs' a set of motor angles.
-            let offset = Vector2::new(0.01 * t.sin(), 0.02 * t.cos());
-            let theta = if kind == PlantKind::JointSea { q } else { x } + offset;
-            let m = kind.measure(&arm, &q, &q_dot, Some((theta, q_dot)), |x, x_dot| {
-                wall.contact(x, x_dot).force
-            });
-            let r = Reference {
-                q: x_d,
-                qd: Vector2::new(0.1 * t.cos() - t.sin(), 0.2 * (0.2 * t).cos()),
-                qdd: Vector2::new(-0.1 * t.sin() - t.cos(), -0.04 * (0.2 * t).sin()),
-            };
-            (m, r)
-        })
-        .collect()
-}
+use sea_dynamics::{Elbow, PlanarTwoLink, TaskSpace};
 
 /// The paper scenario's controller table (the consistent form) on the SEA or the rigid arm.
 fn table(sea: bool) -> ControllerConfig {
@@ -101,11 +67,17 @@ fn calls() -> Vec<(&'static str, Call)> {
     ] {
         let law = table(sea).validate::<2>().expect("valid");
         let controller = ImpedanceController::new(law, ModelCompensation::new(task));
-        calls.push((model, controller_call(controller, samples(kind))));
+        calls.push((
+            model,
+            controller_call(controller, samples(kind).expect("inside the workspace")),
+        ));
         let controller = ImpedanceController::new(law, nn());
-        calls.push((network, controller_call(controller, samples(kind))));
+        calls.push((
+            network,
+            controller_call(controller, samples(kind).expect("inside the workspace")),
+        ));
     }
-    let inputs = network_inputs(&nn());
+    let inputs = network_samples(&nn()).expect("inside the workspace");
     calls.push((NETWORK, network_step(&nn(), inputs.clone())));
     calls.push((STAGED, staged_compensation(nn(), inputs)));
     calls
@@ -195,59 +167,14 @@ fn main() {
     }
 }
 
-/// One network sample: the compensation's input, the scaled `Z` and the driving signal
-/// `s = ẋ − A`.
-type NetworkInput = (CompensationInput<2>, [f64; 9], Vector2<f64>);
-
-/// The compensation inputs of the SEA samples (with `A = ẋ_d`, `Ȧ = ẍ_d`).
-fn network_inputs(nn: &NnCompensation<2, 9>) -> Vec<NetworkInput> {
-    samples(PlantKind::TaskSea)
-        .iter()
-        .map(|(m, r)| {
-            let input = CompensationInput {
-                q: m.x,
-                q_dot: m.x_dot,
-                a: r.qd,
-                a_dot: r.qdd,
-            };
-            (input, nn.network_input(&input), m.x_dot - r.qd)
-        })
-        .collect()
-}
-
-/// The network alone, stepped as the law steps it: the basis at the scaled `Z`, then one
-/// fused pass predicting `ŷ` and adapting the stacked `M̂, Ĉ, Ĝ` rows with `s_i Ȧ_j`,
-/// `s_i A_j`, `s_i` (`NnCompensation`'s adaptation law and weights).
-fn network_step(nn: &NnCompensation<2, 9>, inputs: Vec<NetworkInput>) -> Call {
-    let (net, law) = (nn.net().clone(), nn.adapt_law().clone());
-    let mut weights = nn.weights().clone();
-    let mut phi = net.basis_buffer();
-    let mut out = vec![0.0; weights.outputs()];
-    let mut signals = vec![0.0; weights.outputs()];
+/// The network alone, stepped as the law steps it ([`NetworkStep`]).
+fn network_step(nn: &NnCompensation<2, 9>, inputs: Vec<NetworkSample>) -> Call {
+    let mut network = NetworkStep::new(nn);
     let mut k = 0;
     Box::new(move || {
-        let (input, z, s) = &inputs[k % inputs.len()];
+        let sample = &inputs[k % inputs.len()];
         k += 1;
-        for (row, v) in signals.iter_mut().enumerate() {
-            *v = match row {
-                0..4 => s[row / 2] * input.a_dot[row % 2],
-                4..8 => s[(row - 4) / 2] * input.a[row % 2],
-                _ => s[row - 8],
-            };
-        }
-        net.predict_adapt(
-            black_box(z),
-            DT,
-            &mut phi,
-            &mut [BlockStep {
-                block: &mut weights,
-                law: &law,
-                signals: &signals,
-                out: &mut out,
-            }],
-        )
-        .expect("valid");
-        black_box(&out);
+        black_box(network.step(black_box(sample), DT).expect("valid"));
     })
 }
 
@@ -255,15 +182,18 @@ fn network_step(nn: &NnCompensation<2, 9>, inputs: Vec<NetworkInput>) -> Call {
 /// the update into the scratch's shadow weights in one pass, the weights unchanged), then
 /// `adapt` with the same signal as [`network_step`] (what the commit stage does: the shadow
 /// swapped in).
-fn staged_compensation(mut nn: NnCompensation<2, 9>, inputs: Vec<NetworkInput>) -> Call {
+fn staged_compensation(mut nn: NnCompensation<2, 9>, inputs: Vec<NetworkSample>) -> Call {
     let mut scratch = nn.scratch();
     let mut k = 0;
     Box::new(move || {
-        let (input, _, s) = &inputs[k % inputs.len()];
+        let sample = &inputs[k % inputs.len()];
         k += 1;
-        let adaptation = Adaptation { signal: *s, dt: DT };
+        let adaptation = Adaptation {
+            signal: sample.s,
+            dt: DT,
+        };
         let estimate = nn
-            .estimate_staged(black_box(input), &adaptation, &mut scratch)
+            .estimate_staged(black_box(&sample.input), &adaptation, &mut scratch)
             .expect("valid");
         nn.adapt(&adaptation, &mut scratch).expect("valid");
         black_box(estimate.h);

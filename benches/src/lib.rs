@@ -4,9 +4,11 @@
 //! and writes `docs/performance.md`. This library holds the baselines they are measured
 //! against: the straightforward implementation ([`naive_rbf`]) and, on x86-64, the C
 //! intrinsics floor of the same algorithms (`floor`), and the weight pass written with pulp
-//! ([`pulp_pass`]).
+//! ([`pulp_pass`]). [`paper_step`] holds what the step benchmarks and the `nn_steps` example
+//! step on.
 
 #[cfg(target_arch = "x86_64")]
 pub mod floor;
 pub mod naive_rbf;
+pub mod paper_step;
 pub mod pulp_pass;

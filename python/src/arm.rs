@@ -172,9 +172,9 @@ impl Arm {
             .map_err(to_py)?;
         let d = PyDict::new(py);
         d.set_item("x", write_vector(py, &s.x, None)?)?;
-        d.set_item("xd", write_vector(py, &s.xd, None)?)?;
+        d.set_item("xd", write_vector(py, &s.x_dot, None)?)?;
         d.set_item("J", new_matrix(py, &s.jacobian))?;
-        d.set_item("jdot_qd", write_vector(py, &s.jdot_qd, None)?)?;
+        d.set_item("jdot_qd", write_vector(py, &s.jdot_q_dot, None)?)?;
         d.set_item("Mx", new_matrix(py, &s.terms.inertia))?;
         d.set_item("Cx", new_matrix(py, &s.terms.coriolis))?;
         d.set_item("Gx", write_vector(py, &s.terms.gravity, None)?)?;

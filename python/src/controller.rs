@@ -150,9 +150,9 @@ fn row<const R: usize>(m: &nalgebra::SMatrix<f64, R, 2>, i: usize) -> Vector2<f6
 fn reference(reference: &ArrayArg<'_>) -> PyResult<Reference<2>> {
     let r: Matrix3x2<f64> = matrix("reference", &[3, 2], reference)?;
     Ok(Reference {
-        q: row(&r, 0),
-        qd: row(&r, 1),
-        qdd: row(&r, 2),
+        x: row(&r, 0),
+        x_dot: row(&r, 1),
+        x_ddot: row(&r, 2),
     })
 }
 

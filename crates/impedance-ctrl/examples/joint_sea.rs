@@ -40,7 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The motors at the joint angles (springs relaxed), moved to ϑ_d(0) before the start.
     let rest = SeaState {
         q,
-        qd: zero,
+        q_dot: zero,
         theta: q,
         theta_dot: zero,
     };

@@ -27,7 +27,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (zero, dt) = (Vector2::zeros(), 1e-3);
     let rest = SeaState {
         q,
-        qd: zero,
+        q_dot: zero,
         theta: arm.forward(&q),
         theta_dot: zero,
     };

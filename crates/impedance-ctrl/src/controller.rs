@@ -415,9 +415,9 @@ fn check_inputs<const N: usize>(
 /// Rejects a non-finite reference and a non-positive or non-finite `dt`.
 fn check_reference<const N: usize>(r: &Reference<N>, dt: f64) -> Result<(), ControlError> {
     let checks = [
-        (finite(&r.q), "reference.q"),
-        (finite(&r.qd), "reference.qd"),
-        (finite(&r.qdd), "reference.qdd"),
+        (finite(&r.x), "reference.x"),
+        (finite(&r.x_dot), "reference.x_dot"),
+        (finite(&r.x_ddot), "reference.x_ddot"),
         (dt.is_finite() && dt > 0.0, "dt"),
     ];
     match checks.iter().find(|(ok, _)| !ok) {

@@ -26,8 +26,8 @@
 //! let sensors = MeasurementModel::task_sea(arm);
 //! // The arm at rest, its actuators where the law wants them to start.
 //! let q = arm.inverse(&Vector2::new(0.85, 0.1), Elbow::Positive)?;
-//! let at_rest = SeaState { q, qd: Vector2::zeros(), theta: arm.forward(&q), theta_dot: Vector2::zeros() };
-//! let reference = Reference { q: Vector2::new(1.0, 0.0), qd: Vector2::new(0.1, 0.2), qdd: Vector2::zeros() };
+//! let at_rest = SeaState { q, q_dot: Vector2::zeros(), theta: arm.forward(&q), theta_dot: Vector2::zeros() };
+//! let reference = Reference { x: Vector2::new(1.0, 0.0), x_dot: Vector2::new(0.1, 0.2), x_ddot: Vector2::zeros() };
 //! let m = sensors.sea(&at_rest, Vector2::zeros());
 //! let start = controller.initial_actuator_position(&m, &reference, 1e-3)?;
 //! let state = SeaState { theta: start.unwrap(), ..at_rest };

@@ -123,7 +123,7 @@ impl<A> MeasurementModel<A> {
     {
         self.measure_with(
             &state.q,
-            &state.qd,
+            &state.q_dot,
             Some((state.theta, state.theta_dot)),
             |_, _| force,
         )
@@ -138,6 +138,6 @@ impl<A> MeasurementModel<A> {
     where
         A: Kinematics<N>,
     {
-        self.measure_with(&state.q, &state.qd, None, |_, _| force)
+        self.measure_with(&state.q, &state.q_dot, None, |_, _| force)
     }
 }

@@ -70,15 +70,16 @@ pub struct Measurement<const N: usize> {
     pub force: SVector<f64, N>,
 }
 
-/// The desired motion at one sample: `q_d, q̇_d, q̈_d`.
+/// The desired motion at one sample, in the task coordinates of [`Measurement::x`]: the
+/// position `x_d` (`q_d` in [`docs/math.md`](crate::math)), its velocity and acceleration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reference<const N: usize> {
-    /// Desired position `q_d`.
-    pub q: SVector<f64, N>,
-    /// Desired velocity `q̇_d`.
-    pub qd: SVector<f64, N>,
-    /// Desired acceleration `q̈_d`.
-    pub qdd: SVector<f64, N>,
+    /// Desired position `x_d`.
+    pub x: SVector<f64, N>,
+    /// Desired velocity `ẋ_d`.
+    pub x_dot: SVector<f64, N>,
+    /// Desired acceleration `ẍ_d`.
+    pub x_ddot: SVector<f64, N>,
 }
 
 /// Internal signals of the last step, readable without allocation ([`docs/math.md`](crate::math) §2).

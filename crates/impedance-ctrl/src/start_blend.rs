@@ -50,14 +50,14 @@ impl<const N: usize> StartBlend<N> {
     /// The reference the law tracks at this sample, and the blend after a step of `dt`. The
     /// first call fixes the start offsets from `m` and `r`.
     pub fn shape(&self, m: &Measurement<N>, r: &Reference<N>, dt: f64) -> (Reference<N>, Self) {
-        let (e0, ed0) = self.start.unwrap_or((m.x - r.q, m.x_dot - r.qd));
+        let (e0, ed0) = self.start.unwrap_or((m.x - r.x, m.x_dot - r.x_dot));
         let t = self.elapsed;
         let (s, ds, dds) = septic(t, self.duration);
         let p = e0 + ed0 * t;
         let shaped = Reference {
-            q: r.q + p * s,
-            qd: r.qd + p * ds + ed0 * s,
-            qdd: r.qdd + p * dds + ed0 * (2.0 * ds),
+            x: r.x + p * s,
+            x_dot: r.x_dot + p * ds + ed0 * s,
+            x_ddot: r.x_ddot + p * dds + ed0 * (2.0 * ds),
         };
         let next = Self {
             start: Some((e0, ed0)),
@@ -103,13 +103,13 @@ mod tests {
             force: SVector::zeros(),
         };
         let r = |t: f64| Reference {
-            q: SVector::from([t.cos(), 0.2 * t]),
-            qd: SVector::from([-t.sin(), 0.2]),
-            qdd: SVector::from([-t.cos(), 0.0]),
+            x: SVector::from([t.cos(), 0.2 * t]),
+            x_dot: SVector::from([-t.sin(), 0.2]),
+            x_ddot: SVector::from([-t.cos(), 0.0]),
         };
         let blend = StartBlend::<2>::new(1.0);
         let (first, mut b) = blend.shape(&m, &r(0.0), 1e-3);
-        assert!((first.q - m.x).norm() < 1e-15 && (first.qd - m.x_dot).norm() < 1e-15);
+        assert!((first.x - m.x).norm() < 1e-15 && (first.x_dot - m.x_dot).norm() < 1e-15);
         let mut last = first;
         for k in 1..=1100 {
             let (shaped, next) = b.shape(&m, &r(k as f64 * 1e-3), 1e-3);

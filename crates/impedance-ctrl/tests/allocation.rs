@@ -30,9 +30,9 @@ fn allocations_of_steps<L: impedance_ctrl::LinkCompensation<2>>(
         force: Vector2::new(0.0, 1.5),
     };
     let r = Reference {
-        q: Vector2::new(1.0, 0.0),
-        qd: Vector2::new(0.1, 0.2),
-        qdd: Vector2::zeros(),
+        x: Vector2::new(1.0, 0.0),
+        x_dot: Vector2::new(0.1, 0.2),
+        x_ddot: Vector2::zeros(),
     };
     c.step(&m, &r, 1e-3).unwrap();
     (0..3)

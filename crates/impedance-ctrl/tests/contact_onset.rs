@@ -42,9 +42,9 @@ fn measurement(force_y: f64) -> Measurement<2> {
 
 fn reference() -> Reference<2> {
     Reference {
-        q: Vector2::new(-0.38, 0.41),
-        qd: Vector2::new(0.0, 0.18),
-        qdd: Vector2::zeros(),
+        x: Vector2::new(-0.38, 0.41),
+        x_dot: Vector2::new(0.0, 0.18),
+        x_ddot: Vector2::zeros(),
     }
 }
 

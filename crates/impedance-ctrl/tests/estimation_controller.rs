@@ -17,9 +17,9 @@ use sea_dynamics::{PlanarTwoLink, TaskSpace};
 /// [`common::rigid_line_sample`] pressed by `force` along `y`, and a reference.
 fn sample(k: usize, force: f64) -> (impedance_ctrl::Measurement<2>, Reference<2>) {
     let r = Reference {
-        q: Vector2::new(0.8, 0.1),
-        qd: Vector2::new(-0.1, 0.2),
-        qdd: Vector2::zeros(),
+        x: Vector2::new(0.8, 0.1),
+        x_dot: Vector2::new(-0.1, 0.2),
+        x_ddot: Vector2::zeros(),
     };
     (common::rigid_line_sample(k, Vector2::new(0.0, force)), r)
 }
@@ -85,9 +85,9 @@ fn the_backward_difference_differences_the_positions() {
     for k in 0..20 {
         let (m, r) = sample(k, 0.0);
         c.step_sample(&RawSample::of(&m, false), &r, 1e-3).unwrap();
-        // e = x − r.q and ė = ẋ − r.qd: the law's rate is ė + r.qd.
+        // e = x − r.x and ė = ẋ − r.x_dot: the law's rate is ė + r.x_dot.
         let d = c.diagnostics();
-        let rate = d.e_dot + r.qd;
+        let rate = d.e_dot + r.x_dot;
         let expected = last.map_or(Vector2::zeros(), |l| (m.x - l) / 1e-3);
         assert!(
             (rate - expected).amax() < 1e-9,
@@ -110,7 +110,7 @@ fn an_observing_stage_runs_the_law_on_positions_alone() {
         let (m, r) = sample(k, 0.0);
         c.step_sample(&RawSample::of(&m, false), &r, 1e-3).unwrap();
         if k >= 100 {
-            let rate = c.diagnostics().e_dot + r.qd;
+            let rate = c.diagnostics().e_dot + r.x_dot;
             let true_rate = Vector2::new(-0.1, 0.2);
             assert!((rate - true_rate).amax() < 1e-6, "sample {k}: {rate}");
         }

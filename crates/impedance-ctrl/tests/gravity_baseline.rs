@@ -18,16 +18,16 @@ fn gravity_alone_is_pd_plus_gravity() {
     let mut c = ImpedanceController::new(law, model);
     let (k_d, d_d, k1) = (20.0, 4.0, 30.0);
     let reference = Reference {
-        q: Vector2::new(0.8, 0.15),
-        qd: Vector2::new(-0.05, 0.1),
-        qdd: Vector2::new(0.3, -0.2),
+        x: Vector2::new(0.8, 0.15),
+        x_dot: Vector2::new(-0.05, 0.1),
+        x_ddot: Vector2::new(0.3, -0.2),
     };
     for k in 0..50 {
         let force = Vector2::new(0.5, -2.0) * (k as f64 / 50.0);
         let m = common::rigid_line_sample(k, force);
         let u = c.step(&m, &reference, 1e-3).unwrap();
         let g = common::task().dynamics(&m.x, &m.x_dot).unwrap().gravity;
-        let (e, e_dot) = (m.x - reference.q, m.x_dot - reference.qd);
+        let (e, e_dot) = (m.x - reference.x, m.x_dot - reference.x_dot);
         let z = e_dot + (k_d * e + force) / d_d;
         let expected = g + force - Matrix2::identity() * k1 * z;
         assert_relative_eq!(u, expected, epsilon = 1e-9, max_relative = 1e-12);
@@ -39,6 +39,6 @@ fn gravity_alone_is_pd_plus_gravity() {
     let m = common::rigid_line_sample(10, Vector2::zeros());
     let u = c.step(&m, &reference, 1e-3).unwrap();
     let g = common::task().dynamics(&m.x, &m.x_dot).unwrap().gravity;
-    let z = m.x_dot - reference.qd + k_d * (m.x - reference.q) / d_d;
+    let z = m.x_dot - reference.x_dot + k_d * (m.x - reference.x) / d_d;
     assert!((u - (g - k1 * z)).norm() > 1e-3);
 }

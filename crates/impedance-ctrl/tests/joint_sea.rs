@@ -78,9 +78,9 @@ fn v2() -> impl Strategy<Value = Vector2<f64>> {
 fn reference(k: usize) -> Reference<2> {
     let t = k as f64 * 1e-3;
     Reference {
-        q: Vector2::new(t.cos() + 0.1 * t.sin(), (0.2 * t).sin()),
-        qd: Vector2::new(-t.sin() + 0.1 * t.cos(), 0.2 * (0.2 * t).cos()),
-        qdd: Vector2::new(-t.cos() - 0.1 * t.sin(), -0.04 * (0.2 * t).sin()),
+        x: Vector2::new(t.cos() + 0.1 * t.sin(), (0.2 * t).sin()),
+        x_dot: Vector2::new(-t.sin() + 0.1 * t.cos(), 0.2 * (0.2 * t).cos()),
+        x_ddot: Vector2::new(-t.cos() - 0.1 * t.sin(), -0.04 * (0.2 * t).sin()),
     }
 }
 
@@ -189,18 +189,18 @@ proptest! {
         let q = Vector2::new(q1, q2);
         let ts = task.at_joint(&q, &qd).unwrap();
         let (mx, cx, gx) = (ts.terms.inertia, ts.terms.coriolis, ts.terms.gravity);
-        let force = wall.contact(&ts.x, &ts.xd).force;
-        let r = Reference { q: ts.x - e * 0.1, qd: xd_ref, qdd: xdd_ref };
+        let force = wall.contact(&ts.x, &ts.x_dot).force;
+        let r = Reference { x: ts.x - e * 0.1, x_dot: xd_ref, x_ddot: xdd_ref };
         // The law's signals (§2), the force rate 0 at the first sample.
         let target = &g.target;
-        let a = r.qd - target.t * (ts.x - r.q) + target.tau_rl(&force);
-        let a_dot = r.qdd - target.t * (ts.xd - r.qd);
-        let z = ts.xd - a;
+        let a = r.x_dot - target.t * (ts.x - r.x) + target.tau_rl(&force);
+        let a_dot = r.x_ddot - target.t * (ts.x_dot - r.x_dot);
+        let z = ts.x_dot - a;
         let u_x = mx * a_dot + cx * a + gx + force - g.k1 * z;
         let jt_u = ts.jacobian.transpose() * u_x;
         let mut m = Measurement {
             x: ts.x,
-            x_dot: ts.xd,
+            x_dot: ts.x_dot,
             actuator: Some(ActuatorState {
                 theta: q,
                 theta_dot: Vector2::zeros(),
@@ -224,14 +224,14 @@ proptest! {
         prop_assert!((d.z - z).norm() <= 1e-9 * (1.0 + z.norm()));
         let plant = JointSeaPlant { arm, sea, env: wall };
         let dy = plant
-            .derivative(&SeaState { q, qd, theta, theta_dot: Vector2::zeros() }, &tau)
+            .derivative(&SeaState { q, q_dot: qd, theta, theta_dot: Vector2::zeros() }, &tau)
             .unwrap();
         let rigid = RigidPlant { arm, env: wall }
-            .derivative(&RigidState { q, qd }, &jt_u)
+            .derivative(&RigidState { q, q_dot: qd }, &jt_u)
             .unwrap();
-        let scale = 1.0 + rigid.qd.norm();
-        prop_assert!((dy.qd - rigid.qd).norm() <= 1e-8 * scale, "{} vs {}", dy.qd, rigid.qd);
-        let z_dot = ts.jacobian * dy.qd + ts.jdot_qd - a_dot;
+        let scale = 1.0 + rigid.q_dot.norm();
+        prop_assert!((dy.q_dot - rigid.q_dot).norm() <= 1e-8 * scale, "{} vs {}", dy.q_dot, rigid.q_dot);
+        let z_dot = ts.jacobian * dy.q_dot + ts.jdot_q_dot - a_dot;
         let residual = mx * z_dot + cx * z + g.k1 * z;
         prop_assert!(residual.norm() <= 1e-8 * (1.0 + u_x.norm()), "residual {residual}");
     }
@@ -258,7 +258,7 @@ proptest! {
         );
         let plant = JointSeaPlant { arm: PlanarTwoLink::paper(), sea: joint_sea(), env: FreeSpace };
         let dy = plant
-            .derivative(&SeaState { q, qd, theta, theta_dot: theta_d_dot }, &tau)
+            .derivative(&SeaState { q, q_dot: qd, theta, theta_dot: theta_d_dot }, &tau)
             .unwrap();
         prop_assert!((dy.theta_dot - theta_d_ddot).norm() <= 1e-9 * (1.0 + tau.norm()));
     }
@@ -283,8 +283,8 @@ proptest! {
         let (mx, cx, gx) = (ts.terms.inertia, ts.terms.coriolis, ts.terms.gravity);
         let e = e * 0.1;
         let a = xd_ref - g.target.t * e;
-        let a_dot = xdd_ref - g.target.t * (ts.xd - xd_ref);
-        let z = ts.xd - a;
+        let a_dot = xdd_ref - g.target.t * (ts.x_dot - xd_ref);
+        let z = ts.x_dot - a;
         let u_x = mx * a_dot + cx * a + gx - g.k1 * z;
         let theta_d = consistent_virtual_control(&sea_model, &q, &(ts.jacobian.transpose() * u_x));
         let theta = theta_d + theta_tilde * 0.1;
@@ -295,8 +295,8 @@ proptest! {
         );
         let plant = JointSeaPlant { arm, sea: joint_sea(), env: FreeSpace };
         let theta_dot = theta_d_dot + theta_tilde_dot;
-        let dy = plant.derivative(&SeaState { q, qd, theta, theta_dot }, &tau).unwrap();
-        let z_dot = ts.jacobian * dy.qd + ts.jdot_qd - a_dot;
+        let dy = plant.derivative(&SeaState { q, q_dot: qd, theta, theta_dot }, &tau).unwrap();
+        let z_dot = ts.jacobian * dy.q_dot + ts.jdot_q_dot - a_dot;
         let eta = theta_tilde_dot + theta_tilde * g.beta;
         let eta_dot = dy.theta_dot - theta_d_ddot + theta_tilde_dot * g.beta;
         let v_dot = common::lyapunov_rate(&task, &q, &qd, &g.p, &sea_model, &common::ErrorRates {

@@ -41,10 +41,10 @@ proptest! {
         // Free space: τ_f = 0, so A = ẋ_d − T e and Ȧ = ẍ_d − T ė.
         let x_d = ts.x - e * 0.1;
         let e = ts.x - x_d;
-        let e_dot = ts.xd - xd_ref;
+        let e_dot = ts.x_dot - xd_ref;
         let a = xd_ref - t * e;
         let a_dot = xdd_ref - t * e_dot;
-        let z = ts.xd - a;
+        let z = ts.x_dot - a;
         let h = m * a_dot + c * a + g;
         let theta_d = consistent_virtual_control(&sea_model, &ts.x, &(h - k1 * z));
         let theta = theta_d + theta_tilde * 0.1;
@@ -57,9 +57,9 @@ proptest! {
         // The plant: joint accelerations, then ẍ = J q̈ + J̇ q̇.
         let plant = PaperPlant { arm, sea: Sea::paper(), env: FreeSpace };
         let dy = plant
-            .derivative(&SeaState { q, qd, theta, theta_dot }, &tau)
+            .derivative(&SeaState { q, q_dot: qd, theta, theta_dot }, &tau)
             .unwrap();
-        let xdd = ts.jacobian * dy.qd + ts.jdot_qd;
+        let xdd = ts.jacobian * dy.q_dot + ts.jdot_q_dot;
         let z_dot = xdd - a_dot;
         let eta = theta_tilde_dot + theta_tilde * beta;
         let eta_dot = dy.theta_dot - theta_d_ddot + theta_tilde_dot * beta;

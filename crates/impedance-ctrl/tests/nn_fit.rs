@@ -22,9 +22,9 @@ use sea_dynamics::{FreeSpace, LinkDynamics};
 
 fn reference(t: f64) -> Reference<2> {
     Reference {
-        q: Vector2::new(0.1 * t.sin() + t.cos(), (0.2 * t).sin()),
-        qd: Vector2::new(0.1 * t.cos() - t.sin(), 0.2 * (0.2 * t).cos()),
-        qdd: Vector2::new(-0.1 * t.sin() - t.cos(), -0.04 * (0.2 * t).sin()),
+        x: Vector2::new(0.1 * t.sin() + t.cos(), (0.2 * t).sin()),
+        x_dot: Vector2::new(0.1 * t.cos() - t.sin(), 0.2 * (0.2 * t).cos()),
+        x_ddot: Vector2::new(-0.1 * t.sin() - t.cos(), -0.04 * (0.2 * t).sin()),
     }
 }
 
@@ -73,7 +73,7 @@ fn fitted_network_tracks_like_the_model() {
     let params = common::config(Form::Consistent, false)
         .validate::<2>()
         .unwrap();
-    let x0 = reference(0.0).q;
+    let x0 = reference(0.0).x;
     let mut model = ImpedanceController::new(
         params,
         Recorder {

@@ -24,9 +24,9 @@ fn measurement() -> Measurement<2> {
 
 fn reference() -> Reference<2> {
     Reference {
-        q: Vector2::new(1.0, 0.0),
-        qd: Vector2::new(0.1, 0.2),
-        qdd: Vector2::zeros(),
+        x: Vector2::new(1.0, 0.0),
+        x_dot: Vector2::new(0.1, 0.2),
+        x_ddot: Vector2::zeros(),
     }
 }
 

@@ -21,9 +21,9 @@ use sea_dynamics::{FreeSpace, Wall};
 fn sample(k: usize) -> (Measurement<2>, Reference<2>) {
     let m = common::rigid_line_sample(k, Vector2::new(0.0, 1.0));
     let r = Reference {
-        q: Vector2::new(1.0, 0.0),
-        qd: Vector2::new(0.1, 0.2),
-        qdd: Vector2::new(0.0, 0.5),
+        x: Vector2::new(1.0, 0.0),
+        x_dot: Vector2::new(0.1, 0.2),
+        x_ddot: Vector2::new(0.0, 0.5),
     };
     (m, r)
 }
@@ -80,12 +80,12 @@ fn the_network_stepped_alone_is_the_fused_step() {
         let input = impedance_ctrl::CompensationInput {
             q: m.x,
             q_dot: m.x_dot,
-            a: r.qd + Vector2::new(k as f64 * 0.002, -(k as f64) * 0.003),
-            a_dot: r.qdd + Vector2::new(0.0, k as f64 * 0.01),
+            a: r.x_dot + Vector2::new(k as f64 * 0.002, -(k as f64) * 0.003),
+            a_dot: r.x_ddot + Vector2::new(0.0, k as f64 * 0.01),
         };
         let regressor_a: Vector2<f64> = previous_a.unwrap_or(input.a);
         previous_a = Some(input.a);
-        let s = m.x_dot - r.qd;
+        let s = m.x_dot - r.x_dot;
         let h = nn.estimate(&input, &mut scratch).unwrap().h;
         nn.adapt(
             &Adaptation {
@@ -102,6 +102,14 @@ fn the_network_stepped_alone_is_the_fused_step() {
                 _ => s[row - 8],
             })
             .collect();
+        // The compensation publishes the same signals (with the `A` its update takes).
+        let mut published = vec![0.0; 10];
+        let lagged = CompensationInput {
+            a: regressor_a,
+            ..input
+        };
+        nn.adaptation_signals(&lagged, &s, &mut published).unwrap();
+        assert_eq!(published, signals, "step {k}");
         net.predict_adapt(
             &nn.network_input(&input),
             1e-3,
@@ -124,6 +132,30 @@ fn the_network_stepped_alone_is_the_fused_step() {
         assert_eq!(nn.weights(), &fused, "step {k}");
     }
     assert!(nn.weight_norms().iter().all(|&n| n > 0.0));
+}
+
+/// The adaptation signals need one entry per stacked row, and say so otherwise.
+#[test]
+fn adaptation_signals_refuse_a_wrong_length() {
+    let nn = NnCompensation::<2, 9>::new(&common::nn_config()).unwrap();
+    let (m, r) = sample(0);
+    let input = CompensationInput {
+        q: m.x,
+        q_dot: m.x_dot,
+        a: r.x_dot,
+        a_dot: r.x_ddot,
+    };
+    for len in [0, 9, 11] {
+        let mut signals = vec![0.0; len];
+        assert_eq!(
+            nn.adaptation_signals(&input, &Vector2::new(0.1, 0.2), &mut signals),
+            Err(ControlError::Network(rbfnn::RbfError::LengthMismatch {
+                what: "signals",
+                expected: 10,
+                got: len
+            }))
+        );
+    }
 }
 
 /// `L` without its staging: the trait's default `estimate_staged` (the estimate alone), so
@@ -169,9 +201,9 @@ fn weight_bits(nn: &NnCompensation<2, 9>) -> Vec<u64> {
 #[test]
 fn the_staged_controller_steps_as_the_unstaged_one() {
     let reference = |t: f64| Reference {
-        q: Vector2::new(0.8 + 0.05 * t.sin(), 0.35 + 0.05 * t.cos()),
-        qd: Vector2::new(0.05 * t.cos(), -0.05 * t.sin()),
-        qdd: Vector2::new(-0.05 * t.sin(), -0.05 * t.cos()),
+        x: Vector2::new(0.8 + 0.05 * t.sin(), 0.35 + 0.05 * t.cos()),
+        x_dot: Vector2::new(0.05 * t.cos(), -0.05 * t.sin()),
+        x_ddot: Vector2::new(-0.05 * t.sin(), -0.05 * t.cos()),
     };
     let x0 = Vector2::new(0.8, 0.3);
     for form in [Form::Consistent, Form::Literal] {
@@ -235,10 +267,10 @@ fn a_staged_update_applies_only_to_its_own_request() {
         let input = CompensationInput {
             q: m.x,
             q_dot: m.x_dot,
-            a: r.qd + Vector2::new(k as f64 * 0.002, 0.0),
-            a_dot: r.qdd,
+            a: r.x_dot + Vector2::new(k as f64 * 0.002, 0.0),
+            a_dot: r.x_ddot,
         };
-        let signal = m.x_dot - r.qd;
+        let signal = m.x_dot - r.x_dot;
         let asked = Adaptation { signal, dt: 1e-3 };
         // Every third step commits another signal (or dt) than the one staged.
         let committed = match k % 3 {
@@ -276,11 +308,11 @@ fn a_staged_update_applies_only_to_its_own_request() {
     let input = CompensationInput {
         q: m.x,
         q_dot: m.x_dot,
-        a: r.qd,
-        a_dot: r.qdd,
+        a: r.x_dot,
+        a_dot: r.x_ddot,
     };
     let asked = Adaptation {
-        signal: m.x_dot - r.qd,
+        signal: m.x_dot - r.x_dot,
         dt: 1e-3,
     };
     staged

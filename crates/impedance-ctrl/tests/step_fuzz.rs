@@ -71,9 +71,9 @@ fn measurement(rng: &mut ChaCha8Rng, t: f64, sea: bool, joint: bool) -> Measurem
 
 fn reference(rng: &mut ChaCha8Rng, t: f64) -> Reference<2> {
     Reference {
-        q: vector(rng, Vector2::new(0.1 * t.sin() + t.cos(), (0.2 * t).sin())),
-        qd: vector(rng, Vector2::new(0.1 * t.cos() - t.sin(), 0.2)),
-        qdd: vector(rng, Vector2::new(-t.cos(), 0.0)),
+        x: vector(rng, Vector2::new(0.1 * t.sin() + t.cos(), (0.2 * t).sin())),
+        x_dot: vector(rng, Vector2::new(0.1 * t.cos() - t.sin(), 0.2)),
+        x_ddot: vector(rng, Vector2::new(-t.cos(), 0.0)),
     }
 }
 

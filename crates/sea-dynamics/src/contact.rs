@@ -32,7 +32,7 @@ impl<const N: usize> Contact<N> {
 /// Anything the end effector can touch.
 pub trait Environment<const N: usize> {
     /// The interaction with the end effector at position `x` moving at `ẋ`.
-    fn contact(&self, x: &SVector<f64, N>, xd: &SVector<f64, N>) -> Contact<N>;
+    fn contact(&self, x: &SVector<f64, N>, x_dot: &SVector<f64, N>) -> Contact<N>;
 
     /// Potential energy stored in the environment at `x` (0 for a dissipative-only model).
     fn energy(&self, x: &SVector<f64, N>) -> f64;
@@ -154,11 +154,11 @@ impl Wall<2> {
 }
 
 impl<const N: usize> Environment<N> for Wall<N> {
-    fn contact(&self, x: &SVector<f64, N>, xd: &SVector<f64, N>) -> Contact<N> {
+    fn contact(&self, x: &SVector<f64, N>, x_dot: &SVector<f64, N>) -> Contact<N> {
         let depth = self.penetration(x);
         if depth > 0.0 {
             let p = &self.params;
-            let push = (p.stiffness * depth + p.damping * p.normal.dot(xd)).max(0.0);
+            let push = (p.stiffness * depth + p.damping * p.normal.dot(x_dot)).max(0.0);
             Contact {
                 force: p.normal * push,
                 in_contact: true,

@@ -21,8 +21,12 @@ pub struct DynamicsTerms<const N: usize> {
 impl<const N: usize> DynamicsTerms<N> {
     /// The generalised force `M a + C q̇ + G` that realises acceleration `a` at velocity `q̇`
     /// (inverse dynamics, the left-hand side of the paper's (1)).
-    pub fn inverse_dynamics(&self, qd: &SVector<f64, N>, a: &SVector<f64, N>) -> SVector<f64, N> {
-        self.inertia * a + self.coriolis * qd + self.gravity
+    pub fn inverse_dynamics(
+        &self,
+        q_dot: &SVector<f64, N>,
+        a: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
+        self.inertia * a + self.coriolis * q_dot + self.gravity
     }
 }
 
@@ -36,15 +40,19 @@ pub trait LinkDynamics<const N: usize> {
     fn dynamics(
         &self,
         q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
+        q_dot: &SVector<f64, N>,
     ) -> Result<DynamicsTerms<N>, ModelError>;
 
     /// Potential energy `U(q)` with `G = ∂U/∂q` (used by energy checks).
     fn potential_energy(&self, q: &SVector<f64, N>) -> Result<f64, ModelError>;
 
     /// Kinetic energy `½ q̇ᵀ M(q) q̇`.
-    fn kinetic_energy(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> Result<f64, ModelError> {
-        let terms = self.dynamics(q, qd)?;
-        Ok(0.5 * qd.dot(&(terms.inertia * qd)))
+    fn kinetic_energy(
+        &self,
+        q: &SVector<f64, N>,
+        q_dot: &SVector<f64, N>,
+    ) -> Result<f64, ModelError> {
+        let terms = self.dynamics(q, q_dot)?;
+        Ok(0.5 * q_dot.dot(&(terms.inertia * q_dot)))
     }
 }

@@ -14,7 +14,7 @@ pub trait Kinematics<const N: usize> {
     fn jacobian(&self, q: &SVector<f64, N>) -> SMatrix<f64, N, N>;
 
     /// Time derivative `J̇(q, q̇)` of the Jacobian along the motion, so that `ẍ = J q̈ + J̇ q̇`.
-    fn jacobian_dot(&self, q: &SVector<f64, N>, qd: &SVector<f64, N>) -> SMatrix<f64, N, N>;
+    fn jacobian_dot(&self, q: &SVector<f64, N>, q_dot: &SVector<f64, N>) -> SMatrix<f64, N, N>;
 }
 
 /// Closed-form inverse kinematics, for arms that have one.

@@ -44,15 +44,15 @@ pub trait Plant<const N: usize> {
 fn joint_acceleration<A: LinkDynamics<N>, const N: usize>(
     arm: &A,
     q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
+    q_dot: &SVector<f64, N>,
     tau: &SVector<f64, N>,
 ) -> Result<SVector<f64, N>, ModelError> {
-    let t = arm.dynamics(q, qd)?;
+    let t = arm.dynamics(q, q_dot)?;
     let chol = t
         .inertia
         .cholesky()
         .ok_or(ModelError::NotPositiveDefinite { field: "inertia" })?;
-    Ok(chol.solve(&(tau - t.coriolis * qd - t.gravity)))
+    Ok(chol.solve(&(tau - t.coriolis * q_dot - t.gravity)))
 }
 
 /// End-effector contact of `arm` at joint state `(q, q̇)` against `env`.
@@ -60,9 +60,9 @@ fn arm_contact<A: Kinematics<N>, E: Environment<N>, const N: usize>(
     arm: &A,
     env: &E,
     q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
+    q_dot: &SVector<f64, N>,
 ) -> Contact<N> {
-    env.contact(&arm.forward(q), &(arm.jacobian(q) * qd))
+    env.contact(&arm.forward(q), &(arm.jacobian(q) * q_dot))
 }
 
 /// Arm energy `½ q̇ᵀ M q̇ + U(q)` plus the environment's stored energy.
@@ -70,9 +70,9 @@ fn arm_energy<A: LinkDynamics<N> + Kinematics<N>, E: Environment<N>, const N: us
     arm: &A,
     env: &E,
     q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
+    q_dot: &SVector<f64, N>,
 ) -> Result<f64, ModelError> {
-    Ok(arm.kinetic_energy(q, qd)? + arm.potential_energy(q)? + env.energy(&arm.forward(q)))
+    Ok(arm.kinetic_energy(q, q_dot)? + arm.potential_energy(q)? + env.energy(&arm.forward(q)))
 }
 
 fn check_input<const N: usize>(u: &SVector<f64, N>) -> Result<(), ModelError> {
@@ -101,12 +101,12 @@ where
     fn derivative(&self, y: &SeaState<N>, u: &SVector<f64, N>) -> Result<SeaState<N>, ModelError> {
         check_input(u)?;
         let x = self.arm.forward(&y.q);
-        let contact = arm_contact(&self.arm, &self.env, &y.q, &y.qd);
+        let contact = arm_contact(&self.arm, &self.env, &y.q, &y.q_dot);
         let spring = self.sea.spring_force(&y.theta, &x);
         let tau = self.arm.jacobian(&y.q).transpose() * (spring - contact.force);
         Ok(SeaState {
-            q: y.qd,
-            qd: joint_acceleration(&self.arm, &y.q, &y.qd, &tau)?,
+            q: y.q_dot,
+            q_dot: joint_acceleration(&self.arm, &y.q, &y.q_dot, &tau)?,
             theta: y.theta_dot,
             theta_dot: self.sea.acceleration(&y.theta, &x, u),
         })
@@ -114,16 +114,16 @@ where
 
     fn energy(&self, y: &SeaState<N>) -> Result<f64, ModelError> {
         let x = self.arm.forward(&y.q);
-        Ok(arm_energy(&self.arm, &self.env, &y.q, &y.qd)?
+        Ok(arm_energy(&self.arm, &self.env, &y.q, &y.q_dot)?
             + self.sea.energy(&y.theta, &y.theta_dot, &x))
     }
 
     fn joints(&self, y: &SeaState<N>) -> (SVector<f64, N>, SVector<f64, N>) {
-        (y.q, y.qd)
+        (y.q, y.q_dot)
     }
 
     fn contact(&self, y: &SeaState<N>) -> Contact<N> {
-        arm_contact(&self.arm, &self.env, &y.q, &y.qd)
+        arm_contact(&self.arm, &self.env, &y.q, &y.q_dot)
     }
 }
 
@@ -147,28 +147,28 @@ where
 
     fn derivative(&self, y: &SeaState<N>, u: &SVector<f64, N>) -> Result<SeaState<N>, ModelError> {
         check_input(u)?;
-        let contact = arm_contact(&self.arm, &self.env, &y.q, &y.qd);
+        let contact = arm_contact(&self.arm, &self.env, &y.q, &y.q_dot);
         let tau = self.sea.spring_force(&y.theta, &y.q)
             - self.arm.jacobian(&y.q).transpose() * contact.force;
         Ok(SeaState {
-            q: y.qd,
-            qd: joint_acceleration(&self.arm, &y.q, &y.qd, &tau)?,
+            q: y.q_dot,
+            q_dot: joint_acceleration(&self.arm, &y.q, &y.q_dot, &tau)?,
             theta: y.theta_dot,
             theta_dot: self.sea.acceleration(&y.theta, &y.q, u),
         })
     }
 
     fn energy(&self, y: &SeaState<N>) -> Result<f64, ModelError> {
-        Ok(arm_energy(&self.arm, &self.env, &y.q, &y.qd)?
+        Ok(arm_energy(&self.arm, &self.env, &y.q, &y.q_dot)?
             + self.sea.energy(&y.theta, &y.theta_dot, &y.q))
     }
 
     fn joints(&self, y: &SeaState<N>) -> (SVector<f64, N>, SVector<f64, N>) {
-        (y.q, y.qd)
+        (y.q, y.q_dot)
     }
 
     fn contact(&self, y: &SeaState<N>) -> Contact<N> {
-        arm_contact(&self.arm, &self.env, &y.q, &y.qd)
+        arm_contact(&self.arm, &self.env, &y.q, &y.q_dot)
     }
 }
 
@@ -194,23 +194,23 @@ where
         u: &SVector<f64, N>,
     ) -> Result<RigidState<N>, ModelError> {
         check_input(u)?;
-        let contact = arm_contact(&self.arm, &self.env, &y.q, &y.qd);
+        let contact = arm_contact(&self.arm, &self.env, &y.q, &y.q_dot);
         let tau = u - self.arm.jacobian(&y.q).transpose() * contact.force;
         Ok(RigidState {
-            q: y.qd,
-            qd: joint_acceleration(&self.arm, &y.q, &y.qd, &tau)?,
+            q: y.q_dot,
+            q_dot: joint_acceleration(&self.arm, &y.q, &y.q_dot, &tau)?,
         })
     }
 
     fn energy(&self, y: &RigidState<N>) -> Result<f64, ModelError> {
-        arm_energy(&self.arm, &self.env, &y.q, &y.qd)
+        arm_energy(&self.arm, &self.env, &y.q, &y.q_dot)
     }
 
     fn joints(&self, y: &RigidState<N>) -> (SVector<f64, N>, SVector<f64, N>) {
-        (y.q, y.qd)
+        (y.q, y.q_dot)
     }
 
     fn contact(&self, y: &RigidState<N>) -> Contact<N> {
-        arm_contact(&self.arm, &self.env, &y.q, &y.qd)
+        arm_contact(&self.arm, &self.env, &y.q, &y.q_dot)
     }
 }

@@ -26,7 +26,7 @@ pub struct SeaState<const N: usize> {
     /// Joint angles `q` (rad).
     pub q: SVector<f64, N>,
     /// Joint rates `q̇` (rad/s).
-    pub qd: SVector<f64, N>,
+    pub q_dot: SVector<f64, N>,
     /// Actuator coordinates `ϑ`.
     pub theta: SVector<f64, N>,
     /// Actuator rates `ϑ̇`.
@@ -39,21 +39,21 @@ pub struct RigidState<const N: usize> {
     /// Joint angles `q` (rad).
     pub q: SVector<f64, N>,
     /// Joint rates `q̇` (rad/s).
-    pub qd: SVector<f64, N>,
+    pub q_dot: SVector<f64, N>,
 }
 
 impl<const N: usize> OdeState for SeaState<N> {
     fn add_scaled(&self, h: f64, d: &Self) -> Self {
         Self {
             q: self.q + d.q * h,
-            qd: self.qd + d.qd * h,
+            q_dot: self.q_dot + d.q_dot * h,
             theta: self.theta + d.theta * h,
             theta_dot: self.theta_dot + d.theta_dot * h,
         }
     }
 
     fn components(&self) -> impl Iterator<Item = f64> + '_ {
-        [&self.q, &self.qd, &self.theta, &self.theta_dot]
+        [&self.q, &self.q_dot, &self.theta, &self.theta_dot]
             .into_iter()
             .flat_map(|v| v.iter().copied())
     }
@@ -63,11 +63,11 @@ impl<const N: usize> OdeState for RigidState<N> {
     fn add_scaled(&self, h: f64, d: &Self) -> Self {
         Self {
             q: self.q + d.q * h,
-            qd: self.qd + d.qd * h,
+            q_dot: self.q_dot + d.q_dot * h,
         }
     }
 
     fn components(&self) -> impl Iterator<Item = f64> + '_ {
-        self.q.iter().chain(self.qd.iter()).copied()
+        self.q.iter().chain(self.q_dot.iter()).copied()
     }
 }

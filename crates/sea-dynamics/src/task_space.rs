@@ -29,11 +29,11 @@ pub struct TaskState<const N: usize> {
     /// End-effector position `x = f(q)`.
     pub x: SVector<f64, N>,
     /// End-effector velocity `ẋ = J q̇`.
-    pub xd: SVector<f64, N>,
+    pub x_dot: SVector<f64, N>,
     /// Jacobian `J`.
     pub jacobian: SMatrix<f64, N, N>,
     /// `J̇ q̇`, the velocity-product part of `ẍ`.
-    pub jdot_qd: SVector<f64, N>,
+    pub jdot_q_dot: SVector<f64, N>,
     /// Task-space `M_x`, `C_x`, `G_x`.
     pub terms: DynamicsTerms<N>,
 }
@@ -93,12 +93,12 @@ impl<A: InverseKinematics<N>, const N: usize> TaskSpace<A, N> {
     pub fn joint_state(
         &self,
         x: &SVector<f64, N>,
-        xd: &SVector<f64, N>,
+        x_dot: &SVector<f64, N>,
     ) -> Result<(SVector<f64, N>, SVector<f64, N>), ModelError> {
-        crate::linalg::check_finite_vec("xd", xd)?;
+        crate::linalg::check_finite_vec("x_dot", x_dot)?;
         let q = self.arm.inverse(x, self.branch)?;
-        let qd = self.jacobian_inverse(&q)? * xd;
-        Ok((q, qd))
+        let q_dot = self.jacobian_inverse(&q)? * x_dot;
+        Ok((q, q_dot))
     }
 }
 
@@ -110,18 +110,18 @@ where
     pub fn at_joint(
         &self,
         q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
+        q_dot: &SVector<f64, N>,
     ) -> Result<TaskState<N>, ModelError> {
-        let joint = self.arm.dynamics(q, qd)?;
+        let joint = self.arm.dynamics(q, q_dot)?;
         let jacobian = self.arm.jacobian(q);
         let j_inv = self.jacobian_inverse(q)?;
         let j_inv_t = j_inv.transpose();
-        let jdot = self.arm.jacobian_dot(q, qd);
+        let jdot = self.arm.jacobian_dot(q, q_dot);
         Ok(TaskState {
             x: self.arm.forward(q),
-            xd: jacobian * qd,
+            x_dot: jacobian * q_dot,
             jacobian,
-            jdot_qd: jdot * qd,
+            jdot_q_dot: jdot * q_dot,
             terms: DynamicsTerms {
                 inertia: j_inv_t * joint.inertia * j_inv,
                 coriolis: j_inv_t * (joint.coriolis - joint.inertia * j_inv * jdot) * j_inv,
@@ -139,10 +139,10 @@ where
     fn dynamics(
         &self,
         x: &SVector<f64, N>,
-        xd: &SVector<f64, N>,
+        x_dot: &SVector<f64, N>,
     ) -> Result<DynamicsTerms<N>, ModelError> {
-        let (q, qd) = self.joint_state(x, xd)?;
-        Ok(self.at_joint(&q, &qd)?.terms)
+        let (q, q_dot) = self.joint_state(x, x_dot)?;
+        Ok(self.at_joint(&q, &q_dot)?.terms)
     }
 
     /// The arm's potential energy at the joint configuration of `x`.

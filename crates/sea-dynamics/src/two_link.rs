@@ -171,10 +171,10 @@ impl LinkDynamics<2> for PlanarTwoLink {
     fn dynamics(
         &self,
         q: &Vector2<f64>,
-        qd: &Vector2<f64>,
+        q_dot: &Vector2<f64>,
     ) -> Result<DynamicsTerms<2>, ModelError> {
         crate::linalg::check_finite_vec("q", q)?;
-        crate::linalg::check_finite_vec("qd", qd)?;
+        crate::linalg::check_finite_vec("q_dot", q_dot)?;
         let (a, b, d) = self.inertia_coefficients();
         let (s2, c2) = math::sin_cos(q[1]);
         let c1 = math::cos(q[0]);
@@ -185,7 +185,7 @@ impl LinkDynamics<2> for PlanarTwoLink {
         let off = d + b * c2;
         Ok(DynamicsTerms {
             inertia: Matrix2::new(a + 2.0 * b * c2, off, off, d),
-            coriolis: Matrix2::new(-h * qd[1], -h * (qd[0] + qd[1]), h * qd[0], 0.0),
+            coriolis: Matrix2::new(-h * q_dot[1], -h * (q_dot[0] + q_dot[1]), h * q_dot[0], 0.0),
             gravity: Vector2::new(
                 (p.mass * p.com + s.mass * self.params.l1) * g * c1 + s.mass * s.com * g * c12,
                 s.mass * s.com * g * c12,
@@ -222,15 +222,15 @@ impl Kinematics<2> for PlanarTwoLink {
 
     /// `J̇ = [[−l1 c1 q̇1 − l2 c12 ω, −l2 c12 ω], [−l1 s1 q̇1 − l2 s12 ω, −l2 s12 ω]]`,
     /// `ω = q̇1 + q̇2`.
-    fn jacobian_dot(&self, q: &Vector2<f64>, qd: &Vector2<f64>) -> Matrix2<f64> {
+    fn jacobian_dot(&self, q: &Vector2<f64>, q_dot: &Vector2<f64>) -> Matrix2<f64> {
         let (l1, l2) = (self.params.l1, self.params.l2);
         let (s1, c1) = math::sin_cos(q[0]);
         let (s12, c12) = math::sin_cos(q[0] + q[1]);
-        let w = qd[0] + qd[1];
+        let w = q_dot[0] + q_dot[1];
         Matrix2::new(
-            -l1 * c1 * qd[0] - l2 * c12 * w,
+            -l1 * c1 * q_dot[0] - l2 * c12 * w,
             -l2 * c12 * w,
-            -l1 * s1 * qd[0] - l2 * s12 * w,
+            -l1 * s1 * q_dot[0] - l2 * s12 * w,
             -l2 * s12 * w,
         )
     }

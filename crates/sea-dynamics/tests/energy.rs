@@ -112,9 +112,9 @@ fn rigid_arm_conserves_energy_in_free_space() {
     };
     let y0 = RigidState {
         q: q0(),
-        qd: Vector2::new(1.5, -2.0),
+        q_dot: Vector2::new(1.5, -2.0),
     };
-    let scale = arm.kinetic_energy(&y0.q, &y0.qd).unwrap() + gravity_range();
+    let scale = arm.kinetic_energy(&y0.q, &y0.q_dot).unwrap() + gravity_range();
     let r = run(&plant, y0, scale);
     eprintln!("rigid/free: drift {:.3e}", r.drift);
     assert!(
@@ -127,7 +127,7 @@ fn rigid_arm_conserves_energy_in_free_space() {
 fn sea_state(theta_offset: Vector2<f64>, q: Vector2<f64>, theta: Vector2<f64>) -> SeaState<2> {
     SeaState {
         q,
-        qd: Vector2::new(0.8, -1.2),
+        q_dot: Vector2::new(0.8, -1.2),
         theta: theta + theta_offset,
         theta_dot: Vector2::new(-0.3, 0.5),
     }
@@ -193,7 +193,7 @@ fn wall_run(damping: f64) -> Run {
     let q = q0();
     let y0 = SeaState {
         q,
-        qd: Vector2::zeros(),
+        q_dot: Vector2::zeros(),
         theta: arm.forward(&q) + Vector2::new(0.0, 1.2),
         theta_dot: Vector2::zeros(),
     };
@@ -233,7 +233,7 @@ fn rigid_arm_conserves_energy_against_an_undamped_wall() {
         .lu()
         .solve(&Vector2::new(0.0, 2.0))
         .unwrap();
-    let y0 = RigidState { q, qd };
+    let y0 = RigidState { q, q_dot: qd };
     let scale = arm.kinetic_energy(&q, &qd).unwrap() + gravity_range();
     let r = run(&plant, y0, scale);
     eprintln!(

@@ -88,8 +88,8 @@ proptest! {
         let ts = task(arm).at_joint(&q, &qd).unwrap();
         let xd = j * qd;
         let xdd = j * qdd + arm.jacobian_dot(&q, &qd) * qd;
-        prop_assert!(close(&ts.xd, &xd, 0.0));
-        prop_assert!(close(&ts.jdot_qd, &(arm.jacobian_dot(&q, &qd) * qd), 0.0));
+        prop_assert!(close(&ts.x_dot, &xd, 0.0));
+        prop_assert!(close(&ts.jdot_q_dot, &(arm.jacobian_dot(&q, &qd) * qd), 0.0));
         let lhs = ts.terms.inverse_dynamics(&xd, &xdd);
         prop_assert!(close(&lhs, &force, 1e-9), "task {lhs} vs mapped joint {force}");
     }
@@ -104,7 +104,7 @@ proptest! {
         let branch = arm.branch_of(&q);
         let ts = TaskSpace::new(arm, branch);
         let at_q = ts.at_joint(&q, &qd).unwrap();
-        let by_x = ts.dynamics(&at_q.x, &at_q.xd).unwrap();
+        let by_x = ts.dynamics(&at_q.x, &at_q.x_dot).unwrap();
         // IK recovers q to ~1e-15·cond(J); M_x, C_x amplify that by a few more 1/sin q2.
         prop_assert!(close(&by_x.inertia, &at_q.terms.inertia, 1e-9));
         prop_assert!(close(&by_x.coriolis, &at_q.terms.coriolis, 1e-9));

@@ -35,16 +35,16 @@ proptest! {
         let sea = Sea::new(spd(mp.0, mp.1, mp.2), spd(kp.0, kp.1, kp.2)).unwrap();
         let env = wall_through(x);
         let plant = PaperPlant { arm, sea, env };
-        let y = SeaState { q, qd, theta: x + 0.1 * dth, theta_dot: thd };
+        let y = SeaState { q, q_dot: qd, theta: x + 0.1 * dth, theta_dot: thd };
         let d = plant.derivative(&y, &u).unwrap();
         prop_assert_eq!(d.q, qd);
         prop_assert_eq!(d.theta, thd);
 
         let ts = TaskSpace::new(arm, Elbow::Positive).at_joint(&q, &qd).unwrap();
-        let xdd = ts.jacobian * d.qd + ts.jdot_qd;
-        let tau_f = env.contact(&x, &ts.xd).force;
+        let xdd = ts.jacobian * d.q_dot + ts.jdot_q_dot;
+        let tau_f = env.contact(&x, &ts.x_dot).force;
         prop_assert!(tau_f.norm() > 0.0);
-        let lhs = ts.terms.inverse_dynamics(&ts.xd, &xdd) + tau_f;
+        let lhs = ts.terms.inverse_dynamics(&ts.x_dot, &xdd) + tau_f;
         let rhs = sea.stiffness() * (y.theta - x);
         prop_assert!(close(&lhs, &rhs, 1e-9), "link side {lhs} vs spring {rhs}");
         let act = sea.inertia() * d.theta_dot + sea.stiffness() * (y.theta - x);
@@ -63,13 +63,13 @@ proptest! {
         let sea = Sea::new(spd(0.5, 0.7, 0.1), spd(200.0, 150.0, 0.0)).unwrap();
         let env = wall_through(arm.forward(&q));
         let plant = JointSeaPlant { arm, sea, env };
-        let y = SeaState { q, qd, theta: q + 0.1 * dth, theta_dot: thd };
+        let y = SeaState { q, q_dot: qd, theta: q + 0.1 * dth, theta_dot: thd };
         let d = plant.derivative(&y, &u).unwrap();
         prop_assert_eq!(d.q, qd);
         let t = arm.dynamics(&q, &qd).unwrap();
         let j = arm.jacobian(&q);
         let tau_f = env.contact(&arm.forward(&q), &(j * qd)).force;
-        let lhs = t.inverse_dynamics(&qd, &d.qd) + j.transpose() * tau_f;
+        let lhs = t.inverse_dynamics(&qd, &d.q_dot) + j.transpose() * tau_f;
         let rhs = sea.stiffness() * (y.theta - q);
         prop_assert!(close(&lhs, &rhs, 1e-9), "link side {lhs} vs spring {rhs}");
         let act = sea.inertia() * d.theta_dot + sea.stiffness() * (y.theta - q);
@@ -84,12 +84,12 @@ proptest! {
         let arm = PlanarTwoLink::new(p).unwrap();
         let env = wall_through(arm.forward(&q));
         let plant = RigidPlant { arm, env };
-        let d = plant.derivative(&RigidState { q, qd }, &u).unwrap();
+        let d = plant.derivative(&RigidState { q, q_dot: qd }, &u).unwrap();
         prop_assert_eq!(d.q, qd);
         let t = arm.dynamics(&q, &qd).unwrap();
         let j = arm.jacobian(&q);
         let tau_f = env.contact(&arm.forward(&q), &(j * qd)).force;
-        let lhs = t.inverse_dynamics(&qd, &d.qd) + j.transpose() * tau_f;
+        let lhs = t.inverse_dynamics(&qd, &d.q_dot) + j.transpose() * tau_f;
         prop_assert!(close(&lhs, &u, 1e-9), "{lhs} vs u {u}");
     }
 }
@@ -116,16 +116,16 @@ fn environment_pushes_back_and_spring_pulls_towards_theta() {
     };
     let a = tip_acc(
         rigid
-            .derivative(&RigidState { q, qd: zero }, &zero)
+            .derivative(&RigidState { q, q_dot: zero }, &zero)
             .unwrap()
-            .qd,
+            .q_dot,
     );
     assert!(a.y < 0.0, "rigid: {a}");
 
     let x = arm.forward(&q);
     let relaxed = |theta| SeaState {
         q,
-        qd: zero,
+        q_dot: zero,
         theta,
         theta_dot: zero,
     };
@@ -134,14 +134,14 @@ fn environment_pushes_back_and_spring_pulls_towards_theta() {
         sea: Sea::paper(),
         env: Wall::paper(),
     };
-    let a = tip_acc(paper.derivative(&relaxed(x), &zero).unwrap().qd);
+    let a = tip_acc(paper.derivative(&relaxed(x), &zero).unwrap().q_dot);
     assert!(a.y < 0.0, "paper: {a}");
     let joint = JointSeaPlant {
         arm,
         sea: Sea::isotropic(0.5, 200.0).unwrap(),
         env: Wall::paper(),
     };
-    let a = tip_acc(joint.derivative(&relaxed(q), &zero).unwrap().qd);
+    let a = tip_acc(joint.derivative(&relaxed(q), &zero).unwrap().q_dot);
     assert!(a.y < 0.0, "joint SEA: {a}");
 
     // Free space, ϑ 0.1 m to the right of the tip: the tip accelerates towards it
@@ -155,7 +155,7 @@ fn environment_pushes_back_and_spring_pulls_towards_theta() {
     let d = free
         .derivative(&relaxed(x + Vector2::new(0.1, 0.0)), &zero)
         .unwrap();
-    let a = tip_acc(d.qd);
+    let a = tip_acc(d.q_dot);
     assert!(a.x > 0.0, "{a}");
     assert!((d.theta_dot - Vector2::new(-6.0, 0.0)).norm() < 1e-12);
 }

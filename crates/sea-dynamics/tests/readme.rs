@@ -26,7 +26,7 @@ fn readme_example() {
         .at_joint(&q, &qd)
         .unwrap();
     assert!((task.x - Vector2::new(0.85, 0.1)).norm() < 1e-12);
-    let force = task.terms.inverse_dynamics(&task.xd, &Vector2::zeros()); // C_x ẋ + G_x
+    let force = task.terms.inverse_dynamics(&task.x_dot, &Vector2::zeros()); // C_x ẋ + G_x
 
     // The paper plant in free space, actuator point resting on the end effector.
     let plant = PaperPlant {
@@ -36,7 +36,7 @@ fn readme_example() {
     };
     let y = SeaState {
         q,
-        qd,
+        q_dot: qd,
         theta: task.x,
         theta_dot: Vector2::zeros(),
     };

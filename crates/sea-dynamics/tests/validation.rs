@@ -199,7 +199,7 @@ fn non_finite_states_and_inputs_are_refused_by_name() {
         other => panic!("{other:?}"),
     };
     assert_eq!(state_field(arm.dynamics(&nan, &ok).map(|_| ())), "q");
-    assert_eq!(state_field(arm.dynamics(&ok, &nan).map(|_| ())), "qd");
+    assert_eq!(state_field(arm.dynamics(&ok, &nan).map(|_| ())), "q_dot");
     assert_eq!(state_field(arm.potential_energy(&nan).map(|_| ())), "q");
     assert_eq!(
         state_field(arm.inverse(&nan, Elbow::Positive).map(|_| ())),
@@ -208,13 +208,13 @@ fn non_finite_states_and_inputs_are_refused_by_name() {
     let ts = TaskSpace::new(arm, Elbow::Positive);
     assert_eq!(
         state_field(ts.joint_state(&Vector2::new(0.85, 0.1), &nan).map(|_| ())),
-        "xd"
+        "x_dot"
     );
     let plant = RigidPlant {
         arm,
         env: FreeSpace,
     };
-    let y = RigidState { q: ok, qd: ok };
+    let y = RigidState { q: ok, q_dot: ok };
     assert_eq!(state_field(plant.derivative(&y, &nan).map(|_| ())), "u");
     let paper = PaperPlant {
         arm,
@@ -223,7 +223,7 @@ fn non_finite_states_and_inputs_are_refused_by_name() {
     };
     let ys = sea_dynamics::SeaState {
         q: ok,
-        qd: ok,
+        q_dot: ok,
         theta: ok,
         theta_dot: ok,
     };

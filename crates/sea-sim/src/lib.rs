@@ -10,7 +10,7 @@
 //! use nalgebra::Vector2;
 //!
 //! let plant = RigidPlant { arm: PlanarTwoLink::paper(), env: FreeSpace };
-//! let y0 = RigidState { q: Vector2::new(-0.5, 1.0), qd: Vector2::zeros() };
+//! let y0 = RigidState { q: Vector2::new(-0.5, 1.0), q_dot: Vector2::zeros() };
 //! let history = CommandHistory::new(vec![
 //!     CommandRow { t: 0.0, u: Vector2::zeros() },
 //!     CommandRow { t: 0.5, u: Vector2::zeros() },

@@ -320,8 +320,8 @@ impl<const N: usize> Metrics<N> {
 
 impl<const N: usize> Observer<N> for Metrics<N> {
     fn observe(&mut self, s: &LoopSample<'_, N>) {
-        let e = s.truth.x - s.reference.q;
-        let e_dot = s.truth.x_dot - s.reference.qd;
+        let e = s.truth.x - s.reference.x;
+        let e_dot = s.truth.x_dot - s.reference.x_dot;
         let force = s.contact.force;
         let err = e.norm();
         let command = s.command.amax();
@@ -330,7 +330,7 @@ impl<const N: usize> Observer<N> for Metrics<N> {
         self.samples += 1;
         self.max_error = self.max_error.max(err);
         if let Some(wall) = &self.wall {
-            let inside = wall.penetration(&s.reference.q) > 0.0;
+            let inside = wall.penetration(&s.reference.x) > 0.0;
             if inside && !self.reference_inside {
                 self.reference_onsets += 1;
             }
@@ -421,9 +421,9 @@ mod tests {
             measured: &impedance_ctrl::estimation::RawSample::of(&truth, true),
             contact: &contact,
             reference: &Reference {
-                q: Vector1::new(x_d),
-                qd: Vector1::zeros(),
-                qdd: Vector1::zeros(),
+                x: Vector1::new(x_d),
+                x_dot: Vector1::zeros(),
+                x_ddot: Vector1::zeros(),
             },
             command: &command,
             actuated: &crate::rig::Actuated {

@@ -85,7 +85,7 @@ pub fn check(c: &ScenarioConfig) -> Result<(), Problem> {
     let span = steps * period;
     for i in 0..=points {
         let t = span * i as f64 / points as f64;
-        let x: Vector2<f64> = c.trajectory.at(t).q;
+        let x: Vector2<f64> = c.trajectory.at(t).x;
         let r = x.norm();
         if !(inner..=outer).contains(&r) {
             return Err(problem(

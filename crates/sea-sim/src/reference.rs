@@ -105,12 +105,12 @@ impl<const N: usize> Trajectory<N> for HarmonicTrajectory {
     /// Coordinates beyond those given are held at 0.
     fn at(&self, t: f64) -> Reference<N> {
         let mut r = Reference {
-            q: SVector::zeros(),
-            qd: SVector::zeros(),
-            qdd: SVector::zeros(),
+            x: SVector::zeros(),
+            x_dot: SVector::zeros(),
+            x_ddot: SVector::zeros(),
         };
         for (i, c) in self.coordinates.iter().take(N).enumerate() {
-            (r.q[i], r.qd[i], r.qdd[i]) = c.at(t);
+            (r.x[i], r.x_dot[i], r.x_ddot[i]) = c.at(t);
         }
         r
     }

@@ -142,7 +142,7 @@ impl<const N: usize> Observer<N> for Trace<N> {
             self.rows.push(TraceRow {
                 t: s.t,
                 x: s.truth.x,
-                x_d: s.reference.q,
+                x_d: s.reference.x,
                 force: s.contact.force,
                 command: *s.command,
                 z: s.diagnostics.z,

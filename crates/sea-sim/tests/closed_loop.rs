@@ -159,7 +159,7 @@ struct Tracking {
 impl Observer<2> for Tracking {
     fn observe(&mut self, s: &LoopSample<'_, 2>) {
         if s.t >= self.from {
-            self.worst = self.worst.max((s.truth.x - s.reference.q).norm());
+            self.worst = self.worst.max((s.truth.x - s.reference.x).norm());
         }
         self.max_command = self.max_command.max(s.command.amax());
     }

@@ -33,7 +33,7 @@ impl Observer<2> for Record {
 /// of the wall there, `ϑ, ϑ̇`, and for one SEA per joint the joints and `J` as transmission.
 fn measure(arm: &PlanarTwoLink, wall: &Wall<2>, y: &SeaState<2>, joint: bool) -> Measurement<2> {
     let x = arm.forward(&y.q);
-    let xd = arm.jacobian(&y.q) * y.qd;
+    let xd = arm.jacobian(&y.q) * y.q_dot;
     Measurement {
         x,
         x_dot: xd,
@@ -64,7 +64,7 @@ where
         .unwrap();
     let relaxed = SeaState {
         q: q0,
-        qd: SVector::zeros(),
+        q_dot: SVector::zeros(),
         theta: if joint { q0 } else { arm.forward(&q0) },
         theta_dot: SVector::zeros(),
     };

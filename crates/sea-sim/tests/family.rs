@@ -38,7 +38,7 @@ fn every_draw_is_reachable_and_within_its_ranges() {
         let arm = PlanarTwoLink::new(c.arm).unwrap();
         let steps = (c.simulation.duration / 0.01) as usize;
         for k in 0..=steps {
-            let x: Vector2<f64> = c.trajectory.at(k as f64 * 0.01).q;
+            let x: Vector2<f64> = c.trajectory.at(k as f64 * 0.01).x;
             assert!(x.norm() >= MIN_RADIUS, "draw {}: {x} at step {k}", d.index);
             arm.inverse(&x, c.elbow).unwrap();
         }

@@ -234,7 +234,7 @@ fn rigid() -> (RigidPlant<PlanarTwoLink, FreeSpace>, RigidState<2>) {
     };
     let y0 = RigidState {
         q: Vector2::new(0.3, 0.9),
-        qd: Vector2::new(1.0, -2.0),
+        q_dot: Vector2::new(1.0, -2.0),
     };
     (plant, y0)
 }
@@ -249,7 +249,7 @@ fn paper() -> (PaperPlant<PlanarTwoLink, FreeSpace, 2>, SeaState<2>) {
     let q = Vector2::new(0.3, 0.9);
     let y0 = SeaState {
         q,
-        qd: Vector2::new(1.0, -2.0),
+        q_dot: Vector2::new(1.0, -2.0),
         theta: arm.forward(&q) + Vector2::new(0.05, -0.1),
         theta_dot: Vector2::new(-0.5, 0.3),
     };

@@ -19,7 +19,7 @@ fn rigid() -> (Rigid, RigidState<2>) {
     };
     let y0 = RigidState {
         q: Vector2::new(-0.4, 1.1),
-        qd: Vector2::new(0.3, -0.2),
+        q_dot: Vector2::new(0.3, -0.2),
     };
     (plant, y0)
 }
@@ -38,7 +38,7 @@ fn constant(u: Vector2<f64>, n: u32, step: f64) -> CommandHistory<2> {
 }
 
 fn max_diff(a: &RigidState<2>, b: &RigidState<2>) -> f64 {
-    (a.q - b.q).abs().max().max((a.qd - b.qd).abs().max())
+    (a.q - b.q).abs().max().max((a.q_dot - b.q_dot).abs().max())
 }
 
 #[test]
@@ -155,7 +155,7 @@ impl Collision {
             },
             y0: SeaState {
                 q,
-                qd,
+                q_dot: qd,
                 theta: x0,
                 theta_dot: xd0,
             },
@@ -207,7 +207,7 @@ fn contact_onset_is_located_where_a_fine_reference_crosses() {
     let end_err = (y_end.q - y_ref.q)
         .abs()
         .max()
-        .max((y_end.qd - y_ref.qd).abs().max());
+        .max((y_end.q_dot - y_ref.q_dot).abs().max());
     eprintln!(
         "contact onset {:.12} s vs reference {t_ref:.12} s ({:.1e}); {} events; end state \
          differs by {end_err:.1e}; {:?}",
@@ -252,12 +252,9 @@ fn trace_csv_round_trips_exactly() {
     assert_eq!(rows.len(), run.samples.len());
     for (row, s) in rows.iter().zip(&run.samples) {
         let y = &s.state;
-        let expected = [s.t, y.q[0], y.q[1], y.qd[0], y.qd[1]].into_iter().chain([
-            y.theta[0],
-            y.theta[1],
-            y.theta_dot[0],
-            y.theta_dot[1],
-        ]);
+        let expected = [s.t, y.q[0], y.q[1], y.q_dot[0], y.q_dot[1]]
+            .into_iter()
+            .chain([y.theta[0], y.theta[1], y.theta_dot[0], y.theta_dot[1]]);
         assert!(row.iter().copied().eq(expected), "bit-exact values");
     }
 

@@ -57,14 +57,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         };
         let state = SeaState {
             q: Vector2::new(q1, q2),
-            qd: Vector2::new(qd1, qd2),
+            q_dot: Vector2::new(qd1, qd2),
             theta: Vector2::new(t1, t2),
             theta_dot: Vector2::new(td1, td2),
         };
         let reference = Reference {
-            q: Vector2::new(x1, x2),
-            qd: Vector2::new(v1, v2),
-            qdd: Vector2::new(a1, a2),
+            x: Vector2::new(x1, x2),
+            x_dot: Vector2::new(v1, v2),
+            x_ddot: Vector2::new(a1, a2),
         };
         let tau = controller.step(&sensors.sea(&state, Vector2::new(f1, f2)), &reference, dt)?;
         writeln!(out, "{:?},{:?}", tau[0], tau[1])?;

@@ -87,9 +87,9 @@ impl From<sea_dynamics::ModelError> for LoopError {
 /// The paper's desired trajectory (Appendix C): `x_d = [0.1 sin t + cos t; sin 0.2t]` m.
 pub fn desired(t: f64) -> Reference<2> {
     Reference {
-        q: Vector2::new(0.1 * sin(t) + cos(t), sin(0.2 * t)),
-        qd: Vector2::new(0.1 * cos(t) - sin(t), 0.2 * cos(0.2 * t)),
-        qdd: Vector2::new(-0.1 * sin(t) - cos(t), -0.04 * sin(0.2 * t)),
+        x: Vector2::new(0.1 * sin(t) + cos(t), sin(0.2 * t)),
+        x_dot: Vector2::new(0.1 * cos(t) - sin(t), 0.2 * cos(0.2 * t)),
+        x_ddot: Vector2::new(-0.1 * sin(t) - cos(t), -0.04 * sin(0.2 * t)),
     }
 }
 
@@ -173,7 +173,7 @@ fn drive<L: LinkCompensation<2>>(
     let q = arm.inverse(&Vector2::new(0.85, 0.1), Elbow::Positive)?;
     let rest = SeaState {
         q,
-        qd: Vector2::zeros(),
+        q_dot: Vector2::zeros(),
         theta: arm.forward(&q),
         theta_dot: Vector2::zeros(),
     };

@@ -8,9 +8,9 @@ use sea_dynamics::{OdeState, Plant};
 /// The paper's desired trajectory (Appendix C): `x_d = [0.1 sin t + cos t; sin 0.2t]` m.
 pub fn desired(t: f64) -> Reference<2> {
     Reference {
-        q: Vector2::new(0.1 * t.sin() + t.cos(), (0.2 * t).sin()),
-        qd: Vector2::new(0.1 * t.cos() - t.sin(), 0.2 * (0.2 * t).cos()),
-        qdd: Vector2::new(-0.1 * t.sin() - t.cos(), -0.04 * (0.2 * t).sin()),
+        x: Vector2::new(0.1 * t.sin() + t.cos(), (0.2 * t).sin()),
+        x_dot: Vector2::new(0.1 * t.cos() - t.sin(), 0.2 * (0.2 * t).cos()),
+        x_ddot: Vector2::new(-0.1 * t.sin() - t.cos(), -0.04 * (0.2 * t).sin()),
     }
 }
 
@@ -48,7 +48,7 @@ pub struct Stats {
 impl Stats {
     pub fn add(&mut self, t: f64, x: &Vector2<f64>, force: &Vector2<f64>) {
         if t >= 2.0 {
-            let e = (x - desired(t).q).norm();
+            let e = (x - desired(t).x).norm();
             self.sq += e * e;
             self.n += 1;
             self.peak_error = self.peak_error.max(e);

@@ -337,6 +337,34 @@ impl<const N: usize, const D: usize> NnCompensation<N, D> {
         Ok(())
     }
 
+    /// The signals of the adaptation (17) as the law steps the network: for the stacked rows
+    /// of [`NnCompensation::weights`], `s_i Ȧ_j` (the `N²` rows of `M̂`), `s_i A_j` (of `Ĉ`),
+    /// then `s_i` (of `Ĝ`), with `A`, `Ȧ` of `input` and `s` the law's adaptation signal (`z`
+    /// of the consistent laws). With [`NnCompensation::net`] and
+    /// [`NnCompensation::adapt_law`] they step the network alone, as the law does
+    /// (`rbfnn::RbfNet::predict_adapt`); the compensation's own update takes `A` of the step
+    /// before for the `Ĉ` rows ([`LinkCompensation::adapt`]), so `input.a` is that `A` to
+    /// reproduce it exactly. `signals` must hold one entry per row (`2N² + N`); an error
+    /// names its length otherwise.
+    pub fn adaptation_signals(
+        &self,
+        input: &CompensationInput<N>,
+        s: &SVector<f64, N>,
+        signals: &mut [f64],
+    ) -> Result<(), ControlError> {
+        let rows = self.weights.outputs();
+        if signals.len() != rows {
+            return Err(rbfnn::RbfError::LengthMismatch {
+                what: "signals",
+                expected: rows,
+                got: signals.len(),
+            }
+            .into());
+        }
+        fill_signals(signals, input, s);
+        Ok(())
+    }
+
     /// The scaled network input `Z = [(q − q₀)/s_q, q̇/s_v, A/s_A, Ȧ/s_Ȧ, 1]` at `s` (e.g. to
     /// fit the weights offline with `rbfnn::WeightBlock::fit_ridge`, rbfnn's `fit` feature).
     pub fn network_input(&self, s: &CompensationInput<N>) -> [f64; D] {

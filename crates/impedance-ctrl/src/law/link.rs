@@ -131,10 +131,10 @@ impl<const N: usize> LinkTerms<N> {
         rate: &SVector<f64, N>,
     ) -> LinkSignals<N> {
         let target = &self.target;
-        let e = m.x - r.q;
-        let e_dot = m.x_dot - r.qd;
-        let a = r.qd - target.t * e + target.tau_rl(&m.force);
-        let a_dot = r.qdd - target.t * e_dot + target.tau_rl(rate);
+        let e = m.x - r.x;
+        let e_dot = m.x_dot - r.x_dot;
+        let a = r.x_dot - target.t * e + target.tau_rl(&m.force);
+        let a_dot = r.x_ddot - target.t * e_dot + target.tau_rl(rate);
         LinkSignals {
             e,
             e_dot,

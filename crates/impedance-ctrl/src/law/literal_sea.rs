@@ -133,7 +133,7 @@ impl<const N: usize> LiteralSea<N> {
             .sea
             .errors(act, state, || initial_position(sea, m, &estimate.h, s));
         let e0 = state.e0.unwrap_or(link.e);
-        let raw = sea.stiffness_inv * (estimate.h + m.force - k1 * link.z) + r.q + e0
+        let raw = sea.stiffness_inv * (estimate.h + m.force - k1 * link.z) + r.x + e0
             - state.integral_e * beta;
         let (out, filter) = self.sea.advance_filter(&a, &raw, s.dt);
         let command = sea.sea.inertia() * (out.acceleration - a.theta_tilde_dot * beta)

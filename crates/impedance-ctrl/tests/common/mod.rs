@@ -71,9 +71,9 @@ pub fn run<L: LinkCompensation<2>, E: Environment<2> + Copy>(
         let ts = task.at_joint(q, qd).unwrap();
         Measurement {
             x: ts.x,
-            x_dot: ts.xd,
+            x_dot: ts.x_dot,
             actuator: act,
-            force: env.contact(&ts.x, &ts.xd).force,
+            force: env.contact(&ts.x, &ts.x_dot).force,
         }
     };
     let mut out = Run {
@@ -96,7 +96,7 @@ pub fn run<L: LinkCompensation<2>, E: Environment<2> + Copy>(
             .unwrap();
         let mut y = SeaState {
             q: q0,
-            qd: Vector2::zeros(),
+            q_dot: Vector2::zeros(),
             theta: theta0,
             theta_dot: Vector2::zeros(),
         };
@@ -106,7 +106,7 @@ pub fn run<L: LinkCompensation<2>, E: Environment<2> + Copy>(
                 theta_dot: y.theta_dot,
                 transmission: None,
             };
-            let m = measure(&y.q, &y.qd, Some(act));
+            let m = measure(&y.q, &y.q_dot, Some(act));
             let u = c.step(&m, &reference(k as f64 * dt), dt).unwrap();
             record(&mut out, c, &m, &u);
             y = hold(&plant, y, &u, dt);
@@ -116,10 +116,10 @@ pub fn run<L: LinkCompensation<2>, E: Environment<2> + Copy>(
         let plant = RigidPlant { arm, env };
         let mut y = RigidState {
             q: q0,
-            qd: Vector2::zeros(),
+            q_dot: Vector2::zeros(),
         };
         for k in 0..steps {
-            let m = measure(&y.q, &y.qd, None);
+            let m = measure(&y.q, &y.q_dot, None);
             let u = c.step(&m, &reference(k as f64 * dt), dt).unwrap();
             record(&mut out, c, &m, &u);
             y = hold(&plant, y, &(arm.jacobian(&y.q).transpose() * u), dt);
@@ -160,9 +160,9 @@ fn hold<P: Plant<2>>(plant: &P, mut y: P::State, u: &Vector2<f64>, dt: f64) -> P
 /// A constant desired point.
 pub fn fixed(x: Vector2<f64>) -> impl Fn(f64) -> Reference<2> {
     move |_| Reference {
-        q: x,
-        qd: Vector2::zeros(),
-        qdd: Vector2::zeros(),
+        x,
+        x_dot: Vector2::zeros(),
+        x_ddot: Vector2::zeros(),
     }
 }
 

@@ -198,7 +198,7 @@ fn evaluate_terms(
         g: array(&joint.gravity),
         x: array(&arm.forward(&q)),
         j: rows(&task.jacobian),
-        jdot_qd: array(&task.jdot_qd),
+        jdot_qd: array(&task.jdot_q_dot),
         mx: rows(&task.terms.inertia),
         cx: rows(&task.terms.coriolis),
         gx: array(&task.terms.gravity),

@@ -126,7 +126,7 @@ fn run_in<E: Environment<2> + Copy>(args: &SimulateArgs, env: E) -> Result<(), C
     // By default the SEA starts with its spring relaxed (at `relaxed`) and its actuator at rest.
     let sea_state = |relaxed| SeaState {
         q,
-        qd,
+        q_dot: qd,
         theta: theta.unwrap_or(relaxed),
         theta_dot,
     };
@@ -137,7 +137,7 @@ fn run_in<E: Environment<2> + Copy>(args: &SimulateArgs, env: E) -> Result<(), C
             &sea_state(arm.forward(&q)),
         ),
         PlantKind::JointSea => integrate(args, &JointSeaPlant { arm, sea, env }, &sea_state(q)),
-        PlantKind::Rigid => integrate(args, &RigidPlant { arm, env }, &RigidState { q, qd }),
+        PlantKind::Rigid => integrate(args, &RigidPlant { arm, env }, &RigidState { q, q_dot: qd }),
     }
 }
 

@@ -126,7 +126,7 @@ where
     E: ContactGuard<N>,
 {
     fn signals(&self, y: &SeaState<N>) -> PlantSignals<N> {
-        arm_signals(&self.arm, &self.env, &y.q, &y.qd, sea_actuator(y))
+        arm_signals(&self.arm, &self.env, &y.q, &y.q_dot, sea_actuator(y))
     }
 
     fn measurement(&self, s: &PlantSignals<N>) -> Measurement<N> {
@@ -140,7 +140,7 @@ where
     fn at_rest(&self, q: &SVector<f64, N>, actuator: Option<SVector<f64, N>>) -> SeaState<N> {
         SeaState {
             q: *q,
-            qd: SVector::zeros(),
+            q_dot: SVector::zeros(),
             theta: actuator.unwrap_or_else(|| self.arm.forward(q)),
             theta_dot: SVector::zeros(),
         }
@@ -160,7 +160,7 @@ where
     E: ContactGuard<N>,
 {
     fn signals(&self, y: &SeaState<N>) -> PlantSignals<N> {
-        arm_signals(&self.arm, &self.env, &y.q, &y.qd, sea_actuator(y))
+        arm_signals(&self.arm, &self.env, &y.q, &y.q_dot, sea_actuator(y))
     }
 
     fn measurement(&self, s: &PlantSignals<N>) -> Measurement<N> {
@@ -175,7 +175,7 @@ where
     fn at_rest(&self, q: &SVector<f64, N>, actuator: Option<SVector<f64, N>>) -> SeaState<N> {
         SeaState {
             q: *q,
-            qd: SVector::zeros(),
+            q_dot: SVector::zeros(),
             theta: actuator.unwrap_or(*q),
             theta_dot: SVector::zeros(),
         }
@@ -193,7 +193,7 @@ where
     E: ContactGuard<N>,
 {
     fn signals(&self, y: &RigidState<N>) -> PlantSignals<N> {
-        arm_signals(&self.arm, &self.env, &y.q, &y.qd, None)
+        arm_signals(&self.arm, &self.env, &y.q, &y.q_dot, None)
     }
 
     fn measurement(&self, s: &PlantSignals<N>) -> Measurement<N> {
@@ -207,7 +207,7 @@ where
     fn at_rest(&self, q: &SVector<f64, N>, _actuator: Option<SVector<f64, N>>) -> RigidState<N> {
         RigidState {
             q: *q,
-            qd: SVector::zeros(),
+            q_dot: SVector::zeros(),
         }
     }
 

@@ -163,7 +163,7 @@ fn min_path_radius(c: &ScenarioConfig) -> f64 {
     let samples = (c.simulation.duration / 1e-3).ceil() as usize;
     (0..=samples)
         .map(|k| {
-            let x: Vector2<f64> = c.trajectory.at(k as f64 * 1e-3).q;
+            let x: Vector2<f64> = c.trajectory.at(k as f64 * 1e-3).x;
             x.norm()
         })
         .fold(f64::INFINITY, f64::min)

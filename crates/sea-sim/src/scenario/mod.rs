@@ -560,7 +560,7 @@ impl Scenario {
         (0..=cfg.steps)
             .map(|k| {
                 Trajectory::<2>::at(&self.config.trajectory, k as f64 * cfg.period)
-                    .q
+                    .x
                     .norm()
             })
             .fold((f64::INFINITY, 0.0), |(lo, hi), r| (lo.min(r), hi.max(r)))
