@@ -28,6 +28,18 @@ fn sample(k: usize) -> (Measurement<2>, Reference<2>) {
     (m, r)
 }
 
+/// The compensation's input at sample `k` (`A = ẋ_d`, `Ȧ = ẍ_d`) and the signal `s = ẋ − ẋ_d`.
+fn sample_input(k: usize) -> (CompensationInput<2>, Vector2<f64>) {
+    let (m, r) = sample(k);
+    let input = CompensationInput {
+        q: m.x,
+        q_dot: m.x_dot,
+        a: r.x_dot,
+        a_dot: r.x_ddot,
+    };
+    (input, m.x_dot - r.x_dot)
+}
+
 #[test]
 fn an_overflowing_command_changes_nothing() {
     for form in [Form::Consistent, Form::Literal] {
@@ -138,17 +150,11 @@ fn the_network_stepped_alone_is_the_fused_step() {
 #[test]
 fn adaptation_signals_refuse_a_wrong_length() {
     let nn = NnCompensation::<2, 9>::new(&common::nn_config()).unwrap();
-    let (m, r) = sample(0);
-    let input = CompensationInput {
-        q: m.x,
-        q_dot: m.x_dot,
-        a: r.x_dot,
-        a_dot: r.x_ddot,
-    };
+    let (input, s) = sample_input(0);
     for len in [0, 9, 11] {
         let mut signals = vec![0.0; len];
         assert_eq!(
-            nn.adaptation_signals(&input, &Vector2::new(0.1, 0.2), &mut signals),
+            nn.adaptation_signals(&input, &s, &mut signals),
             Err(ControlError::Network(rbfnn::RbfError::LengthMismatch {
                 what: "signals",
                 expected: 10,
@@ -304,17 +310,8 @@ fn a_staged_update_applies_only_to_its_own_request() {
     // With adaptation off, staging is the estimate alone and the commit changes nothing.
     staged.set_adapting(false);
     let before = weight_bits(&staged);
-    let (m, r) = sample(200);
-    let input = CompensationInput {
-        q: m.x,
-        q_dot: m.x_dot,
-        a: r.x_dot,
-        a_dot: r.x_ddot,
-    };
-    let asked = Adaptation {
-        signal: m.x_dot - r.x_dot,
-        dt: 1e-3,
-    };
+    let (input, signal) = sample_input(200);
+    let asked = Adaptation { signal, dt: 1e-3 };
     staged
         .estimate_staged(&input, &asked, &mut s_scratch)
         .unwrap();
