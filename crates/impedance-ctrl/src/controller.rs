@@ -61,12 +61,9 @@ pub struct ImpedanceController<L: LinkCompensation<N>, const N: usize> {
 /// The signals stage's output that outlives the law's view of the measurement.
 struct Stage<const N: usize> {
     m: Measurement<N>,
-    estimation: EstimationStage<N>,
     r: Reference<N>,
     link: LinkSignals<N>,
     k1: SMatrix<f64, N, N>,
-    contact_clock: Option<f64>,
-    blend: Option<StartBlend<N>>,
 }
 
 impl<const N: usize> Stage<N> {
@@ -189,7 +186,8 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             Err(ControlError::MissingActuatorState) | Ok(()) => {}
             Err(e) => return Err(e),
         }
-        let stage = self.sensed(&RawSample::of(m, true), r, dt)?;
+        // Stepped on a copy of the state, dropped: nothing changes.
+        let stage = self.sensed(&RawSample::of(m, true), r, dt, &mut { self.state })?;
         let estimate = self
             .compensation
             .estimate(&stage.link.input, &mut self.compensation.scratch())?;
@@ -234,20 +232,22 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     }
 
     /// The step after the checks of the reference, `dt` and the transmission: estimate,
-    /// signals, compensation, law, commit.
+    /// signals, compensation, law, commit. Every stage writes into one copy of the loop
+    /// state, `next`, which the commit makes the controller's; an error before it drops it.
     fn step_checked(
         &mut self,
         sample: &RawSample<N>,
         r: &Reference<N>,
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError> {
+        let mut next = self.state;
         // estimate, signals
-        let stage = self.sensed(sample, r, dt)?;
+        let stage = self.sensed(sample, r, dt, &mut next)?;
         self.law.check(&stage.m)?;
         // compensation: with the adaptation staged in the scratch where its signal is already
         // known (one pass over the weights; commit swaps it in), else the estimate alone
         let signals = stage.signals(dt);
-        let compensation = match self.law.early_adaptation(&signals, &self.state.actuator) {
+        let compensation = match self.law.early_adaptation(&signals, &next.actuator) {
             Some(signal) => self.compensation.estimate_staged(
                 &stage.link.input,
                 &Adaptation { signal, dt },
@@ -258,39 +258,36 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
                 .estimate(&stage.link.input, &mut self.scratch),
         }?;
         // law
-        let step = self
-            .law
-            .step(&signals, &compensation, &self.state.actuator)?;
+        let mut diagnostics = Diagnostics::default();
+        let step = self.law.step(
+            &signals,
+            &compensation,
+            &mut next.actuator,
+            &mut diagnostics,
+        )?;
         // commit
-        self.commit(&stage, step, dt)
+        self.commit(&stage, step, next, diagnostics, dt)
     }
 
-    /// The estimate and signals stages of `sample`: the estimation stage stepped on a copy
-    /// (committed with the step), the measurement it gives, and the law's signals.
+    /// The estimate and signals stages of `sample`: the estimation stage of `next` stepped,
+    /// the measurement it gives, and the law's signals.
     fn sensed(
         &self,
         sample: &RawSample<N>,
         r: &Reference<N>,
         dt: f64,
+        next: &mut LoopState<N>,
     ) -> Result<Stage<N>, ControlError> {
-        let mut estimation = self.state.estimation;
-        let estimate = estimation.step(sample, dt)?;
+        let estimate = next.estimation.step(sample, dt)?;
         let m = estimate.measurement(sample);
-        Ok(self.signals(
-            &m,
-            &estimate.force_rate,
-            estimate.contact,
-            r,
-            dt,
-            estimation,
-        ))
+        Ok(self.signals(&m, &estimate.force_rate, estimate.contact, r, dt, next))
     }
 
     /// The signals stage: the measurement as the law sees it (without the force and its rate
-    /// when force feedback is off), the reference it tracks (soft start, if configured), the
-    /// link signals and this sample's link gain `K_1(t)`: on a contact-onset schedule, timed
-    /// by the estimation stage's detector where it has one (`detected`), else by the
-    /// schedule's own force threshold.
+    /// when force feedback is off), the reference it tracks (soft start, if configured, its
+    /// state advanced in `next`), the link signals and this sample's link gain `K_1(t)`: on a
+    /// contact-onset schedule, timed by the estimation stage's detector where it has one
+    /// (`detected`), else by the schedule's own force threshold (its clock advanced in `next`).
     fn signals(
         &self,
         m: &Measurement<N>,
@@ -298,7 +295,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         detected: Option<f64>,
         r: &Reference<N>,
         dt: f64,
-        estimation: EstimationStage<N>,
+        next: &mut LoopState<N>,
     ) -> Stage<N> {
         let link = self.law.link();
         let (m, rate) = if link.force_feedback {
@@ -310,39 +307,40 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             };
             (m, SVector::zeros())
         };
-        let (r, blend) = match self.state.blend {
+        let r = match next.blend {
             Some(b) => {
-                let (shaped, next) = b.shape(&m, r, dt);
-                (shaped, Some(next))
+                let (shaped, after) = b.shape(&m, r, dt);
+                next.blend = Some(after);
+                shaped
             }
-            None => (*r, None),
+            None => *r,
         };
         let signals = link.signals(&m, &r, &rate);
         let onset = self.law.contact_onset();
-        let contact_clock = match onset {
+        next.contact_clock = match onset {
             None => None,
-            Some(_) if estimation.detects_contact() => detected,
-            Some(o) => o.clock(&m.force, self.state.contact_clock, dt),
+            Some(_) if next.estimation.detects_contact() => detected,
+            Some(o) => o.clock(&m.force, next.contact_clock, dt),
         };
-        let k1 = onset.map_or(link.k1, |o| o.gain(&link.k1, contact_clock));
+        let k1 = onset.map_or(link.k1, |o| o.gain(&link.k1, next.contact_clock));
         Stage {
             m,
-            estimation,
             r,
             link: signals,
             k1,
-            contact_clock,
-            blend,
         }
     }
 
     /// The commit stage: the output check and limit, then (only if those pass) the
-    /// adaptation, which fails without changing the weights, then the new state. The
-    /// impedance residual uses the force the law acted on.
+    /// adaptation, which fails without changing the weights, then `next` becomes the state
+    /// and the law's `diagnostics`, completed, the last step's. The impedance residual uses
+    /// the force the law acted on.
     fn commit(
         &mut self,
         stage: &Stage<N>,
         step: LawStep<N>,
+        mut next: LoopState<N>,
+        mut diagnostics: Diagnostics<N>,
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError> {
         let link = self.law.link();
@@ -358,28 +356,21 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             &mut self.scratch,
         )?;
         let d = &stage.link;
-        self.diagnostics = Diagnostics {
-            e: d.e,
-            e_dot: d.e_dot,
-            z: d.z,
-            impedance_residual: link.target.residual(&d.e, &d.e_dot, &stage.m.force),
-            weight_norms: self
-                .compensation
-                .learning()
-                .filter(|_| self.record_weight_norms)
-                .map(|l| l.weight_norms()),
-            command_unsaturated: step.command,
-            saturated: limited.saturated,
-            slew_limited: limited.slew_limited,
-            ..step.diagnostics
-        };
-        self.state = LoopState {
-            estimation: stage.estimation,
-            blend: stage.blend,
-            contact_clock: stage.contact_clock,
-            actuator: step.actuator,
-            last_command: limited.command,
-        };
+        diagnostics.e = d.e;
+        diagnostics.e_dot = d.e_dot;
+        diagnostics.z = d.z;
+        diagnostics.impedance_residual = link.target.residual(&d.e, &d.e_dot, &stage.m.force);
+        diagnostics.weight_norms = self
+            .compensation
+            .learning()
+            .filter(|_| self.record_weight_norms)
+            .map(|l| l.weight_norms());
+        diagnostics.command_unsaturated = step.command;
+        diagnostics.saturated = limited.saturated;
+        diagnostics.slew_limited = limited.slew_limited;
+        next.last_command = limited.command;
+        self.diagnostics = diagnostics;
+        self.state = next;
         Ok(limited.command)
     }
 }

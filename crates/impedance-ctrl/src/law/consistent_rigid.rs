@@ -2,7 +2,6 @@
 //! the command of the consistent SEA law's virtual control; NN weights adapt on `z`. With a
 //! contact-onset schedule `K_1(t)` replaces `K_1` ([`docs/math.md`](crate::math) §3.5).
 
-use super::sea::ActuatorLoop;
 use super::{LawStep, LinkSettings, LinkTerms, RigidGains, Signals, rigid_lyapunov};
 use crate::ControlError;
 use crate::compensation::Estimate;
@@ -81,16 +80,17 @@ impl<const N: usize> ConsistentRigid<N> {
     }
 
     /// One step of the law.
-    pub(crate) fn step(&self, s: &Signals<'_, N>, estimate: &Estimate<N>) -> LawStep<N> {
+    pub(crate) fn step(
+        &self,
+        s: &Signals<'_, N>,
+        estimate: &Estimate<N>,
+        diagnostics: &mut Diagnostics<N>,
+    ) -> LawStep<N> {
         let z = s.link.z;
+        diagnostics.lyapunov = rigid_lyapunov(estimate, &z);
         LawStep {
             command: estimate.h + s.m.force - s.k1 * z + self.link.robust(&z),
             adaptation: z,
-            actuator: ActuatorLoop::default(),
-            diagnostics: Diagnostics {
-                lyapunov: rigid_lyapunov(estimate, &z),
-                ..Diagnostics::default()
-            },
         }
     }
 }

@@ -236,7 +236,8 @@ impl<const N: usize> ConsistentSea<N> {
         s: &Signals<'_, N>,
         act: &ActuatorState<N>,
         estimate: &Estimate<N>,
-        state: &ActuatorLoop<N>,
+        state: &mut ActuatorLoop<N>,
+        diagnostics: &mut Diagnostics<N>,
     ) -> LawStep<N> {
         let (m, link) = (s.m, &s.link);
         let a = self.sea.errors(act, state, || {
@@ -265,21 +266,15 @@ impl<const N: usize> ConsistentSea<N> {
                 + self.sea.actuator_energy(&a.eta)
                 + 0.5 * a.theta_tilde.dot(&(self.p * a.theta_tilde))
         });
+        state.filter = Some(filter);
+        diagnostics.eta = a.eta;
+        diagnostics.theta_d = a.theta_d;
+        diagnostics.theta_d_raw = raw;
+        diagnostics.theta_tilde = a.theta_tilde;
+        diagnostics.lyapunov = lyapunov;
         LawStep {
             command,
             adaptation: link.z,
-            actuator: ActuatorLoop {
-                filter: Some(filter),
-                ..*state
-            },
-            diagnostics: Diagnostics {
-                eta: a.eta,
-                theta_d: a.theta_d,
-                theta_d_raw: raw,
-                theta_tilde: a.theta_tilde,
-                lyapunov,
-                ..Diagnostics::default()
-            },
         }
     }
 }

@@ -3,7 +3,6 @@
 
 use nalgebra::SMatrix;
 
-use super::sea::ActuatorLoop;
 use super::{LawStep, LinkSettings, LinkTerms, RigidGains, Signals, rigid_lyapunov};
 use crate::ControlError;
 use crate::compensation::Estimate;
@@ -73,16 +72,17 @@ impl LiteralRigidConfig {
 
 impl<const N: usize> LiteralRigid<N> {
     /// One step of the law.
-    pub(crate) fn step(&self, s: &Signals<'_, N>, estimate: &Estimate<N>) -> LawStep<N> {
+    pub(crate) fn step(
+        &self,
+        s: &Signals<'_, N>,
+        estimate: &Estimate<N>,
+        diagnostics: &mut Diagnostics<N>,
+    ) -> LawStep<N> {
         let z = s.link.z;
+        diagnostics.lyapunov = rigid_lyapunov(estimate, &z);
         LawStep {
             command: estimate.h + s.m.force - self.z_gain * z + self.link.robust(&z),
             adaptation: z,
-            actuator: ActuatorLoop::default(),
-            diagnostics: Diagnostics {
-                lyapunov: rigid_lyapunov(estimate, &z),
-                ..Diagnostics::default()
-            },
         }
     }
 }

@@ -125,7 +125,8 @@ impl<const N: usize> LiteralSea<N> {
         s: &Signals<'_, N>,
         act: &ActuatorState<N>,
         estimate: &Estimate<N>,
-        state: &ActuatorLoop<N>,
+        state: &mut ActuatorLoop<N>,
+        diagnostics: &mut Diagnostics<N>,
     ) -> LawStep<N> {
         let (m, r, link) = (s.m, s.r, &s.link);
         let (sea, beta, k1) = (&self.sea.model, self.sea.beta, &self.link.k1);
@@ -148,23 +149,20 @@ impl<const N: usize> LiteralSea<N> {
                 + self.sea.actuator_energy(&a.eta)
                 + 0.5 * state.integral_z.dot(&(kp * state.integral_z))
         });
+        *state = ActuatorLoop {
+            filter: Some(filter),
+            e0: Some(e0),
+            integral_e: state.integral_e + (link.e - a.theta_tilde) * s.dt,
+            integral_z: state.integral_z + (link.z - a.eta) * s.dt,
+        };
+        diagnostics.eta = a.eta;
+        diagnostics.theta_d = a.theta_d;
+        diagnostics.theta_d_raw = raw;
+        diagnostics.theta_tilde = a.theta_tilde;
+        diagnostics.lyapunov = lyapunov;
         LawStep {
             command,
             adaptation: a.eta,
-            actuator: ActuatorLoop {
-                filter: Some(filter),
-                e0: Some(e0),
-                integral_e: state.integral_e + (link.e - a.theta_tilde) * s.dt,
-                integral_z: state.integral_z + (link.z - a.eta) * s.dt,
-            },
-            diagnostics: Diagnostics {
-                eta: a.eta,
-                theta_d: a.theta_d,
-                theta_d_raw: raw,
-                theta_tilde: a.theta_tilde,
-                lyapunov,
-                ..Diagnostics::default()
-            },
         }
     }
 }

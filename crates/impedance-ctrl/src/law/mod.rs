@@ -107,13 +107,12 @@ pub(crate) struct Signals<'a, const N: usize> {
     pub(crate) dt: f64,
 }
 
-/// What the law stage gives the commit: the command before the output limit, the signal the
-/// adaptation is driven by, the actuator state after the step, and the law's diagnostics.
+/// What the law stage gives the commit: the command before the output limit and the signal
+/// the adaptation is driven by. (The actuator state after the step and the law's diagnostics
+/// it writes in place, into the step's copies.)
 pub(crate) struct LawStep<const N: usize> {
     pub(crate) command: SVector<f64, N>,
     pub(crate) adaptation: SVector<f64, N>,
-    pub(crate) actuator: ActuatorLoop<N>,
-    pub(crate) diagnostics: Diagnostics<N>,
 }
 
 /// `½ zᵀ M z`, the rigid laws' Lyapunov function, where the inertia is known.
@@ -189,13 +188,16 @@ impl<const N: usize> Law<N> {
         }
     }
 
-    /// The law stage of one step. An SEA law reads the actuator state (present: see
-    /// [`Law::check`]).
+    /// The law stage of one step: the command and the adaptation signal; an SEA law advances
+    /// its loop `actuator` (the step's copy of it) in place, and every law writes its own
+    /// fields of `diagnostics`. An SEA law reads the actuator state (present: see
+    /// [`Law::check`]); without it the error leaves both untouched.
     pub(crate) fn step(
         &self,
         s: &Signals<'_, N>,
         estimate: &Estimate<N>,
-        actuator: &ActuatorLoop<N>,
+        actuator: &mut ActuatorLoop<N>,
+        diagnostics: &mut Diagnostics<N>,
     ) -> Result<LawStep<N>, ControlError> {
         let act = || {
             s.m.actuator
@@ -203,10 +205,10 @@ impl<const N: usize> Law<N> {
                 .ok_or(ControlError::MissingActuatorState)
         };
         Ok(match self {
-            Self::ConsistentSea(l) => l.step(s, act()?, estimate, actuator),
-            Self::LiteralSea(l) => l.step(s, act()?, estimate, actuator),
-            Self::ConsistentRigid(l) => l.step(s, estimate),
-            Self::LiteralRigid(l) => l.step(s, estimate),
+            Self::ConsistentSea(l) => l.step(s, act()?, estimate, actuator, diagnostics),
+            Self::LiteralSea(l) => l.step(s, act()?, estimate, actuator, diagnostics),
+            Self::ConsistentRigid(l) => l.step(s, estimate, diagnostics),
+            Self::LiteralRigid(l) => l.step(s, estimate, diagnostics),
         })
     }
 
