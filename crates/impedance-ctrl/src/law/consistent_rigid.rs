@@ -2,7 +2,7 @@
 //! the command of the consistent SEA law's virtual control; NN weights adapt on `z`. With a
 //! contact-onset schedule `K_1(t)` replaces `K_1` ([`docs/math.md`](crate::math) §3.5).
 
-use super::{LawStep, LinkSettings, LinkTerms, RigidGains, Signals, rigid_lyapunov};
+use super::{LawStep, LinkSettings, LinkTerms, RigidGains, Signals, rigid_step};
 use crate::ControlError;
 use crate::compensation::Estimate;
 use crate::config::{ContactOnsetConfig, ImpedanceConfig, RobustConfig};
@@ -86,11 +86,6 @@ impl<const N: usize> ConsistentRigid<N> {
         estimate: &Estimate<N>,
         diagnostics: &mut Diagnostics<N>,
     ) -> LawStep<N> {
-        let z = s.link.z;
-        diagnostics.lyapunov = rigid_lyapunov(estimate, &z);
-        LawStep {
-            command: estimate.h + s.m.force - s.k1 * z + self.link.robust(&z),
-            adaptation: z,
-        }
+        rigid_step(&self.link, s, estimate, &s.k1, diagnostics)
     }
 }

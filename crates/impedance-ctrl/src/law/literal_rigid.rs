@@ -3,7 +3,7 @@
 
 use nalgebra::SMatrix;
 
-use super::{LawStep, LinkSettings, LinkTerms, RigidGains, Signals, rigid_lyapunov};
+use super::{LawStep, LinkSettings, LinkTerms, RigidGains, Signals, rigid_step};
 use crate::ControlError;
 use crate::compensation::Estimate;
 use crate::config::{ImpedanceConfig, RobustConfig, ZTerm};
@@ -78,11 +78,6 @@ impl<const N: usize> LiteralRigid<N> {
         estimate: &Estimate<N>,
         diagnostics: &mut Diagnostics<N>,
     ) -> LawStep<N> {
-        let z = s.link.z;
-        diagnostics.lyapunov = rigid_lyapunov(estimate, &z);
-        LawStep {
-            command: estimate.h + s.m.force - self.z_gain * z + self.link.robust(&z),
-            adaptation: z,
-        }
+        rigid_step(&self.link, s, estimate, &self.z_gain, diagnostics)
     }
 }

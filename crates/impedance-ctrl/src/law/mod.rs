@@ -115,9 +115,22 @@ pub(crate) struct LawStep<const N: usize> {
     pub(crate) adaptation: SVector<f64, N>,
 }
 
-/// `½ zᵀ M z`, the rigid laws' Lyapunov function, where the inertia is known.
-fn rigid_lyapunov<const N: usize>(estimate: &Estimate<N>, z: &SVector<f64, N>) -> Option<f64> {
-    estimate.inertia.map(|inertia| 0.5 * z.dot(&(inertia * z)))
+/// The rigid laws' step: `τ = h + τ_f − K z` (plus the robust term) with the law's gain `K`
+/// (`K_1(t)` for the consistent law, the literal law's `z` gain), adapting on `z`; the
+/// Lyapunov function `½ zᵀ M z` where the inertia is known.
+fn rigid_step<const N: usize>(
+    link: &LinkTerms<N>,
+    s: &Signals<'_, N>,
+    estimate: &Estimate<N>,
+    gain: &SMatrix<f64, N, N>,
+    diagnostics: &mut Diagnostics<N>,
+) -> LawStep<N> {
+    let z = s.link.z;
+    diagnostics.lyapunov = estimate.inertia.map(|inertia| 0.5 * z.dot(&(inertia * z)));
+    LawStep {
+        command: estimate.h + s.m.force - gain * z + link.robust(&z),
+        adaptation: z,
+    }
 }
 
 impl<const N: usize> Law<N> {
