@@ -72,7 +72,8 @@ pub fn network_samples(nn: &NnCompensation<2, 9>) -> Result<Vec<NetworkSample>, 
 
 /// The network of an NN compensation stepped alone as the law steps it: the basis at `Z`, then
 /// one fused pass predicting the stacked `M̂, Ĉ, Ĝ` rows and adapting them with the signals of
-/// update (17) (`NnCompensation::adaptation_signals`), on weights of its own.
+/// update (17) (`NnCompensation::adaptation_signals`), on weights of its own. The `Ĉ` rows take
+/// the sample's own `A` (the compensation takes the step before's): the same work.
 #[derive(Debug, Clone)]
 pub struct NetworkStep {
     nn: NnCompensation<2, 9>,
