@@ -18,23 +18,14 @@ use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::Instant;
 
-use benches::paper_step::{DT, NetworkSample, NetworkStep, network_samples, samples};
+use benches::paper_step::{DT, NetworkSample, NetworkStep, network_samples, samples, table};
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion};
 use impedance_ctrl::{
-    ActuatorConfig, Adaptation, ControllerConfig, ControllerSpec, ImpedanceController,
-    LinkCompensation, Measurement, ModelCompensation, NnCompensation, PlantKind, Reference,
+    Adaptation, ControllerSpec, ImpedanceController, LinkCompensation, Measurement,
+    ModelCompensation, NnCompensation, PlantKind, Reference,
 };
 use sea_dynamics::{Elbow, PlanarTwoLink, TaskSpace};
-
-/// The paper scenario's controller table (the consistent form) on the SEA or the rigid arm.
-fn table(sea: bool) -> ControllerConfig {
-    let mut c = ControllerConfig::default();
-    if !sea {
-        c.actuator = ActuatorConfig::Rigid;
-    }
-    c
-}
 
 /// One benchmark's call: a step per call, cycling through samples it owns.
 type Call = Box<dyn FnMut()>;

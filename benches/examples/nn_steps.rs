@@ -11,10 +11,8 @@
 
 use std::hint::black_box;
 
-use benches::paper_step::{DT, NetworkStep, network_samples, samples};
-use impedance_ctrl::{
-    ActuatorConfig, ControllerConfig, ControllerSpec, ImpedanceController, PlantKind,
-};
+use benches::paper_step::{DT, NetworkStep, network_samples, samples, table};
+use impedance_ctrl::{ControllerSpec, ImpedanceController, PlantKind};
 use nalgebra::Vector2;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -40,11 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Ok(());
     }
     let samples = samples(kind)?;
-    let mut table = ControllerConfig::default();
-    if !sea {
-        table.actuator = ActuatorConfig::Rigid;
-    }
-    let mut controller = ImpedanceController::new(table.validate::<2>()?, nn);
+    let mut controller = ImpedanceController::new(table(sea).validate::<2>()?, nn);
     let mut last = Vector2::zeros();
     for k in 0..steps {
         let (m, r) = &samples[k % samples.len()];

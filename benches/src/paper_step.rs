@@ -2,7 +2,8 @@
 //! trajectory, and the paper's network stepped alone as the NN law steps it.
 
 use impedance_ctrl::{
-    CompensationInput, ControlError, Measurement, NnCompensation, PlantKind, Reference,
+    ActuatorConfig, CompensationInput, ControlError, ControllerConfig, Measurement, NnCompensation,
+    PlantKind, Reference,
 };
 use nalgebra::Vector2;
 use rbfnn::{BasisBuffer, BlockStep, WeightBlock};
@@ -10,6 +11,16 @@ use sea_dynamics::{Elbow, Environment, InverseKinematics, ModelError, PlanarTwoL
 
 /// The control period of every step (s).
 pub const DT: f64 = 1e-3;
+
+/// The paper scenario's controller table (the consistent form) on the task-level SEA
+/// (`sea`) or on the rigid arm.
+pub fn table(sea: bool) -> ControllerConfig {
+    let mut c = ControllerConfig::default();
+    if !sea {
+        c.actuator = ActuatorConfig::Rigid;
+    }
+    c
+}
 
 /// 64 samples along the paper's trajectory (`t` = 2 … 5.15 s) and their references: the arm a
 /// little off the path (2 % short of it), the actuators a little off the arm, touching the
