@@ -142,7 +142,7 @@ pub fn effort(dir: &Path, runs: &EffortRuns) -> Result<String, Error> {
     }
     .write(dir, "effort-tradeoff")?;
     let designs = [
-        ("accuracy-first (linear, ω_n = 500, D_d = 4)", runs.walls),
+        ("accuracy-first (linear, ω_n = 1020, D_d = 4)", runs.walls),
         (
             "bounded effort (time-optimal 320 m/s², onset K_1 schedule, D_d = 6)",
             runs.bounded_walls,

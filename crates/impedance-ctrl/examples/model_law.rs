@@ -5,7 +5,7 @@
 
 mod common;
 
-use impedance_ctrl::{ControllerSpec, ImpedanceController, MeasurementModel, ModelCompensation};
+use impedance_ctrl::{ImpedanceController, LawConfig, MeasurementModel, ModelCompensation};
 use nalgebra::Vector2;
 use sea_dynamics::{
     Elbow, Environment, InverseKinematics, Kinematics, PaperPlant, PlanarTwoLink, Sea, SeaState,
@@ -14,8 +14,9 @@ use sea_dynamics::{
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (arm, wall) = (PlanarTwoLink::paper(), Wall::paper());
-    // The law of the default spec; the compensation from the arm's task-space model.
-    let law = ControllerSpec::default().law::<2>()?;
+    // The default law (the model laws' validated settings, `ControllerConfig::default`); the
+    // compensation from the arm's task-space model.
+    let law = LawConfig::default().validate::<2>()?;
     let model = ModelCompensation::new(TaskSpace::new(arm, Elbow::Positive));
     let mut controller = ImpedanceController::new(law, model);
     let sensors = MeasurementModel::task_sea(arm);

@@ -226,8 +226,9 @@ impl Default for ControllerConfig {
     /// The paper scenario's controller table (Appendix C and the validated open settings of
     /// `docs/validation.md`): the consistent form on the paper's SEA, `K_d = 20`, `D_d = 4`,
     /// `K_1 = 30`, `K_2 = 40`, `β_ϑ = 10`, `P = 10`, `M_p = 1`, `K_p = 60`, a critically damped
-    /// command filter at 500 rad/s, `τ_c = 0.2 s`, a 1.5 s soft start, and a 500 N/m wall
-    /// expected.
+    /// command filter at 1020 rad/s, `τ_c = 0.2 s`, a 1.5 s soft start, and walls up to
+    /// 1000 N/m expected (the model laws' settings; the NN law's filter is faster,
+    /// [`crate::ControllerSpec::default`]).
     fn default() -> Self {
         Self {
             form: Form::Consistent,
@@ -245,7 +246,7 @@ impl Default for ControllerConfig {
             output_slew_limit: None,
             start_blend: Some(1.5),
             force_feedback: true,
-            expected_wall_stiffness: Some(500.0),
+            expected_wall_stiffness: Some(1000.0),
             coupling_gain_bound: None,
             contact_onset: None,
         }
@@ -425,11 +426,11 @@ impl Default for GainsConfig {
 }
 
 impl Default for FilterConfig {
-    /// The linear filter, critically damped at 500 rad/s (above the contact pole of a
-    /// 500 N/m wall, 130 rad/s; [`docs/math.md`](crate::math) §3.4).
+    /// The linear filter, critically damped at 1020 rad/s: four times the contact pole of a
+    /// 1000 N/m wall, 255 rad/s ([`docs/math.md`](crate::math) §3.4, §6.5).
     fn default() -> Self {
         Self {
-            omega: 500.0,
+            omega: 1020.0,
             zeta: 1.0,
             acceleration_limit: None,
             acceleration_feedforward: 0.0,

@@ -108,7 +108,7 @@ pub use law::{
 pub use matrix_spec::MatrixSpec;
 pub use measurement::{MeasurementModel, PlantKind};
 pub use signals::{ActuatorState, Diagnostics, Measurement, Reference, Transmission};
-pub use spec::{Compensation, ControllerSpec};
+pub use spec::{Compensation, ControllerSpec, NN_SEA_FILTER_OMEGA};
 pub use start_blend::StartBlend;
 
 /// `true`, the serde default of the `force_feedback` and `adapt` switches.

@@ -24,8 +24,10 @@ pub enum Compensation {
 
 /// A whole controller's settings.
 ///
-/// As TOML (every key has the default shown by [`ControllerSpec::default`] when the table
-/// is left out; inside a table, unknown keys are errors):
+/// As TOML (a table left out takes [`ControllerSpec::default`]'s, the NN law's validated
+/// settings, whatever the compensation: a model-law spec states its own `[controller]`, the
+/// model law's validated filter being [`ControllerConfig::default`]'s 1020 rad/s; inside a
+/// table, unknown keys are errors):
 ///
 /// ```toml
 /// compensation = "network"
@@ -34,11 +36,11 @@ pub enum Compensation {
 /// law = "consistent-sea"
 /// force_rate_time_constant = 0.2
 /// start_blend = 1.5
-/// expected_wall_stiffness = 500.0
+/// expected_wall_stiffness = 1000.0
 /// impedance = { stiffness = 20.0, damping = 4.0 }
 /// gains = { k1 = 30.0, k2 = 40.0, beta = 10.0, p = 10.0 }
 /// actuator = { inertia = 1.0, stiffness = 60.0 }
-/// command_filter = { omega = 500.0, zeta = 1.0 }
+/// command_filter = { omega = 1500.0, zeta = 1.0 }
 ///
 /// [nn]
 /// levels = 2
@@ -54,30 +56,31 @@ pub enum Compensation {
 /// ([`ControllerSpec::from_scenario_tables`] reads that form).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 #[non_exhaustive]
 pub struct ControllerSpec {
     /// The compensation.
-    #[cfg_attr(feature = "serde", serde(default))]
     pub compensation: Compensation,
     /// The law.
-    #[cfg_attr(feature = "serde", serde(default))]
     pub controller: LawConfig,
     /// The network (read when `compensation` is the network).
-    #[cfg_attr(feature = "serde", serde(default))]
     pub nn: NnConfig,
 }
 
+/// The NN laws' command filter bandwidth on the SEA plants (rad/s): faster than the model
+/// laws' 1020 rad/s, which loses the stiffest walls of the tuning family with the network
+/// (22 of 24 draws hold; 1500 rad/s holds all 24: [`docs/math.md`](crate::math) §6.5).
+pub const NN_SEA_FILTER_OMEGA: f64 = 1500.0;
+
 impl Default for ControllerSpec {
     /// The NN law in its consistent form on the paper's plant, with the settings validated
-    /// there (`docs/validation.md`): [`ControllerConfig::default`]'s law and
-    /// [`NnConfig::default`]'s network.
+    /// there (`docs/validation.md`, the paper scenario's `nn-consistent-sea` variant):
+    /// [`ControllerConfig::default`]'s law with the command filter at
+    /// [`NN_SEA_FILTER_OMEGA`], and [`NnConfig::default`]'s network.
     fn default() -> Self {
-        Self {
-            compensation: Compensation::Network,
-            controller: LawConfig::default(),
-            nn: NnConfig::default(),
-        }
+        let mut law = ControllerConfig::default();
+        law.command_filter.omega = NN_SEA_FILTER_OMEGA;
+        Self::from_scenario_tables(&law, NnConfig::default())
     }
 }
 

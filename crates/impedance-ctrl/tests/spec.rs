@@ -22,9 +22,17 @@ fn the_default_spec_is_the_paper_scenarios_nn_variant() {
     assert_eq!(nn.width, 2.4);
     assert_eq!(controller.form, Form::Consistent);
     assert!(matches!(controller.actuator, ActuatorConfig::Sea { .. }));
-    let spec = ControllerSpec::from_scenario_tables(&controller, nn);
-    assert_eq!(spec, ControllerSpec::default());
+    // The base table is the model laws' (and ControllerConfig's default); the NN variant
+    // overrides the filter's bandwidth.
     assert_eq!(controller, ControllerConfig::default());
+    let mut nn_law = controller.clone();
+    nn_law.command_filter.omega =
+        file["overrides"]["nn-consistent-sea"]["controller"]["command_filter"]["omega"]
+            .as_float()
+            .unwrap();
+    assert_eq!(nn_law.command_filter.omega, 1500.0);
+    let spec = ControllerSpec::from_scenario_tables(&nn_law, nn);
+    assert_eq!(spec, ControllerSpec::default());
 }
 
 /// The spec's documented TOML is the default spec; a round trip keeps it.
@@ -37,11 +45,11 @@ compensation = "network"
 law = "consistent-sea"
 force_rate_time_constant = 0.2
 start_blend = 1.5
-expected_wall_stiffness = 500.0
+expected_wall_stiffness = 1000.0
 impedance = { stiffness = 20.0, damping = 4.0 }
 gains = { k1 = 30.0, k2 = 40.0, beta = 10.0, p = 10.0 }
 actuator = { inertia = 1.0, stiffness = 60.0 }
-command_filter = { omega = 500.0, zeta = 1.0 }
+command_filter = { omega = 1500.0, zeta = 1.0 }
 
 [nn]
 levels = 2

@@ -19,9 +19,15 @@ fn every_variant_runs_and_reports() {
         assert_eq!(r.summary.sea, v.sea());
         assert_eq!(r.summary.sea, !v.to_string().ends_with("-rigid"));
         assert_eq!(m.samples, 3000, "{v}: {:?}", r.summary.error);
-        // The first contact (≈ 2.06 s on the desired path; earlier for a lagging law) is inside 3 s.
+        // The first contact (≈ 2.06 s on the desired path; earlier for a lagging law, and for
+        // a literal SEA law, which the scenario runs to show how it fails, at any time) is
+        // inside 3 s.
         let t_c = m.first_contact_s.expect("contact within 3 s");
-        assert!((0.5..3.0).contains(&t_c), "{v}: first contact at {t_c}");
+        let earliest = if r.summary.expected_failure { 0.0 } else { 0.5 };
+        assert!(
+            (earliest..3.0).contains(&t_c),
+            "{v}: first contact at {t_c}"
+        );
         assert!(m.contact_onsets >= 1, "{v}: a first contact is an onset");
         assert_eq!(m.final_weight_norm.is_some(), v.law_name() == "nn");
         assert_eq!(r.trace.rows().len(), 300);

@@ -1,13 +1,16 @@
 //! `stable` means what it says: the NN law on the SEA plant with 0.05 N of force noise (the
-//! scenario file's noise example, force only) tracks 281 mm off its path and chatters on the
-//! wall; it must come out unstable, while the same run without noise is stable.
+//! scenario file's noise example, force only) and the command filter at 500 rad/s (the
+//! scenario's filter before it took the tuning family's 1500 rad/s) tracks 278 mm off its path
+//! and chatters on the wall; it must come out unstable, while the same run without noise is
+//! stable.
 
 use sea_sim::closed_loop::NoiseConfig;
-use sea_sim::scenario::{PlantMismatch, Scenario, Variant};
+use sea_sim::scenario::{PlantMismatch, Scenario, Variant, set_parameter};
 
 fn nn_sea(noise: Option<NoiseConfig>) -> sea_sim::scenario::VariantSummary {
     let mut s = Scenario::paper();
     s.config.simulation.noise = noise;
+    set_parameter(&mut s.config, "omega", 500.0).unwrap();
     let v = Variant::from_name("nn-consistent-sea").unwrap();
     s.run_variant(v, &PlantMismatch::NOMINAL, &|_| {})
         .unwrap()

@@ -19,9 +19,6 @@ pub const FAMILY: Family = Family {
 
 /// The paper scenario, every variant: the run most claims read.
 pub const PAPER: &str = "paper";
-/// The paper scenario with 0.05 N of force-measurement noise (declared by the sensing
-/// family): what a claim that needs exact force measurements must fail on.
-pub const PAPER_NOISY: &str = "paper-force-noise";
 const STATIC: &str = "static-contact";
 const STATIC_UNAWARE: &str = "static-contact-unaware";
 
@@ -53,7 +50,7 @@ pub fn limits(variant: &str) -> Option<(f64, f64)> {
 
 /// The broken results a gate of claim 1 (`contact` false) or 2 (`contact` true) on `variant`
 /// must fail on, besides diverged runs: a contact-unaware law for the residual, adaptation off
-/// for the NN law's free-space error, force noise where the variant needs an exact force.
+/// for the NN law's free-space error (the joint-SEA variants have neither run).
 fn breaks(variant: &str, contact: bool) -> Vec<Break> {
     let substitute = |by| Break::Substitute { exp: PAPER, by };
     let mut out = Vec::new();
@@ -63,9 +60,6 @@ fn breaks(variant: &str, contact: bool) -> Vec<Break> {
     }
     if !contact && on_paper_plants && variant.starts_with("nn") {
         out.push(substitute(OFF));
-    }
-    if variant.starts_with("nn") && variant.contains("sea") {
-        out.push(substitute(PAPER_NOISY));
     }
     out
 }

@@ -76,6 +76,15 @@ const BOUNDED_EFFORT: &[(&str, f64)] = &[
         100.0,
     ),
     ("overrides.nn-consistent-sea.controller.gains.k1", 180.0),
+    // The NN variants' own linear filter (paper.toml) gives way to the design's.
+    (
+        "overrides.nn-consistent-sea.controller.command_filter.omega",
+        40.0,
+    ),
+    (
+        "overrides.nn-consistent-joint-sea.controller.command_filter.omega",
+        40.0,
+    ),
 ];
 /// An ablation: experiment id, what is taken out, its sweep parameters.
 type Ablation = (&'static str, &'static str, &'static [(&'static str, f64)]);
@@ -138,8 +147,10 @@ fn experiments(_: &Settings) -> Vec<Experiment> {
     let nn = "nn-consistent-sea";
     let mut out = vec![
         Experiment::new(WALLS, &[model]).sweep("wall_stiffness", SWEEP_WALLS),
+        // The paper's own wall: filters slower than the family's 1020 rad/s are allowed.
         Experiment::new(TRADEOFF, &[model])
-            .sweep("omega", &[200.0, 300.0, 500.0, 1000.0])
+            .set("controller.expected_wall_stiffness", 500.0)
+            .sweep("omega", &[200.0, 300.0, 500.0, 1020.0])
             .sweep("force_tau", &[0.01, 0.05, 0.2]),
         Experiment::new(LIMITED, &[model, nn]).set("controller.output_limit", EFFORT_MODEL_SEA),
         bounded(BOUNDED_WALLS, &[model]).sweep("wall_stiffness", BOUNDED_SWEEP_WALLS),

@@ -1,12 +1,14 @@
-//! Sensing: what measurement noise does. The NN law on the SEA plant with 0.05 N of noise on
-//! the measured force (the scenario file's noise example, force only) tracks hundreds of
-//! millimetres off its path and chatters on the wall: it must come out unstable, and it is
-//! the run the accuracy claims must fail on (`Break::Substitute`).
+//! Sensing: what noise on the measured force does. The paper scenario with 0.05 N RMS of white
+//! noise on the force (the scenario file's noise example, force only; exact otherwise and no
+//! actuator limit), reported: whether each law stays stable, its accuracy, and what the noise
+//! costs in command. With their 1500 rad/s command filter the NN laws on the SEA plants stay
+//! stable and accurate (with the earlier 500 rad/s filter they diverged, 278 and 281 mm), but
+//! only by asking tens of kN of noise: not a result a real actuator reproduces, so not a gate.
 
-use super::accuracy::{ACCURACY, PAPER_NOISY};
-use super::{Family, Settings, stable};
+use super::accuracy::ACCURACY;
+use super::{Family, Settings, of, stable};
 use crate::claims::ClaimDef;
-use crate::experiment::{Experiment, Results};
+use crate::experiment::Experiment;
 
 pub const FAMILY: Family = Family {
     name: "sensing",
@@ -15,8 +17,13 @@ pub const FAMILY: Family = Family {
     tables: super::no_tables,
 };
 
-const NOISE_WHY: &str = "Reported: the laws assume an exact force measurement; 0.05 N of noise on it \
-(seed 1) shows how far that assumption carries. 1 = stable, 0 = not.";
+/// The paper scenario with 0.05 N of force-measurement noise.
+const PAPER_NOISY: &str = "paper-force-noise";
+
+const NOISE_WHY: &str = "Reported: 0.05 N of noise on the measured force (seed 1, exact otherwise, \
+no actuator limit) and how far the laws' assumption of an exact force carries; stable: 1 = yes, \
+0 = no. The command's RMS says what the noise costs: the SEA laws pass it to the actuator \
+multiplied by about M_p ω_n²/K_p (docs/math.md §6.5).";
 
 fn experiments(_: &Settings) -> Vec<Experiment> {
     let variants: Vec<&'static str> = ACCURACY.iter().map(|a| a.0).collect();
@@ -41,11 +48,27 @@ fn claims(_: &Settings) -> Vec<ClaimDef> {
             variant,
             "mm",
             NOISE_WHY,
-            move |r: &Results| {
-                r.run(PAPER_NOISY, variant, &[])
-                    .and_then(|run| run.summary.metrics.tracking_rms_free_m)
-                    .map(|m| m * 1e3)
-            },
+            of(PAPER_NOISY, variant, vec![], |s| {
+                s.metrics.tracking_rms_free_m.map(|m| m * 1e3)
+            }),
+        ));
+        out.push(ClaimDef::new(
+            "sensing: impedance residual with 0.05 N force noise",
+            variant,
+            "%",
+            NOISE_WHY,
+            of(PAPER_NOISY, variant, vec![], |s| {
+                s.metrics.impedance_residual_rel.map(|r| r * 1e2)
+            }),
+        ));
+        out.push(ClaimDef::new(
+            "sensing: RMS |τ| with 0.05 N force noise",
+            variant,
+            "N",
+            NOISE_WHY,
+            of(PAPER_NOISY, variant, vec![], |s| {
+                Some(s.metrics.command_rms)
+            }),
         ));
     }
     out

@@ -15,7 +15,7 @@
 //! | `force_bandwidth` | Hz (0 = none) | 0 | 300 | 100 | the sensor's filter; below the 1 kHz rate |
 //! | `force_resolution` | N | 0 | 0.01 | 0.05 | its digitisation |
 //! | `delay` | control periods | 0 | 1 | 2 | the bus: a sample read in one period is acted on in the next |
-//! | `actuator_limit` | N (0 = none) | 0 | 350 | 250 | the task-level SEA and the rigid robot: above the 324 N the bounded-effort design needs, below the 2.6 kN the paper's gains ask |
+//! | `actuator_limit` | N (0 = none) | 0 | 350 | 250 | the task-level SEA and the rigid robot: above the 324 N the bounded-effort design needs, below the 5.1 kN the paper's gains ask |
 //! | `actuator_slew` | N/s (0 = none) | 0 | 50 000 | 20 000 | a current loop of a few ms from zero to the limit |
 //! | `joint_actuator_limit` | N·m per joint (0 = none) | 0 | [193, 434] | [138, 310] | the same in proportion, below |
 //! | `joint_actuator_slew` | N·m/s per joint | 0 | [27 600, 62 000] | [11 000, 24 800] | likewise |
