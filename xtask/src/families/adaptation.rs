@@ -39,9 +39,11 @@ struct Learning {
     gate: bool,
 }
 
-/// The paper's setting, slow forgetting on the rigid robot, and the network on the arm's
-/// joints (its input scaling `q₀ = (−1.04, 2.5)` rad, `s_q = π`: the path spans a full turn of
-/// `q1`), at `K_1 = 40` on the SEA plant (at the paper's 30 the run stays over 20 mm).
+/// The paper's setting, slow forgetting on the rigid robot and on the SEA plant (there chosen
+/// on the tuning family: the most accurate of `σ` 0.001–0.005 × `Γ` 100, 300, `docs/math.md`
+/// §4; it does not keep half its gain across the family, so a target), and the network on the
+/// arm's joints (its input scaling `q₀ = (−1.04, 2.5)` rad, `s_q = π`: the path spans a full
+/// turn of `q1`), at `K_1 = 40` on the SEA plant (at the paper's 30 the run stays over 20 mm).
 const LEARNING: &[Learning] = &[
     Learning {
         id: "paper",
@@ -68,6 +70,14 @@ const LEARNING: &[Learning] = &[
         gate: true,
     },
     Learning {
+        id: "learning-sea",
+        off: "learning-sea-off",
+        variant: "nn-consistent-sea",
+        joints: false,
+        params: &[("sigma", 0.001), ("gamma", 300.0)],
+        gate: false,
+    },
+    Learning {
         id: "learning-joint-rigid",
         off: "learning-joint-rigid-off",
         variant: "nn-consistent-rigid",
@@ -90,7 +100,8 @@ the learning's gain, (off − frozen)/(off − on) ≥ 0.5, or the network track
 compensator) rather than learns the model (off and the replay are taken as they come: both may \
 be far off the path). Accuracy as in claims 1, 2. Gated where it held (0.55–0.65) on a stable \
 run; a target elsewhere: the joint-network setting on the SEA plant (18 mm, 0.64 under the old \
-1 m error bound) is not stable.";
+1 m error bound) is not stable, and slow forgetting on the SEA plant keeps a median 0.34 of its \
+gain across the tuning family (docs/math.md §4).";
 const OFF_WHY: &str = "Adaptation off means zero weights, h = 0: no gravity compensation at all. Not a \
 fair alternative, so a report.";
 const PD_GRAVITY_WHY: &str = "The baseline a lab would try first: the same law and gains given the \
