@@ -228,12 +228,14 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
                 field: "measurement.actuator.transmission",
             });
         }
+        EstimationStage::check_sample(sample, dt)?;
         self.step_checked(sample, r, dt)
     }
 
-    /// The step after the checks of the reference, `dt` and the transmission: estimate,
-    /// signals, compensation, law, commit. Every stage writes into one copy of the loop
-    /// state, `next`, which the commit makes the controller's; an error before it drops it.
+    /// The step after the checks of the sample, the reference, `dt` and the transmission:
+    /// estimate, signals, compensation, law, commit. Every stage writes into one copy of the
+    /// loop state, `next`, which the commit makes the controller's; an error before it drops
+    /// it.
     fn step_checked(
         &mut self,
         sample: &RawSample<N>,
@@ -266,10 +268,10 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             &mut diagnostics,
         )?;
         // commit
-        self.commit(&stage, step, next, diagnostics, dt)
+        self.commit(&stage, step, &mut next, diagnostics, dt)
     }
 
-    /// The estimate and signals stages of `sample`: the estimation stage of `next` stepped,
+    /// The estimate and signals stages of a checked `sample`: the estimation stage of `next` stepped,
     /// the measurement it gives, and the law's signals.
     fn sensed(
         &self,
@@ -278,7 +280,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         dt: f64,
         next: &mut LoopState<N>,
     ) -> Result<Stage<N>, ControlError> {
-        let estimate = next.estimation.step(sample, dt)?;
+        let estimate = next.estimation.step_checked(sample, dt)?;
         let m = estimate.measurement(sample);
         Ok(self.signals(&m, &estimate.force_rate, estimate.contact, r, dt, next))
     }
@@ -339,7 +341,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         &mut self,
         stage: &Stage<N>,
         step: LawStep<N>,
-        mut next: LoopState<N>,
+        next: &mut LoopState<N>,
         mut diagnostics: Diagnostics<N>,
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError> {
@@ -370,7 +372,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         diagnostics.slew_limited = limited.slew_limited;
         next.last_command = limited.command;
         self.diagnostics = diagnostics;
-        self.state = next;
+        self.state = *next;
         Ok(limited.command)
     }
 }

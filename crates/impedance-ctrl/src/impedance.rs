@@ -66,6 +66,9 @@ impl<const N: usize> ImpedanceTarget<N> {
 pub struct ForceRate<const N: usize> {
     time_constant: f64,
     lowpass: Option<SVector<f64, N>>,
+    /// The last call's `dt` and its gain `1 − e^{−dt/τ_c}`: a controller's period rarely
+    /// changes, so the exponential is taken once, not at every sample.
+    gain: Option<(f64, f64)>,
 }
 
 impl<const N: usize> ForceRate<N> {
@@ -74,6 +77,7 @@ impl<const N: usize> ForceRate<N> {
         Self {
             time_constant,
             lowpass: None,
+            gain: None,
         }
     }
 
@@ -83,11 +87,40 @@ impl<const N: usize> ForceRate<N> {
     pub fn estimate(&self, f: &SVector<f64, N>, dt: f64) -> (SVector<f64, N>, Self) {
         let w = self.lowpass.unwrap_or(*f);
         let rate = (f - w) / self.time_constant;
-        let alpha = -exp_m1(-dt / self.time_constant);
+        let alpha = match self.gain {
+            Some((last, alpha)) if last == dt => alpha,
+            _ => -exp_m1(-dt / self.time_constant),
+        };
         let next = Self {
             time_constant: self.time_constant,
             lowpass: Some(w + (f - w) * alpha),
+            gain: Some((dt, alpha)),
         };
         (rate, next)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    /// The cached gain is the one of the call's own `dt`: with the period changing between
+    /// calls, the estimates are bit for bit the recursion of the type's docs written out, an
+    /// exponential per sample.
+    #[test]
+    fn force_rate_follows_a_changing_period() {
+        let tau = 0.2;
+        let mut filter = ForceRate::<2>::new(tau);
+        let mut w: Option<Vector2<f64>> = None;
+        for (k, dt) in [1e-3, 1e-3, 2e-3, 2e-3, 1e-3, 5e-4].into_iter().enumerate() {
+            let f = Vector2::new((k as f64).sin(), 0.3 * k as f64);
+            let (rate, next) = filter.estimate(&f, dt);
+            filter = next;
+            let lowpass = w.unwrap_or(f);
+            assert_eq!(rate, (f - lowpass) / tau, "sample {k}");
+            w = Some(lowpass + (f - lowpass) * -exp_m1(-dt / tau));
+            assert_eq!(filter.lowpass, w, "sample {k}");
+        }
     }
 }

@@ -332,6 +332,13 @@ impl<const N: usize> EstimationStage<N> {
     /// error (a non-finite input or `dt ≤ 0`, a velocity to pass through that the sample
     /// lacks, an estimate that would not be finite) the stage is left untouched.
     pub fn step(&mut self, s: &RawSample<N>, dt: f64) -> Result<Estimate<N>, EstimationError> {
+        Self::check_sample(s, dt)?;
+        self.step_checked(s, dt)
+    }
+
+    /// The input checks of [`Self::step`]: `dt` finite and positive, every value of `s`
+    /// finite.
+    pub(crate) fn check_sample(s: &RawSample<N>, dt: f64) -> Result<(), EstimationError> {
         period(dt)?;
         finite(&s.position, "position")?;
         if let Some(v) = &s.velocity {
@@ -343,8 +350,16 @@ impl<const N: usize> EstimationStage<N> {
                 finite(v, "actuator.velocity")?;
             }
         }
-        finite(&s.force, "force")?;
+        finite(&s.force, "force")
+    }
 
+    /// [`Self::step`] on a sample that has passed [`Self::check_sample`] (or the controller's
+    /// equivalent checks of a measurement): the outputs are still checked.
+    pub(crate) fn step_checked(
+        &mut self,
+        s: &RawSample<N>,
+        dt: f64,
+    ) -> Result<Estimate<N>, EstimationError> {
         let (force, tare) = match &self.tare {
             Some(t) => {
                 let (f, next) = t.update(&s.force, dt)?;
