@@ -5,6 +5,8 @@
 //! stable and accurate (with the earlier 500 rad/s filter they diverged, 278 and 281 mm), but
 //! only by asking tens of kN of noise: not a result a real actuator reproduces, so not a gate.
 
+use sea_sim::scenario::VariantSummary;
+
 use super::accuracy::ACCURACY;
 use super::{Family, Settings, of, stable};
 use crate::claims::ClaimDef;
@@ -33,6 +35,24 @@ fn experiments(_: &Settings) -> Vec<Experiment> {
     vec![Experiment::new(PAPER_NOISY, &variants).set("simulation.noise", noise)]
 }
 
+/// The reported figures of the noisy run: name, unit and metric.
+#[allow(clippy::type_complexity)]
+const FIGURES: &[(&str, &str, fn(&VariantSummary) -> Option<f64>)] = &[
+    (
+        "sensing: free-space RMS with 0.05 N force noise",
+        "mm",
+        |s| s.metrics.tracking_rms_free_m.map(|m| m * 1e3),
+    ),
+    (
+        "sensing: impedance residual with 0.05 N force noise",
+        "%",
+        |s| s.metrics.impedance_residual_rel.map(|r| r * 1e2),
+    ),
+    ("sensing: RMS |τ| with 0.05 N force noise", "N", |s| {
+        Some(s.metrics.command_rms)
+    }),
+];
+
 fn claims(_: &Settings) -> Vec<ClaimDef> {
     let mut out = Vec::new();
     for &(variant, ..) in ACCURACY {
@@ -43,33 +63,15 @@ fn claims(_: &Settings) -> Vec<ClaimDef> {
             NOISE_WHY,
             stable(PAPER_NOISY, variant, vec![]),
         ));
-        out.push(ClaimDef::new(
-            "sensing: free-space RMS with 0.05 N force noise",
-            variant,
-            "mm",
-            NOISE_WHY,
-            of(PAPER_NOISY, variant, vec![], |s| {
-                s.metrics.tracking_rms_free_m.map(|m| m * 1e3)
-            }),
-        ));
-        out.push(ClaimDef::new(
-            "sensing: impedance residual with 0.05 N force noise",
-            variant,
-            "%",
-            NOISE_WHY,
-            of(PAPER_NOISY, variant, vec![], |s| {
-                s.metrics.impedance_residual_rel.map(|r| r * 1e2)
-            }),
-        ));
-        out.push(ClaimDef::new(
-            "sensing: RMS |τ| with 0.05 N force noise",
-            variant,
-            "N",
-            NOISE_WHY,
-            of(PAPER_NOISY, variant, vec![], |s| {
-                Some(s.metrics.command_rms)
-            }),
-        ));
+        for &(name, unit, metric) in FIGURES {
+            out.push(ClaimDef::new(
+                name,
+                variant,
+                unit,
+                NOISE_WHY,
+                of(PAPER_NOISY, variant, vec![], metric),
+            ));
+        }
     }
     out
 }
