@@ -63,15 +63,19 @@ pub(crate) fn direct<S: Simd, const D: usize>(
         }
         let q = s.splat(q);
         let col = out.rb_mut().col_mut(k).as_slice_mut();
+        // At most `TILE / LANES` vectors (a tile's points): the bound lets the compiler see
+        // every load below in range and drop its checks.
+        let vectors = col.len().div_ceil(S::LANES).min(TILE / S::LANES);
         #[expect(
             clippy::indexing_slicing,
-            reason = "`i < col.len()`, the tile's points, at most `TILE` (a multiple of `LANES`): \
-                      every axis of the tile holds `TILE` values; `a % 2 < 2`"
+            reason = "`v < TILE / LANES`, so `i + LANES ≤ TILE`, and every axis of the tile holds \
+                      `TILE` values; `a % 2 < 2`"
         )]
-        for i in (0..col.len()).step_by(S::LANES) {
+        for v in 0..vectors {
+            let i = v * S::LANES;
             let mut acc = [s.splat(0.0); 2];
             for (a, (axis, &c)) in tile.axes.iter().zip(&c).enumerate() {
-                let d = s.sub(c, s.load(&axis[i..]));
+                let d = s.sub(c, s.load(&axis[i..i + S::LANES]));
                 acc[a % 2] = s.mul_add(d, d, acc[a % 2]);
             }
             let x = s.mul(s.add(acc[0], acc[1]), q);
