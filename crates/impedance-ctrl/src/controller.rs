@@ -271,8 +271,8 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         self.commit(&stage, step, &mut next, diagnostics, dt)
     }
 
-    /// The estimate and signals stages of a checked `sample`: the estimation stage of `next` stepped,
-    /// the measurement it gives, and the law's signals.
+    /// The estimate and signals stages of a checked `sample`: the estimation stage of `next`
+    /// stepped, the measurement it gives, and the law's signals.
     fn sensed(
         &self,
         sample: &RawSample<N>,
