@@ -9,7 +9,7 @@ use sea_sim::scenario::VariantSummary;
 
 use super::accuracy::PAPER;
 use super::robustness::MASSES;
-use super::{Family, Settings, of, ratio};
+use super::{Family, Settings, of, ratio, raw};
 use crate::claims::{Bound, Break, ClaimDef};
 use crate::experiment::{Experiment, Results};
 
@@ -175,17 +175,6 @@ fn experiments(_: &Settings) -> Vec<Experiment> {
             .flat_map(Learning::experiments),
     );
     out
-}
-
-/// A metric of the nominal run of `variant` in `exp` at `point`, stable or not: the
-/// adaptation-off baseline (zero weights) is far off the path by design.
-fn raw(
-    exp: &'static str,
-    variant: &'static str,
-    point: Vec<(&'static str, f64)>,
-    f: fn(&VariantSummary) -> Option<f64>,
-) -> impl Fn(&Results) -> Option<f64> + Send + Sync + 'static {
-    move |r: &Results| r.run(exp, variant, &point).and_then(|run| f(&run.summary))
 }
 
 /// The free-space RMS (m) of a summary.

@@ -10,7 +10,7 @@ use std::path::Path;
 use sea_sim::scenario::VariantSummary;
 
 use super::accuracy::PAPER;
-use super::{Family, Settings, of, stable};
+use super::{Family, Settings, of, raw, stable};
 use crate::Error;
 use crate::claims::{Bound, ClaimDef, fmt_num};
 use crate::experiment::{Experiment, Outcome, Results, Run};
@@ -225,10 +225,7 @@ fn claims(_: &Settings) -> Vec<ClaimDef> {
             v,
             "share",
             LIMITED_WHY,
-            move |r: &Results| {
-                r.run(LIMITED, v, &[])
-                    .and_then(|run| run.summary.metrics.saturation_fraction)
-            },
+            raw(LIMITED, v, vec![], |s| s.metrics.saturation_fraction),
         ));
         out.push(ClaimDef::new(
             "6 stable on a 350 N actuator",
@@ -419,10 +416,9 @@ fn claims(_: &Settings) -> Vec<ClaimDef> {
         s.metrics.tracking_rms_free_m
     });
     // The adaptation-off baseline as it comes (zero weights: far off the path by design).
-    let off = move |r: &Results| {
-        r.run(BOUNDED_NN_OFF, nn, &[])
-            .and_then(|run| run.summary.metrics.tracking_rms_free_m)
-    };
+    let off = raw(BOUNDED_NN_OFF, nn, vec![], |s| {
+        s.metrics.tracking_rms_free_m
+    });
     out.push(ClaimDef::new(
         "4 free-space RMS, adaptation off (zero weights) / on",
         format!("{nn}, bounded effort"),

@@ -75,6 +75,17 @@ pub fn of(
     move |r: &Results| r.stable(exp, &variant, &point).and_then(&f)
 }
 
+/// A metric of the nominal run of `variant` in experiment `exp` at `point`, stable or not
+/// (a baseline far off the path by design, a run whose failure is itself the report).
+pub fn raw(
+    exp: &'static str,
+    variant: &'static str,
+    point: Vec<(&'static str, f64)>,
+    f: fn(&VariantSummary) -> Option<f64>,
+) -> impl Fn(&Results) -> Option<f64> + Send + Sync + 'static {
+    move |r: &Results| r.run(exp, variant, &point).and_then(|run| f(&run.summary))
+}
+
 /// 1 for a stable nominal run of `variant` in experiment `exp` at `point`, 0 for an unstable
 /// one; `None` when the run is missing.
 pub fn stable(

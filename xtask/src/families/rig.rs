@@ -135,11 +135,7 @@ fn claims(s: &Settings) -> Vec<ClaimDef> {
             variant,
             "s",
             SATURATION_WHY,
-            move |r: &Results| {
-                r.run(LAB, variant, &[])
-                    .and_then(|run| run.summary.actuator)
-                    .map(|a| a.saturated_s)
-            },
+            super::raw(LAB, variant, vec![], |s| s.actuator.map(|a| a.saturated_s)),
         ));
         out.push(
             ClaimDef::new(

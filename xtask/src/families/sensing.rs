@@ -8,7 +8,7 @@
 use sea_sim::scenario::VariantSummary;
 
 use super::accuracy::ACCURACY;
-use super::{Family, Settings, of, stable};
+use super::{Family, Settings, raw, stable};
 use crate::claims::ClaimDef;
 use crate::experiment::Experiment;
 
@@ -35,7 +35,7 @@ fn experiments(_: &Settings) -> Vec<Experiment> {
     vec![Experiment::new(PAPER_NOISY, &variants).set("simulation.noise", noise)]
 }
 
-/// The reported figures of the noisy run: name, unit and metric.
+/// The reported figures of the noisy run, stable or not: name, unit and metric.
 #[allow(clippy::type_complexity)]
 const FIGURES: &[(&str, &str, fn(&VariantSummary) -> Option<f64>)] = &[
     (
@@ -69,7 +69,7 @@ fn claims(_: &Settings) -> Vec<ClaimDef> {
                 variant,
                 unit,
                 NOISE_WHY,
-                of(PAPER_NOISY, variant, vec![], metric),
+                raw(PAPER_NOISY, variant, vec![], metric),
             ));
         }
     }
