@@ -3,42 +3,18 @@
 //! one of 10, so no period allocates; the runs' construction and their one output buffer
 //! are all there is).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use impedance_ctrl_embedded_check::{Run, closed_loop};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: the caller's contract is the system allocator's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: as above.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: as above.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// Allocations made by `f` (the tests of this file run one at a time: `allocations_of` is
-/// called by one test only).
+/// Allocations made on the calling thread by `f`, counted by the global allocator that the
+/// `allocation-counter` dev-dependency installs. Other threads' are not seen: a count of all
+/// threads' allocations saw four made by another thread (the harness's; this binary has one
+/// test) inside the two runs in 23 of 40 runs of the binary on a loaded host, and failed
+/// there.
 fn allocations_of<T>(f: impl FnOnce() -> T) -> (T, usize) {
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let out = f();
-    (out, ALLOCATIONS.load(Ordering::Relaxed) - before)
+    let mut out = None;
+    let count = allocation_counter::measure(|| out = Some(f())).count_total;
+    let out = out.unwrap_or_else(|| unreachable!("measure runs its closure"));
+    (out, usize::try_from(count).unwrap_or(usize::MAX))
 }
 
 #[test]
