@@ -282,7 +282,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     ) -> Result<Stage<N>, ControlError> {
         let estimate = next.estimation.step_checked(sample, dt)?;
         let m = estimate.measurement(sample);
-        Ok(self.signals(&m, &estimate.force_rate, estimate.contact, r, dt, next))
+        Ok(self.signals(m, estimate.force_rate, estimate.contact, r, dt, next))
     }
 
     /// The signals stage: the measurement as the law sees it (without the force and its rate
@@ -292,29 +292,20 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     /// (`detected`), else by the schedule's own force threshold (its clock advanced in `next`).
     fn signals(
         &self,
-        m: &Measurement<N>,
-        rate: &SVector<f64, N>,
+        mut m: Measurement<N>,
+        mut rate: SVector<f64, N>,
         detected: Option<f64>,
         r: &Reference<N>,
         dt: f64,
         next: &mut LoopState<N>,
     ) -> Stage<N> {
         let link = self.law.link();
-        let (m, rate) = if link.force_feedback {
-            (*m, *rate)
-        } else {
-            let m = Measurement {
-                force: SVector::zeros(),
-                ..*m
-            };
-            (m, SVector::zeros())
-        };
-        let r = match next.blend {
-            Some(b) => {
-                let (shaped, after) = b.shape(&m, r, dt);
-                next.blend = Some(after);
-                shaped
-            }
+        if !link.force_feedback {
+            m.force = SVector::zeros();
+            rate = SVector::zeros();
+        }
+        let r = match &mut next.blend {
+            Some(b) => b.advance(&m, r, dt),
             None => *r,
         };
         let signals = link.signals(&m, &r, &rate);

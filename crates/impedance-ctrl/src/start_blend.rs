@@ -50,21 +50,33 @@ impl<const N: usize> StartBlend<N> {
     /// The reference the law tracks at this sample, and the blend after a step of `dt`. The
     /// first call fixes the start offsets from `m` and `r`.
     pub fn shape(&self, m: &Measurement<N>, r: &Reference<N>, dt: f64) -> (Reference<N>, Self) {
-        let (e0, ed0) = self.start.unwrap_or((m.x - r.x, m.x_dot - r.x_dot));
+        let mut next = *self;
+        let shaped = next.advance(m, r, dt);
+        (shaped, next)
+    }
+
+    /// [`StartBlend::shape`] in place: the reference to track, this blend stepped by `dt`.
+    /// Once the blend is over that is `r` itself (the offset's share `s(t)` and its rates are 0
+    /// from `t = d` on, so the shaped terms add nothing).
+    pub(crate) fn advance(
+        &mut self,
+        m: &Measurement<N>,
+        r: &Reference<N>,
+        dt: f64,
+    ) -> Reference<N> {
         let t = self.elapsed;
+        self.elapsed = t + dt;
+        if t >= self.duration && self.start.is_some() {
+            return *r;
+        }
+        let (e0, ed0) = *self.start.get_or_insert((m.x - r.x, m.x_dot - r.x_dot));
         let (s, ds, dds) = septic(t, self.duration);
         let p = e0 + ed0 * t;
-        let shaped = Reference {
+        Reference {
             x: r.x + p * s,
             x_dot: r.x_dot + p * ds + ed0 * s,
             x_ddot: r.x_ddot + p * dds + ed0 * (2.0 * ds),
-        };
-        let next = Self {
-            start: Some((e0, ed0)),
-            elapsed: t + dt,
-            ..*self
-        };
-        (shaped, next)
+        }
     }
 }
 
@@ -113,6 +125,12 @@ mod tests {
         let mut last = first;
         for k in 1..=1100 {
             let (shaped, next) = b.shape(&m, &r(k as f64 * 1e-3), 1e-3);
+            // Blended to the last: the reference itself only once the blend is over.
+            match k {
+                ..=990 => assert_ne!(shaped, r(k as f64 * 1e-3), "step {k}"),
+                1010.. => assert_eq!(shaped, r(k as f64 * 1e-3), "step {k}"),
+                _ => {}
+            }
             last = shaped;
             b = next;
         }
