@@ -125,7 +125,7 @@ mod tests {
         let mut last = first;
         for k in 1..=1100 {
             let (shaped, next) = b.shape(&m, &r(k as f64 * 1e-3), 1e-3);
-            // Blended to the last: the reference itself only once the blend is over.
+            // Shaped while the blend lasts, the reference itself once it is over.
             match k {
                 ..=990 => assert_ne!(shaped, r(k as f64 * 1e-3), "step {k}"),
                 1010.. => assert_eq!(shaped, r(k as f64 * 1e-3), "step {k}"),
