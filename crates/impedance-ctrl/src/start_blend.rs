@@ -66,7 +66,7 @@ impl<const N: usize> StartBlend<N> {
     ) -> Reference<N> {
         let t = self.elapsed;
         self.elapsed = t + dt;
-        if t >= self.duration && self.start.is_some() {
+        if t >= self.duration {
             return *r;
         }
         let (e0, ed0) = *self.start.get_or_insert((m.x - r.x, m.x_dot - r.x_dot));

@@ -16,7 +16,7 @@ use std::path::Path;
 use sea_sim::rig::{Preset, rig_rows, rig_table};
 use sea_sim::scenario::{FamilyKind, Scenario};
 
-use super::{Family, Settings, stable};
+use super::{Family, Settings, raw, stable};
 use crate::Error;
 use crate::claims::{Bound, ClaimDef};
 use crate::experiment::{Draws, Experiment, Results};
@@ -135,7 +135,7 @@ fn claims(s: &Settings) -> Vec<ClaimDef> {
             variant,
             "s",
             SATURATION_WHY,
-            super::raw(LAB, variant, vec![], |s| s.actuator.map(|a| a.saturated_s)),
+            raw(LAB, variant, vec![], |s| s.actuator.map(|a| a.saturated_s)),
         ));
         out.push(
             ClaimDef::new(
