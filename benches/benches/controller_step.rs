@@ -7,17 +7,15 @@
 //! Ids: `controller_step/{model,nn}_{sea,rigid}`, `controller_step/network_predict_adapt`,
 //! `controller_step/nn_staged_compensation`.
 //!
-//! Criterion times one benchmark after another, so on a shared host a ratio of two of them
-//! also measures how the load changed in between. After criterion, [`paired`] times each NN
-//! benchmark against the network's step interleaved (short rounds of each, alternating), and
-//! gives the ratio of every round pair: the ratio `cargo xtask bench` reports first. It
-//! writes JSON to the file named by `BENCH_PAIRED_OUT` (stdout if unset).
+//! After criterion, [`paired`] times each NN benchmark against the network's step interleaved
+//! ([`benches::paired`]: criterion's ratios also measure how the load changed between two
+//! benchmarks, the round ratios do not), the ratio `cargo xtask bench` reports first, as JSON
+//! to the file named by `BENCH_PAIRED_OUT` (stdout if unset).
 //!
 //! Run: `cargo bench -p benches --bench controller_step`.
-use std::fmt::Write as _;
 use std::hint::black_box;
-use std::time::Instant;
 
+use benches::paired::{self, Paired};
 use benches::paper_step::{DT, NetworkSample, NetworkStep, network_samples, samples, table};
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion};
@@ -91,18 +89,8 @@ fn controller_step(c: &mut Criterion, calls: &mut [(&'static str, Call)]) {
 const CALLS_PER_ROUND: u32 = 1000;
 const ROUNDS: usize = 301;
 
-/// Each NN benchmark against the network's step, interleaved: [`ROUNDS`] rounds of
-/// [`CALLS_PER_ROUND`] calls of each (which goes first alternates by round), after one round
-/// of warm-up. Per pair, the median over rounds of the round's time ratio, and the ratio of
-/// the two fastest rounds; as JSON.
-fn paired(calls: &mut [(&'static str, Call)]) -> String {
-    let time = |call: &mut Call| {
-        let start = Instant::now();
-        for _ in 0..CALLS_PER_ROUND {
-            call();
-        }
-        start.elapsed().as_secs_f64() * 1e9 / f64::from(CALLS_PER_ROUND)
-    };
+/// Each NN benchmark against the network's step, interleaved ([`Paired::time`]).
+fn paired(calls: &mut [(&'static str, Call)]) -> Vec<Paired> {
     let at = calls
         .iter()
         .position(|(id, _)| *id == NETWORK)
@@ -112,38 +100,19 @@ fn paired(calls: &mut [(&'static str, Call)]) -> String {
         let (n, after) = rest.split_first_mut().expect("at < len");
         (&mut n.1, network.iter_mut().chain(after))
     };
-    let mut json = String::from("[");
-    for (id, call) in others.filter(|(id, _)| id.starts_with("nn_")) {
-        let (mut ratios, mut fastest) = (Vec::with_capacity(ROUNDS), [f64::INFINITY; 2]);
-        let _ = (time(call), time(network));
-        for round in 0..ROUNDS {
-            let (a, b) = if round % 2 == 0 {
-                let a = time(call);
-                (a, time(network))
-            } else {
-                let b = time(network);
-                (time(call), b)
-            };
-            ratios.push(a / b);
-            fastest = [fastest[0].min(a), fastest[1].min(b)];
-        }
-        ratios.sort_by(f64::total_cmp);
-        if json.len() > 1 {
-            json.push(',');
-        }
-        write!(
-            json,
-            "{{\"id\":\"controller_step/{id}\",\"over\":\"controller_step/{NETWORK}\",\
-             \"rounds\":{ROUNDS},\"calls_per_round\":{CALLS_PER_ROUND},\
-             \"median_ratio\":{},\"fastest_ns\":{},\"over_fastest_ns\":{}}}",
-            ratios[ROUNDS / 2],
-            fastest[0],
-            fastest[1]
-        )
-        .expect("writing to a String");
-    }
-    json.push(']');
-    json
+    others
+        .filter(|(id, _)| id.starts_with("nn_"))
+        .map(|(id, call)| {
+            Paired::time(
+                &format!("controller_step/{id}"),
+                call,
+                &format!("controller_step/{NETWORK}"),
+                network,
+                ROUNDS,
+                CALLS_PER_ROUND,
+            )
+        })
+        .collect()
 }
 
 fn main() {
@@ -151,11 +120,7 @@ fn main() {
     let mut c = Criterion::default().configure_from_args();
     controller_step(&mut c, &mut calls);
     c.final_summary();
-    let json = paired(&mut calls);
-    match std::env::var_os("BENCH_PAIRED_OUT") {
-        Some(path) => std::fs::write(path, json).expect("BENCH_PAIRED_OUT is writable"),
-        None => println!("{json}"),
-    }
+    paired::write(&paired(&mut calls));
 }
 
 /// The network alone, stepped as the law steps it ([`NetworkStep`]).

@@ -5,17 +5,19 @@
 //! `floor_batch_4096x256_1_core/<isa>/{rbfnn,c}`, `batch_4096x256/rbfnn_into_1_core` and
 //! `weight_pass_10x256/{rbfnn,pulp}` by name.
 //!
+//! After criterion, each rbfnn / C pair is timed again interleaved ([`benches::paired`]), the
+//! ratio `cargo xtask bench` reports first, as JSON to the file named by `BENCH_PAIRED_OUT`
+//! (stdout if unset).
+//!
 //! Run: `cargo bench -p benches --bench rbf` (no `target-cpu` flags: the kernel finds the
 //! instruction set at run time).
-#![allow(
-    missing_docs,
-    reason = "criterion_group! expands to an undocumented function"
-)]
 
 use std::hint::black_box;
+use std::rc::Rc;
 
 use benches::naive_rbf::{NaiveBlock, NaiveNet};
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use benches::paired::{self, Paired};
+use criterion::{BenchmarkId, Criterion, Throughput};
 use nalgebra::{DMatrix, DVector};
 use rbfnn::{
     AdaptLaw, BasisBuffer, BlockStep, Centres, Discretisation, Gain, GridAxis, RbfNet, WeightBlock,
@@ -98,7 +100,37 @@ fn signal_parts<const B: usize>(rows: [usize; B]) -> [&'static [f64]; B] {
     })
 }
 
-/// The fused step of `net` over blocks of `rows` rows (10 in all), one `BlockStep` each.
+/// The fused step of `net` over blocks of `rows` rows (10 in all), one `BlockStep` each, at
+/// each of [`inputs`] in turn.
+fn step_call<const B: usize>(net: Rc<RbfNet<D>>, law: AdaptLaw, rows: [usize; B]) -> Call {
+    let mut blocks = rows.map(|n| WeightBlock::zeros(n, L));
+    let mut outs = rows.map(|n| vec![0.0; n]);
+    let signals = signal_parts(rows);
+    let mut phi = net.basis_buffer();
+    let zs = inputs();
+    let mut i = 0;
+    Box::new(move || {
+        i = (i + 1) % zs.len();
+        let mut parts = blocks
+            .each_mut()
+            .into_iter()
+            .zip(outs.each_mut())
+            .zip(signals);
+        let mut steps: [BlockStep<'_>; B] = core::array::from_fn(|_| {
+            let ((block, out), signals) = parts.next().expect("one part per block");
+            BlockStep {
+                block,
+                law: &law,
+                signals,
+                out,
+            }
+        });
+        net.predict_adapt(black_box(&zs[i]), DT, &mut phi, &mut steps)
+            .expect("ok");
+    })
+}
+
+/// [`step_call`] as the benchmark `id` of `group`.
 fn bench_step<const B: usize>(
     group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
     id: BenchmarkId,
@@ -106,33 +138,8 @@ fn bench_step<const B: usize>(
     law: &AdaptLaw,
     rows: [usize; B],
 ) {
-    let mut blocks = rows.map(|n| WeightBlock::zeros(n, L));
-    let mut outs = rows.map(|n| vec![0.0; n]);
-    let signals = signal_parts(rows);
-    let mut phi = net.basis_buffer();
-    let zs = inputs();
-    let mut i = 0;
-    group.bench_function(id, |b| {
-        b.iter(|| {
-            i = (i + 1) % zs.len();
-            let mut parts = blocks
-                .each_mut()
-                .into_iter()
-                .zip(outs.each_mut())
-                .zip(signals);
-            let mut steps: [BlockStep<'_>; B] = core::array::from_fn(|_| {
-                let ((block, out), signals) = parts.next().expect("one part per block");
-                BlockStep {
-                    block,
-                    law,
-                    signals,
-                    out,
-                }
-            });
-            net.predict_adapt(black_box(&zs[i]), DT, &mut phi, &mut steps)
-                .expect("ok");
-        });
-    });
+    let mut call = step_call(Rc::new(net.clone()), law.clone(), rows);
+    group.bench_function(id, |b| b.iter(&mut *call));
 }
 
 fn nn_step(c: &mut Criterion) {
@@ -211,46 +218,61 @@ fn batch(c: &mut Criterion) {
     group.finish();
 }
 
+/// One benchmark's call, owning what it steps on.
+type Call = Box<dyn FnMut()>;
+
+/// rbfnn and the C floor on one instruction set, for one benchmark group (`floor_<what>`),
+/// with the rounds and calls per round of their interleaved timing.
+struct FloorPair {
+    group: &'static str,
+    isa: &'static str,
+    rounds: usize,
+    calls_per_round: u32,
+    rbfnn: Call,
+    c: Call,
+}
+
 /// rbfnn against the C floor of the same algorithms (`benches::floor`) on every instruction
 /// set both have on this CPU, in the same run: the NN step on the direct path (scattered
 /// centres, the stacked block of 10 rows) and the batch basis on one core. Ids:
-/// `floor_<what>/<isa>/{rbfnn,c}`.
+/// `floor_<what>/<isa>/{rbfnn,c}`. The pairs are returned for [`floor_paired`].
 #[cfg(target_arch = "x86_64")]
-fn floor(c: &mut Criterion) {
+fn floor(c: &mut Criterion) -> Vec<FloorPair> {
     use benches::floor::{Floor, FloorBlock, FloorNet};
     let law = AdaptLaw::new(Gain::Scalar(100.0), 0.02, Discretisation::Euler).expect("valid");
     let coefficients = (1.0 - 100.0 * 0.02 * DT, 100.0 * DT);
-    let floor_net = FloorNet::new(&scattered(), &Widths::Uniform(WIDTH)).expect("256 nodes");
-    let zs = inputs();
+    let floor_net =
+        Rc::new(FloorNet::new(&scattered(), &Widths::Uniform(WIDTH)).expect("256 nodes"));
+    let zs = Rc::new(inputs());
     let rows = 4096;
     let points: Vec<[f64; D]> = (0..rows).map(|i| point(i as f64 * 0.01)).collect();
-    let mat = faer::Mat::from_fn(rows, D, |i, a| points[i][a]);
-    let soa: Vec<f64> = (0..D)
-        .flat_map(|a| points.iter().map(move |p| p[a]))
-        .collect();
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("pool");
+    let mat = Rc::new(faer::Mat::from_fn(rows, D, |i, a| points[i][a]));
+    let soa: Rc<Vec<f64>> = Rc::new(
+        (0..D)
+            .flat_map(|a| points.iter().map(move |p| p[a]))
+            .collect(),
+    );
+    let one = Rc::new(
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("pool"),
+    );
+    let mut pairs = Vec::new();
     for fl in Floor::available() {
         let kernel = rbfnn::Kernel::new(fl.isa()).expect("the floor's ISA");
-        let net = RbfNet::new(scattered(), Widths::Uniform(WIDTH))
-            .expect("valid net")
-            .with_kernel(kernel);
-        let mut group = c.benchmark_group("floor_step_scattered");
-        bench_step(
-            &mut group,
-            BenchmarkId::new(fl.name(), "rbfnn"),
-            &net,
-            &law,
-            [10],
+        let net = Rc::new(
+            RbfNet::new(scattered(), Widths::Uniform(WIDTH))
+                .expect("valid net")
+                .with_kernel(kernel),
         );
-        let mut block = FloorBlock::zeros(10, L);
-        let mut phi = net.basis_buffer();
-        let mut y = [0.0; 10];
-        let mut i = 0;
-        group.bench_function(BenchmarkId::new(fl.name(), "c"), |b| {
-            b.iter(|| {
+        let step_c: Call = {
+            let (floor_net, zs) = (Rc::clone(&floor_net), Rc::clone(&zs));
+            let mut block = FloorBlock::zeros(10, L);
+            let mut phi = net.basis_buffer();
+            let mut y = [0.0; 10];
+            let mut i = 0;
+            Box::new(move || {
                 i = (i + 1) % zs.len();
                 floor_net.step(
                     fl,
@@ -261,29 +283,79 @@ fn floor(c: &mut Criterion) {
                     coefficients,
                     &mut y,
                 );
-            });
+            })
+        };
+        pairs.push(FloorPair {
+            group: "floor_step_scattered",
+            isa: fl.name(),
+            rounds: 101,
+            calls_per_round: 1000,
+            rbfnn: step_call(Rc::clone(&net), law.clone(), [10]),
+            c: step_c,
         });
-        group.finish();
-        let mut group = c.benchmark_group("floor_batch_4096x256_1_core");
-        group.sample_size(10);
-        group.throughput(Throughput::Elements(rows as u64));
-        let mut out = faer::Mat::<f64>::zeros(rows, L);
-        group.bench_function(BenchmarkId::new(fl.name(), "rbfnn"), |b| {
-            b.iter(|| {
+        let batch_rbfnn: Call = {
+            let (net, mat, one) = (Rc::clone(&net), Rc::clone(&mat), Rc::clone(&one));
+            let mut out = faer::Mat::<f64>::zeros(rows, L);
+            Box::new(move || {
+                let (net, mat) = (&*net, &*mat);
                 one.install(|| net.basis_batch_into(mat.as_ref(), out.as_mut()))
                     .expect("ok");
-            });
+            })
+        };
+        // On the pool's thread too, as rbfnn's side: the same thread hand-off in both.
+        let batch_c: Call = {
+            let (floor_net, soa, one) = (Rc::clone(&floor_net), Rc::clone(&soa), Rc::clone(&one));
+            let mut c_out = vec![0.0; rows * L];
+            Box::new(move || {
+                let (floor_net, soa) = (&*floor_net, &*soa);
+                one.install(|| floor_net.batch(fl, black_box(soa), rows, &mut c_out));
+            })
+        };
+        pairs.push(FloorPair {
+            group: "floor_batch_4096x256_1_core",
+            isa: fl.name(),
+            rounds: 101,
+            calls_per_round: 1,
+            rbfnn: batch_rbfnn,
+            c: batch_c,
         });
-        let mut c_out = vec![0.0; rows * L];
-        group.bench_function(BenchmarkId::new(fl.name(), "c"), |b| {
-            b.iter(|| floor_net.batch(fl, black_box(&soa), rows, &mut c_out));
+    }
+    for pair in &mut pairs {
+        let mut group = c.benchmark_group(pair.group);
+        if pair.group.starts_with("floor_batch") {
+            group.sample_size(10);
+            group.throughput(Throughput::Elements(rows as u64));
+        }
+        group.bench_function(BenchmarkId::new(pair.isa, "rbfnn"), |b| {
+            b.iter(&mut *pair.rbfnn);
         });
+        group.bench_function(BenchmarkId::new(pair.isa, "c"), |b| b.iter(&mut *pair.c));
         group.finish();
     }
+    pairs
 }
 
 #[cfg(not(target_arch = "x86_64"))]
-fn floor(_: &mut Criterion) {}
+fn floor(_: &mut Criterion) -> Vec<FloorPair> {
+    Vec::new()
+}
+
+/// Each floor pair timed interleaved ([`Paired::time`]): rbfnn over C.
+fn floor_paired(pairs: &mut [FloorPair]) -> Vec<Paired> {
+    pairs
+        .iter_mut()
+        .map(|pair| {
+            Paired::time(
+                &format!("{}/{}/rbfnn", pair.group, pair.isa),
+                &mut pair.rbfnn,
+                &format!("{}/{}/c", pair.group, pair.isa),
+                &mut pair.c,
+                pair.rounds,
+                pair.calls_per_round,
+            )
+        })
+        .collect()
+}
 
 /// The weight pass of the step (10 rows × 256, predict + update) by rbfnn's
 /// `WeightBlock::predict_adapt` (which also checks its arguments, a scan of `φ` included)
@@ -319,5 +391,13 @@ fn pulp_pass(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, single_point, nn_step, batch, floor, pulp_pass);
-criterion_main!(benches);
+fn main() {
+    let mut c = Criterion::default().configure_from_args();
+    single_point(&mut c);
+    nn_step(&mut c);
+    batch(&mut c);
+    let mut floors = floor(&mut c);
+    pulp_pass(&mut c);
+    c.final_summary();
+    paired::write(&floor_paired(&mut floors));
+}

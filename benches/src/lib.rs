@@ -5,10 +5,11 @@
 //! against: the straightforward implementation ([`naive_rbf`]) and, on x86-64, the C
 //! intrinsics floor of the same algorithms (`floor`), and the weight pass written with pulp
 //! ([`pulp_pass`]). [`paper_step`] holds what the step benchmarks and the `nn_steps` example
-//! step on.
+//! step on; [`paired`] times two benchmarks interleaved, for the ratios both programs report.
 
 #[cfg(target_arch = "x86_64")]
 pub mod floor;
 pub mod naive_rbf;
+pub mod paired;
 pub mod paper_step;
 pub mod pulp_pass;

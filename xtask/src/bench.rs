@@ -2,14 +2,16 @@
 //! `docs/performance.md` as ratios against baselines measured in the same run.
 //!
 //! Two criterion programs run, one after the other: `rbf` (the network, its C floor, the
-//! batch path and the pulp weight pass) and `controller_step` (the whole control step, then
-//! its NN benchmarks timed interleaved with the network's step, written as JSON to the file
-//! `BENCH_PAIRED_OUT` names). Every benchmark the report's sections need is looked up by its
-//! id; a missing one is an error that names it ([`require`]), never an empty row.
+//! batch path and the pulp weight pass, then each rbfnn / C pair timed interleaved) and
+//! `controller_step` (the whole control step, then its NN benchmarks timed interleaved with
+//! the network's step); each writes its interleaved timings as JSON to the file
+//! `BENCH_PAIRED_OUT` names (`benches::paired`). Every benchmark the report's sections need
+//! is looked up by its id; a missing one is an error that names it ([`require`],
+//! [`read_paired`]), never an empty row.
 
 use std::fmt::Write as _;
 use std::fs;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
@@ -118,18 +120,20 @@ pub fn run(root: &Path, quick: bool, python_only: bool) -> Result<(), Error> {
     let host = Host::read();
     // Build both programs first, so that the load averages are of the benchmarks alone.
     cargo_bench(root, &["--no-run"], Path::new(""))?;
-    let paired_out = sim::target_dir(root).join("paired.json");
-    if paired_out.exists() {
-        fs::remove_file(&paired_out)?;
+    let paired_out = PROGRAMS.map(|p| sim::target_dir(root).join(format!("paired-{p}.json")));
+    for path in &paired_out {
+        if path.exists() {
+            fs::remove_file(path)?;
+        }
     }
     let mut loads = Vec::new();
-    for program in PROGRAMS {
+    for (program, paired_out) in PROGRAMS.into_iter().zip(&paired_out) {
         let before = load_average();
         let mut args = vec!["--bench", program, "--"];
         if quick {
             args.extend(["--warm-up-time", "1", "--measurement-time", "2"]);
         }
-        cargo_bench(root, &args, &paired_out)?;
+        cargo_bench(root, &args, paired_out)?;
         loads.push(Load {
             before,
             after: load_average(),
@@ -138,7 +142,7 @@ pub fn run(root: &Path, quick: bool, python_only: bool) -> Result<(), Error> {
     let measured = collect(&criterion)?;
     // Every id the sections read, before the closed loop is timed: fail early and loudly.
     require(&measured, &required_ids(&host))?;
-    let paired = read_paired(&paired_out)?;
+    let paired = read_paired(&paired_out, &paired_ids(&host))?;
     let report = Report {
         host: &host,
         measured: &measured,
@@ -155,7 +159,7 @@ pub fn run(root: &Path, quick: bool, python_only: bool) -> Result<(), Error> {
     Ok(())
 }
 
-/// `cargo bench -p benches --bench rbf --bench controller_step <args>`, the interleaved
+/// `cargo bench -p benches <args>` (with `--no-run`, of both programs), the interleaved
 /// timings into `paired_out`.
 fn cargo_bench(root: &Path, args: &[&str], paired_out: &Path) -> Result<(), Error> {
     let mut cmd = Command::new(env!("CARGO"));
@@ -240,9 +244,9 @@ fn required_ids(host: &Host) -> Vec<String> {
     ids
 }
 
-/// One NN benchmark timed interleaved with the network's step (`controller_step.rs`,
-/// `paired`): the median over rounds of the round's time ratio, and each side's fastest
-/// round (ns per call).
+/// One benchmark timed interleaved with its reference (`benches::paired`: an NN benchmark
+/// with the network's step, rbfnn with the C floor): the median over rounds of the round's
+/// time ratio, and each side's fastest round (ns per call).
 #[derive(Debug, Clone)]
 struct Paired {
     id: String,
@@ -253,52 +257,73 @@ struct Paired {
     calls_per_round: u64,
 }
 
-/// The interleaved timings of `path`, each of [`PAIRED_IDS`] required.
-fn read_paired(path: &Path) -> Result<Vec<Paired>, Error> {
-    let text = fs::read_to_string(path).map_err(|e| {
-        format!(
-            "the interleaved timings of controller_step ({}) are missing: {e}",
-            path.display()
-        )
-    })?;
-    let v: Value = serde_json::from_str(&text)?;
-    let field = |p: &Value, key: &str| {
-        p[key]
-            .as_f64()
-            .ok_or_else(|| format!("{}: `{key}` missing", path.display()))
-    };
-    let mut out = Vec::new();
-    for p in v
-        .as_array()
-        .ok_or("the interleaved timings are not a list")?
-    {
-        out.push(Paired {
-            id: p["id"].as_str().unwrap_or_default().to_string(),
-            median_ratio: field(p, "median_ratio")?,
-            fastest_ns: field(p, "fastest_ns")?,
-            over_fastest_ns: field(p, "over_fastest_ns")?,
-            rounds: p["rounds"].as_u64().unwrap_or(0),
-            calls_per_round: p["calls_per_round"].as_u64().unwrap_or(0),
-        });
+impl Paired {
+    /// Whether the interleaved ratio is at most [`TARGET_RATIO`], in words.
+    fn verdict(&self) -> &'static str {
+        if self.median_ratio <= TARGET_RATIO {
+            "met"
+        } else {
+            "**not met**"
+        }
     }
-    let missing: Vec<&str> = PAIRED_IDS
-        .into_iter()
-        .filter(|id| !out.iter().any(|p| p.id == *id))
+}
+
+/// The interleaved timings of the files `paths`, each of `ids` required.
+fn read_paired(paths: &[PathBuf], ids: &[String]) -> Result<Vec<Paired>, Error> {
+    let mut out = Vec::new();
+    for path in paths {
+        let text = fs::read_to_string(path).map_err(|e| {
+            format!(
+                "the interleaved timings {} are missing: {e}",
+                path.display()
+            )
+        })?;
+        let v: Value = serde_json::from_str(&text)?;
+        let field = |p: &Value, key: &str| {
+            p[key]
+                .as_f64()
+                .ok_or_else(|| format!("{}: `{key}` missing", path.display()))
+        };
+        for p in v
+            .as_array()
+            .ok_or_else(|| format!("{}: the interleaved timings are not a list", path.display()))?
+        {
+            out.push(Paired {
+                id: p["id"].as_str().unwrap_or_default().to_string(),
+                median_ratio: field(p, "median_ratio")?,
+                fastest_ns: field(p, "fastest_ns")?,
+                over_fastest_ns: field(p, "over_fastest_ns")?,
+                rounds: p["rounds"].as_u64().unwrap_or(0),
+                calls_per_round: p["calls_per_round"].as_u64().unwrap_or(0),
+            });
+        }
+    }
+    let missing: Vec<&str> = ids
+        .iter()
+        .filter(|id| !out.iter().any(|p| &p.id == *id))
+        .map(String::as_str)
         .collect();
     if missing.is_empty() {
         Ok(out)
     } else {
-        Err(format!(
-            "interleaved timing(s) missing from {}: {}",
-            path.display(),
-            missing.join(", ")
-        )
-        .into())
+        Err(format!("interleaved timing(s) missing: {}", missing.join(", ")).into())
     }
 }
 
 /// The NN benchmarks timed interleaved with the network's step.
 const PAIRED_IDS: [&str; 3] = [STEP_NN_SEA, STEP_NN_RIGID, STEP_STAGED];
+
+/// The interleaved timings the report reads on `host`: [`PAIRED_IDS`], and rbfnn against the
+/// C floor (`floor_<what>/<isa>/rbfnn`) on every instruction set of the floor it has.
+fn paired_ids(host: &Host) -> Vec<String> {
+    let mut ids: Vec<String> = PAIRED_IDS.map(String::from).into();
+    for isa in host.floor_isas() {
+        for what in [FLOOR_STEP, FLOOR_BATCH] {
+            ids.push(format!("{what}/{isa}/rbfnn"));
+        }
+    }
+    ids
+}
 
 /// `Err` naming every id of `ids` that `measured` lacks.
 fn require(measured: &[Measured], ids: &[String]) -> Result<(), Error> {
@@ -519,10 +544,8 @@ impl Report<'_> {
             let p = self.paired(id)?;
             let target = if id == STEP_STAGED {
                 "—"
-            } else if p.median_ratio <= TARGET_RATIO {
-                "met"
             } else {
-                "**not met**"
+                p.verdict()
             };
             writeln!(
                 md,
@@ -566,11 +589,7 @@ impl Report<'_> {
                  {} (criterion).",
                 self.paired(id)?.median_ratio,
                 r.describe(),
-                if self.paired(id)?.median_ratio <= TARGET_RATIO {
-                    "met"
-                } else {
-                    "**not met**"
-                },
+                self.paired(id)?.verdict(),
                 r.verdict(TARGET_RATIO)
             )?;
         }
@@ -596,8 +615,11 @@ impl Report<'_> {
              instruction set, checked bit for bit against rbfnn by `cargo test -p benches`), \
              timed in the same run {}: the NN step on the direct path (256 scattered centres, \
              the stacked block of 10 rows) and the batch basis of 4,096 points × 256 nodes on \
-             one core. Every instruction set of the floor this CPU has is measured. Target: \
-             rbfnn ≤ {TARGET_RATIO}× the floor.\n",
+             one core. Every instruction set of the floor this CPU has is measured. The ratio \
+             the target is judged on is the interleaved one (rounds of each side alternating, \
+             as for the whole step: the median of the round ratios); criterion's medians, \
+             measured one after the other, are beside it. Target: rbfnn ≤ {TARGET_RATIO}× \
+             the floor.\n",
             self.conditions(self.load_rbf),
         )?;
         let isas = self.host.floor_isas();
@@ -610,21 +632,24 @@ impl Report<'_> {
         }
         writeln!(
             md,
-            "| benchmark | instruction set | rbfnn median | C median | rbfnn / C | target |\n\
-             |---|---|---:|---:|---:|---|"
+            "| benchmark | instruction set | rbfnn / C interleaved (rounds × calls) | rbfnn median | C median | rbfnn / C by criterion | target |\n\
+             |---|---|---:|---:|---:|---:|---|"
         )?;
         for isa in &isas {
             for what in [FLOOR_STEP, FLOOR_BATCH] {
                 let rust = self.get(&format!("{what}/{isa}/rbfnn"))?;
                 let c = self.get(&format!("{what}/{isa}/c"))?;
-                let r = Ratio::of(rust, c);
+                let p = self.paired(&format!("{what}/{isa}/rbfnn"))?;
                 writeln!(
                     md,
-                    "| `{what}` | {isa} | {} | {} | {} | {} |",
+                    "| `{what}` | {isa} | **{:.2}×** ({} × {}) | {} | {} | {} | {} |",
+                    p.median_ratio,
+                    p.rounds,
+                    p.calls_per_round,
                     fmt_time(rust.median_ns),
                     fmt_time(c.median_ns),
-                    r.describe(),
-                    r.verdict(TARGET_RATIO)
+                    Ratio::of(rust, c).describe(),
+                    p.verdict(),
                 )?;
             }
         }
@@ -660,13 +685,18 @@ impl Report<'_> {
         for isa in self.host.floor_isas() {
             let rust = self.get(&format!("{FLOOR_BATCH}/{isa}/rbfnn"))?;
             let c = self.get(&format!("{FLOOR_BATCH}/{isa}/c"))?;
+            let p = self.paired(&format!("{FLOOR_BATCH}/{isa}/rbfnn"))?;
             writeln!(
                 md,
-                "- {isa}: rbfnn {:.2} M points/s, C floor {:.2} M points/s (rbfnn takes {} \
-                 the C time).",
+                "- {isa}: rbfnn {:.2} M points/s, C floor {:.2} M points/s (criterion medians); \
+                 rbfnn takes **{:.2}×** the C time interleaved ({} by criterion; fastest \
+                 rounds {:.2} and {:.2} M points/s).",
                 rate(rust),
                 rate(c),
-                Ratio::of(rust, c).describe()
+                p.median_ratio,
+                Ratio::of(rust, c).describe(),
+                BATCH_POINTS / p.fastest_ns * 1e3,
+                BATCH_POINTS / p.over_fastest_ns * 1e3,
             )?;
         }
         writeln!(md)?;
@@ -787,31 +817,48 @@ mod tests {
         assert!(!err.contains(STEP_NN_RIGID), "{err}");
     }
 
-    /// The interleaved timings: all three read back; without one, the error names it; no
-    /// file at all is an error too.
+    /// The interleaved timings, from the two programs' files: all read back; without one,
+    /// the error names it; a missing file is an error too.
     #[test]
     fn a_missing_interleaved_timing_is_an_error_naming_it() {
         let entry = |id: &str| {
             format!(
-                "{{\"id\":\"{id}\",\"over\":\"{STEP_NETWORK}\",\"rounds\":3,\
+                "{{\"id\":\"{id}\",\"over\":\"reference\",\"rounds\":3,\
                  \"calls_per_round\":10,\"median_ratio\":1.5,\"fastest_ns\":3.0,\
                  \"over_fastest_ns\":2.0}}"
             )
         };
-        let path = std::env::temp_dir().join(format!("xtask-paired-{}.json", std::process::id()));
-        let all: Vec<String> = PAIRED_IDS.iter().map(|id| entry(id)).collect();
-        fs::write(&path, format!("[{}]", all.join(","))).unwrap();
-        let read = read_paired(&path).unwrap();
-        assert_eq!(read.len(), 3);
+        let ids = paired_ids(&host(true, false));
+        let dir = std::env::temp_dir();
+        let paths = ["rbf", "step"]
+            .map(|p| dir.join(format!("xtask-paired-{p}-{}.json", std::process::id())));
+        let (floors, steps): (Vec<&String>, Vec<&String>) =
+            ids.iter().partition(|id| id.starts_with("floor_"));
+        let list = |ids: &[&String]| {
+            let all: Vec<String> = ids.iter().map(|id| entry(id)).collect();
+            format!("[{}]", all.join(","))
+        };
+        fs::write(&paths[0], list(&floors)).unwrap();
+        fs::write(&paths[1], list(&steps)).unwrap();
+        let read = read_paired(&paths, &ids).unwrap();
+        assert_eq!(read.len(), ids.len());
         assert_eq!(read[0].median_ratio, 1.5);
-        fs::write(&path, format!("[{}]", all[..2].join(","))).unwrap();
-        let err = read_paired(&path).unwrap_err().to_string();
+        fs::write(&paths[1], list(&steps[..2])).unwrap();
+        let err = read_paired(&paths, &ids).unwrap_err().to_string();
         assert!(
             err.contains(STEP_STAGED) && !err.contains(STEP_NN_SEA),
             "{err}"
         );
-        fs::remove_file(&path).unwrap();
-        assert!(read_paired(&path).is_err());
+        fs::write(&paths[0], list(&floors[1..])).unwrap();
+        let err = read_paired(&paths, &ids).unwrap_err().to_string();
+        assert!(
+            err.contains(floors[0].as_str()) && !err.contains(floors[1].as_str()),
+            "{err}"
+        );
+        for path in &paths {
+            fs::remove_file(path).unwrap();
+        }
+        assert!(read_paired(&paths, &ids).is_err());
     }
 
     /// The floor ids follow the host's instruction sets: AVX2 only asks for avx2, an
@@ -830,6 +877,8 @@ mod tests {
         assert_eq!(avx2.len(), 4);
         assert!(avx2.iter().all(|id| id.contains("/avx2/")));
         assert_eq!(floor(&host(true, true)).len(), 8);
+        assert_eq!(paired_ids(&host(false, false)).len(), PAIRED_IDS.len());
+        assert_eq!(paired_ids(&host(true, true)).len(), PAIRED_IDS.len() + 4);
     }
 
     /// The verdict of a ratio against its target: 1.2× meets 1.3×, 1.5× does not, and a
