@@ -529,7 +529,7 @@ impl Report<'_> {
              network's fused step predicts and adapts in place, in one pass. Target: the NN law's whole step ≤ {TARGET_RATIO}× the network's step.\n",
             self.conditions(self.load_step),
         )?;
-        let first = self.paired.first();
+        let first = self.paired(STEP_NN_SEA)?;
         writeln!(
             md,
             "**Interleaved** ({} rounds of {} calls of each, alternating which goes first; \
@@ -537,8 +537,7 @@ impl Report<'_> {
              load between benchmarks cancels):\n\n\
              | benchmark | / network step (median of round ratios) | fastest round | network's fastest round | target |\n\
              |---|---:|---:|---:|---|",
-            first.map_or(0, |p| p.rounds),
-            first.map_or(0, |p| p.calls_per_round),
+            first.rounds, first.calls_per_round,
         )?;
         for id in PAIRED_IDS {
             let p = self.paired(id)?;
