@@ -223,6 +223,10 @@ type Call = Box<dyn FnMut()>;
 
 /// rbfnn and the C floor on one instruction set, for one benchmark group (`floor_<what>`),
 /// with the rounds and calls per round of their interleaved timing.
+#[cfg_attr(
+    not(target_arch = "x86_64"),
+    allow(dead_code, reason = "only the x86-64 floor has pairs")
+)]
 struct FloorPair {
     group: &'static str,
     isa: &'static str,
