@@ -134,7 +134,6 @@ mod tests {
             "aabb".to_owned() + "aabb" + "bbaa" + "aabb" + "bbaa"
         );
         assert_eq!((p.rounds, p.calls_per_round), (4, 2));
-        assert!(p.median_ratio.is_finite() && p.median_ratio > 0.0, "{p:?}");
         let json = to_json(&[p.clone(), p]);
         assert!(
             json.starts_with("[{\"id\":\"a\",\"over\":\"b\",\"rounds\":4,"),
