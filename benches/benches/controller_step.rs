@@ -15,7 +15,7 @@
 //! Run: `cargo bench -p benches --bench controller_step`.
 use std::hint::black_box;
 
-use benches::paired::{self, Paired};
+use benches::paired::{self, Call, Paired};
 use benches::paper_step::{DT, NetworkSample, NetworkStep, network_samples, samples, table};
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion};
@@ -24,9 +24,6 @@ use impedance_ctrl::{
     ModelCompensation, NnCompensation, PlantKind, Reference,
 };
 use sea_dynamics::{Elbow, PlanarTwoLink, TaskSpace};
-
-/// One benchmark's call: a step per call, cycling through samples it owns.
-type Call = Box<dyn FnMut()>;
 
 /// `controller.step` at each of `samples` in turn.
 fn controller_call<L: LinkCompensation<2> + 'static>(

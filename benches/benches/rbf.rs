@@ -16,7 +16,7 @@ use std::hint::black_box;
 use std::rc::Rc;
 
 use benches::naive_rbf::{NaiveBlock, NaiveNet};
-use benches::paired::{self, Paired};
+use benches::paired::{self, Call, Paired};
 use criterion::{BenchmarkId, Criterion, Throughput};
 use nalgebra::{DMatrix, DVector};
 use rbfnn::{
@@ -217,9 +217,6 @@ fn batch(c: &mut Criterion) {
     });
     group.finish();
 }
-
-/// One benchmark's call, owning what it steps on.
-type Call = Box<dyn FnMut()>;
 
 /// rbfnn and the C floor on one instruction set, for one benchmark group (`floor_<what>`),
 /// with the rounds and calls per round of their interleaved timing.

@@ -6,6 +6,9 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
+/// One benchmark's call, owning what it steps on.
+pub type Call = Box<dyn FnMut()>;
+
 /// The interleaved timing of `id` against `over`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Paired {

@@ -258,13 +258,14 @@ struct Paired {
 }
 
 impl Paired {
-    /// Whether the interleaved ratio is at most [`TARGET_RATIO`], in words.
+    /// Whether the interleaved ratio is at most [`TARGET_RATIO`], in words
+    /// ([`Ratio::verdict`] of the one ratio).
     fn verdict(&self) -> &'static str {
-        if self.median_ratio <= TARGET_RATIO {
-            "met"
-        } else {
-            "**not met**"
+        Ratio {
+            median: self.median_ratio,
+            fastest: None,
         }
+        .verdict(TARGET_RATIO)
     }
 }
 
