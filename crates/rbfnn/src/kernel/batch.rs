@@ -55,33 +55,41 @@ pub(crate) fn direct<S: Simd, const D: usize>(
     tile: &Tile<D>,
     mut out: Columns<'_>,
 ) {
-    // `neg_q` and every axis of `coords` (`stride > 0` values each) have a value per node.
+    // `neg_q` and every axis of `coords` (`stride` values each) have a value per node.
     for (k, &q) in neg_q.iter().enumerate().take(out.ncols()) {
-        let mut c = [s.splat(0.0); D];
-        for (c, axis) in c.iter_mut().zip(coords.chunks_exact(stride.max(1))) {
-            *c = s.splat(axis.get(k).copied().unwrap_or(0.0));
-        }
+        // Indexed, not zipped with the axes' chunks: a loop of `D` known trips, which
+        // unrolls and keeps the splats in registers.
+        let c: [S::V; D] =
+            core::array::from_fn(|a| s.splat(coords.get(a * stride + k).copied().unwrap_or(0.0)));
         let q = s.splat(q);
         let col = out.rb_mut().col_mut(k).as_slice_mut();
-        // At most `TILE / LANES` vectors (a tile's points): the bound lets the compiler see
-        // every load below in range and drop its checks.
-        let vectors = col.len().div_ceil(S::LANES).min(TILE / S::LANES);
-        #[expect(
-            clippy::indexing_slicing,
-            reason = "`v < TILE / LANES`, so `i + LANES ≤ TILE`, and every axis of the tile holds \
-                      `TILE` values; `a % 2 < 2`"
-        )]
-        for v in 0..vectors {
-            let i = v * S::LANES;
-            let mut acc = [s.splat(0.0); 2];
-            for (a, (axis, &c)) in tile.axes.iter().zip(&c).enumerate() {
-                let d = s.sub(c, s.load(&axis[i..i + S::LANES]));
-                acc[a % 2] = s.mul_add(d, d, acc[a % 2]);
-            }
-            let x = s.mul(s.add(acc[0], acc[1]), q);
-            store_padded(s, col, i, exp_v(s, x));
+        // Whole vectors as plain stores (at most `TILE / LANES` of them: a tile's points),
+        // then the partial last one, if any, through a padded copy: outside the loop, so
+        // that its copy does not make the loop keep its registers on the stack.
+        let len = col.len().min(TILE);
+        let whole = len / S::LANES;
+        for (v, dst) in col.chunks_exact_mut(S::LANES).take(whole).enumerate() {
+            s.store(dst, values(s, tile, &c, q, v * S::LANES));
+        }
+        let done = whole * S::LANES;
+        if done < len {
+            store_padded(s, col, done, values(s, tile, &c, q, done));
         }
     }
+}
+
+/// The basis values of one node (centre `c` splat per axis, `q = −1/b²` splat) at the
+/// `LANES` points of the tile from `i` on.
+#[inline(always)]
+fn values<S: Simd, const D: usize>(s: S, tile: &Tile<D>, c: &[S::V; D], q: S::V, i: usize) -> S::V {
+    let mut acc = [s.splat(0.0); 2];
+    for (a, (axis, &c)) in tile.axes.iter().zip(c).enumerate() {
+        let d = s.sub(c, s.load(axis.get(i..).unwrap_or_default()));
+        #[expect(clippy::indexing_slicing, reason = "`a % 2 < 2`")]
+        let acc = &mut acc[a % 2];
+        *acc = s.mul_add(d, d, *acc);
+    }
+    exp_v(s, s.mul(s.add(acc[0], acc[1]), q))
 }
 
 /// The separable basis of a uniform-width grid over one tile: the factors
