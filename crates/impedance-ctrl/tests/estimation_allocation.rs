@@ -9,15 +9,29 @@ use impedance_ctrl::estimation::{
 };
 use nalgebra::Vector2;
 
-/// Three blocks of 100 steps through a contact (tare, observers, detector all on): the
+/// Three blocks of 100 steps through a contact (tare, observers, detector all on; the force
+/// observed, then filtered): the
 /// fewest allocations a block made is zero (the best of three tolerates a rare one-off
 /// allocation outside the stage, as in `allocation.rs`).
 #[test]
 fn stage_step_allocates_nothing() {
+    for force in [
+        ForceSource::Observed { bandwidth: 25.0 },
+        ForceSource::Filtered {
+            bandwidth: 150.0,
+            damping: 1.0,
+            rate_time_constant: 0.2,
+        },
+    ] {
+        stage_with_force_allocates_nothing(force);
+    }
+}
+
+fn stage_with_force_allocates_nothing(force: ForceSource) {
     let mut stage = EstimationStage::new(EstimationConfig {
         velocities: VelocitySource::Observed { bandwidth: 100.0 },
         actuator_velocities: None,
-        force: ForceSource::Observed { bandwidth: 25.0 },
+        force,
         tare_window: Some(0.01),
         contact: Some(ContactConfig {
             on: 0.5,

@@ -228,6 +228,20 @@ fn bad_configs_are_refused() {
         }),
         "force.bandwidth"
     );
+    let filtered = |bandwidth, damping, rate_time_constant| EstimationConfig {
+        force: ForceSource::Filtered {
+            bandwidth,
+            damping,
+            rate_time_constant,
+        },
+        ..c
+    };
+    assert_eq!(refused(filtered(0.0, 1.0, 0.2)), "force.bandwidth");
+    assert_eq!(refused(filtered(150.0, f64::NAN, 0.2)), "force.damping");
+    assert_eq!(
+        refused(filtered(150.0, 1.0, -0.2)),
+        "force.rate_time_constant"
+    );
     assert_eq!(
         refused(EstimationConfig {
             tare_window: Some(-0.1),
@@ -320,4 +334,119 @@ fn a_gated_force_is_zero_in_free_space_and_passes_in_contact() {
             assert_eq!(g.force, s.force);
         }
     }
+}
+
+/// A force sample `f` with everything else at rest.
+fn force_sample(f: f64) -> RawSample<2> {
+    RawSample {
+        position: Vector2::zeros(),
+        velocity: Some(Vector2::zeros()),
+        actuator: None,
+        force: Vector2::new(f, -2.0 * f),
+    }
+}
+
+/// The filtered force is the low-pass `ω²/(s² + 2ζωs + ω²)` sampled exactly: after a unit
+/// step of the force at sample 1 (the filter starting at rest on sample 0), the estimate at
+/// sample `k` is the continuous step response at `k·dt` (the state after the sample, the force
+/// held over it), critically damped `1 − (1 + ωt)e^{−ωt}` and underdamped
+/// `1 − e^{−ζωt}(cos ω_d t + ζ/√(1 − ζ²) sin ω_d t)`, `ω_d = ω√(1 − ζ²)`, on both axes (the
+/// second scaled by −2).
+#[test]
+fn the_filtered_force_is_the_sampled_second_order_step_response() {
+    let omega = 150.0;
+    for zeta in [1.0_f64, 0.7] {
+        let response = |t: f64| -> f64 {
+            if zeta == 1.0 {
+                1.0 - (1.0 + omega * t) * (-omega * t).exp()
+            } else {
+                let wd = omega * (1.0 - zeta * zeta).sqrt();
+                1.0 - (-zeta * omega * t).exp()
+                    * ((wd * t).cos() + zeta / (1.0 - zeta * zeta).sqrt() * (wd * t).sin())
+            }
+        };
+        let mut stage = EstimationStage::new(EstimationConfig {
+            force: ForceSource::Filtered {
+                bandwidth: omega,
+                damping: zeta,
+                rate_time_constant: 0.2,
+            },
+            ..EstimationConfig::pass_through(0.2)
+        })
+        .unwrap();
+        let e = stage.step(&force_sample(0.0), DT).unwrap();
+        assert_eq!(e.force, Vector2::zeros());
+        let mut peak: f64 = 0.0;
+        for k in 1..200 {
+            let e = stage.step(&force_sample(1.0), DT).unwrap();
+            let y = response(k as f64 * DT);
+            assert!(
+                (e.force[0] - y).abs() < 1e-12,
+                "ζ = {zeta}, k = {k}: {} against {y}",
+                e.force[0]
+            );
+            assert!((e.force[1] + 2.0 * y).abs() < 2e-12);
+            peak = peak.max(e.force[0]);
+        }
+        // The underdamped filter overshoots by e^{−πζ/√(1−ζ²)} (4.6 % at ζ = 0.7); the
+        // critically damped one does not.
+        let overshoot = if zeta == 1.0 {
+            0.0
+        } else {
+            (-std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt()).exp()
+        };
+        assert!(
+            (peak - 1.0 - overshoot).abs() < 1e-3,
+            "ζ = {zeta}: peak {peak}"
+        );
+    }
+}
+
+/// The filtered force's rate is [`ForceRate`]'s estimate of the filtered force (the same
+/// filter, the same bits), and on a ramp `f = a t` it tends to the slope `a` (up to the
+/// sampling's factor below) once both filters' transients have decayed, while the filtered force lags the ramp by the low-pass's
+/// `2ζ/ω` seconds.
+#[test]
+fn the_filtered_force_rate_is_the_rate_of_the_filtered_force() {
+    let (omega, zeta, tau_c, slope) = (200.0, 1.0, 0.01, 3.0);
+    let mut stage = EstimationStage::new(EstimationConfig {
+        force: ForceSource::Filtered {
+            bandwidth: omega,
+            damping: zeta,
+            rate_time_constant: tau_c,
+        },
+        ..EstimationConfig::pass_through(0.2)
+    })
+    .unwrap();
+    let mut rate = ForceRate::<2>::new(tau_c);
+    let mut last = None;
+    for k in 0..1000 {
+        let t = k as f64 * DT;
+        let e = stage.step(&force_sample(slope * t), DT).unwrap();
+        let (r, next) = rate.estimate(&e.force, DT);
+        rate = next;
+        assert_eq!(e.force_rate, r, "k = {k}");
+        last = Some((t, e));
+    }
+    let (t, e) = last.unwrap();
+    // `ForceRate`'s estimate `(f − w)/τ_c` of a sampled ramp settles at the slope times
+    // `(dt/τ_c)/(1 − e^{−dt/τ_c})` (its low-pass `w`, the force held over each sample,
+    // trails by `a dt/(1 − e^{−dt/τ_c})`): 1.05 at `dt/τ_c = 0.1`.
+    let x = DT / tau_c;
+    let expected = slope * x / (1.0 - (-x).exp());
+    assert!(
+        (e.force_rate[0] - expected).abs() < 1e-6,
+        "rate {} against {expected}",
+        e.force_rate[0]
+    );
+    // The state after the sample is the response at `t + dt` to the ramp held over each
+    // sample, a staircase that trails the ramp by half a sample on average; the low-pass lags
+    // a ramp by `2ζ/ω`.
+    let lag = 2.0 * zeta / omega + 0.5 * DT - DT;
+    let error = e.force[0] - slope * (t - lag);
+    assert!(
+        error.abs() < 1e-3 * slope * lag,
+        "force {}: {error}",
+        e.force[0]
+    );
 }

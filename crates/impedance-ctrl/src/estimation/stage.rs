@@ -7,8 +7,8 @@ use super::contact::{ContactConfig, ContactDetector};
 use super::error::{EstimationError, finite, period};
 use super::observer::{AlphaBeta, AlphaBetaGamma};
 use super::tare::BiasTare;
-use crate::ForceRate;
 use crate::signals::{ActuatorState, Measurement, Transmission};
+use crate::{CommandFilter, ForceRate};
 
 /// Where the velocities `ẋ`, `ϑ̇` come from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,6 +53,20 @@ pub enum ForceSource {
     Observed {
         /// `ω` (rad/s).
         bandwidth: f64,
+    },
+    /// The (tared) force through the second-order low-pass `ω²/(s² + 2ζωs + ω²)` (the
+    /// linear [`CommandFilter`], discretised exactly for the force held over each sample),
+    /// its rate from [`ForceRate`] with time constant `τ_c` of the *filtered* force: the laws
+    /// then render the filtered target `D_d ė + K_d e = −F(s)τ_f`, which against a wall of
+    /// stiffness `k_w` is stable for `ω > k_w/(2ζ D_d)` ([`docs/math.md`](crate::math) §6.5),
+    /// and the SEA laws' virtual control no longer carries the sensor's noise above `ω`.
+    Filtered {
+        /// `ω` (rad/s, > 0).
+        bandwidth: f64,
+        /// `ζ` (> 0).
+        damping: f64,
+        /// `τ_c` (s, > 0).
+        rate_time_constant: f64,
     },
 }
 
@@ -243,25 +257,46 @@ impl<const N: usize> PositionChannel<N> {
 enum ForceChannel<const N: usize> {
     Raw(ForceRate<N>),
     Observed(AlphaBeta<N>),
+    Filtered(CommandFilter<N>, ForceRate<N>),
+}
+
+/// `x`, if it is finite and > 0; else the error naming `field` and `rule`.
+fn positive(x: f64, field: &'static str, rule: &'static str) -> Result<f64, EstimationError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(EstimationError::Config { field, rule })
+    }
 }
 
 impl<const N: usize> ForceChannel<N> {
     fn new(source: ForceSource) -> Result<Self, EstimationError> {
+        let rate = |tau_c: f64| {
+            positive(
+                tau_c,
+                "force.rate_time_constant",
+                "must be finite and > 0 s",
+            )
+            .map(ForceRate::new)
+        };
         Ok(match source {
-            ForceSource::Raw { rate_time_constant } => {
-                if !(rate_time_constant.is_finite() && rate_time_constant > 0.0) {
-                    return Err(EstimationError::Config {
-                        field: "force.rate_time_constant",
-                        rule: "must be finite and > 0 s",
-                    });
-                }
-                Self::Raw(ForceRate::new(rate_time_constant))
-            }
+            ForceSource::Raw { rate_time_constant } => Self::Raw(rate(rate_time_constant)?),
             ForceSource::Observed { bandwidth } => Self::Observed(
                 AlphaBeta::new(bandwidth).map_err(|_| EstimationError::Config {
                     field: "force.bandwidth",
                     rule: "must be finite and > 0",
                 })?,
+            ),
+            ForceSource::Filtered {
+                bandwidth,
+                damping,
+                rate_time_constant,
+            } => Self::Filtered(
+                CommandFilter::new(
+                    positive(bandwidth, "force.bandwidth", "must be finite and > 0")?,
+                    positive(damping, "force.damping", "must be finite and > 0")?,
+                ),
+                rate(rate_time_constant)?,
             ),
         })
     }
@@ -280,6 +315,14 @@ impl<const N: usize> ForceChannel<N> {
             Self::Observed(o) => {
                 let (x, next) = o.update(f, dt)?;
                 Ok(((x[0], x[1]), Self::Observed(next)))
+            }
+            Self::Filtered(filter, rate) => {
+                // The filter's state after the sample, `p_{k+1} = Φ p_k + Γ f_k`: the
+                // low-pass of the force up to and including this sample.
+                let (_, filter) = filter.advance(f, dt);
+                let filtered = filter.current().map_or(*f, |(p, _)| p);
+                let (r, rate) = rate.estimate(&filtered, dt);
+                Ok(((filtered, r), Self::Filtered(filter, rate)))
             }
         }
     }
