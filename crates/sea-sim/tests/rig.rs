@@ -473,3 +473,23 @@ fn a_controller_told_the_limits_keeps_the_actuator_within_them() {
     );
     assert!(told.applied_max <= 350.0, "{told:?}");
 }
+
+/// A scenario's `[estimation]` takes the filtered force source by its serde name; its checks
+/// reach the user as an error naming the key.
+#[test]
+fn the_filtered_force_source_is_a_scenario_key() {
+    let v = Variant::from_name("model-consistent-sea").unwrap();
+    let mut s = scenario_on(Preset::Lab, 0.05);
+    s.config.estimation = Some(toml::toml! {
+        force = { kind = "filtered", bandwidth = 150.0, damping = 0.7, rate_time_constant = 0.2 }
+    });
+    s.run_variant(v, &PlantMismatch::NOMINAL, &|_| {}).unwrap();
+    s.config.estimation = Some(toml::toml! {
+        force = { kind = "filtered", bandwidth = 150.0, damping = 0.0, rate_time_constant = 0.2 }
+    });
+    let err = s
+        .run_variant(v, &PlantMismatch::NOMINAL, &|_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("force.damping"), "{err}");
+}
