@@ -4,8 +4,9 @@
 # build, and its numbers those of a std build that takes the same functions (libm-force) bit
 # for bit.
 # Only what the checks need is built: no faer or rayon (rbfnn's std runs take `std` alone).
-# Runs on its own (from any folder); `--builds` (what .ci/run calls, for time) checks the
-# target builds and the dependency graphs only, not the host tests and bit comparisons.
+# Runs on its own (from any folder; .ci/run runs it whole); `--builds` checks the target
+# builds and the dependency graphs only, not the host tests and bit comparisons (about 6
+# minutes less on 2 cores).
 set -euo pipefail
 full=true
 [[ "${1:-}" == "--builds" ]] && full=false

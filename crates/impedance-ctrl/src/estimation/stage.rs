@@ -54,12 +54,14 @@ pub enum ForceSource {
         /// `ω` (rad/s).
         bandwidth: f64,
     },
-    /// The (tared) force through the second-order low-pass `ω²/(s² + 2ζωs + ω²)` (the
-    /// linear [`CommandFilter`], discretised exactly for the force held over each sample),
-    /// its rate from [`ForceRate`] with time constant `τ_c` of the *filtered* force: the laws
-    /// then render the filtered target `D_d ė + K_d e = −F(s)τ_f`, which against a wall of
-    /// stiffness `k_w` is stable for `ω > k_w/(2ζ D_d)` ([`docs/math.md`](crate::math) §6.5),
-    /// and the SEA laws' virtual control no longer carries the sensor's noise above `ω`.
+    /// The (tared, gated) force through the second-order low-pass `ω²/(s² + 2ζωs + ω²)`
+    /// (the linear [`CommandFilter`], discretised exactly for the force held over each
+    /// sample), its rate from [`ForceRate`] with time constant `τ_c` of the *filtered* force.
+    /// The laws then render the filtered target `D_d ė + K_d e = −F(s)τ_f`, and the SEA laws'
+    /// virtual control carries the sensor's noise above `ω` attenuated by `(ω/s)²`. Against a
+    /// wall of stiffness `k_w` that target needs `ω ≳ (k_w − 4ζ²K_d)/(2ζD_d)` with ideal inner
+    /// loops, and about five times that in the measured loop ([`docs/math.md`](crate::math)
+    /// §6.5).
     Filtered {
         /// `ω` (rad/s, > 0).
         bandwidth: f64,
