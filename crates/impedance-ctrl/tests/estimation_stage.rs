@@ -404,8 +404,8 @@ fn the_filtered_force_is_the_sampled_second_order_step_response() {
 
 /// The filtered force's rate is [`ForceRate`]'s estimate of the filtered force (the same
 /// filter, the same bits), and on a ramp `f = a t` it tends to the slope `a` (up to the
-/// sampling's factor below) once both filters' transients have decayed, while the filtered force lags the ramp by the low-pass's
-/// `2ζ/ω` seconds.
+/// sampling's factor below) once both filters' transients have decayed, while the filtered
+/// force lags the ramp by the low-pass's `2ζ/ω` seconds.
 #[test]
 fn the_filtered_force_rate_is_the_rate_of_the_filtered_force() {
     let (omega, zeta, tau_c, slope) = (200.0, 1.0, 0.01, 3.0);
