@@ -18,7 +18,7 @@
 use nalgebra::SVector;
 use sea_dynamics::math::{exp_m1, sqrt};
 
-use super::error::{EstimationError, finite, period};
+use super::error::{EstimationError, finite, period, positive};
 
 /// Thresholds of the contact detector (N) and its minimum dwell (s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,9 +66,11 @@ impl ContactConfig {
         if !(self.dwell.is_finite() && self.dwell >= 0.0) {
             return bad("contact.dwell", "must be finite and >= 0 s");
         }
-        if !(self.time_constant.is_finite() && self.time_constant > 0.0) {
-            return bad("contact.time_constant", "must be finite and > 0 s");
-        }
+        positive(
+            self.time_constant,
+            "contact.time_constant",
+            "must be finite and > 0 s",
+        )?;
         Ok(())
     }
 }

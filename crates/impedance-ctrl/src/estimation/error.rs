@@ -54,3 +54,16 @@ pub(crate) fn period(dt: f64) -> Result<(), EstimationError> {
         Err(EstimationError::BadInput { field: "dt" })
     }
 }
+
+/// `x`, if it is finite and > 0; else `Err(Config { field, rule })`.
+pub(crate) fn positive(
+    x: f64,
+    field: &'static str,
+    rule: &'static str,
+) -> Result<f64, EstimationError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(EstimationError::Config { field, rule })
+    }
+}

@@ -16,7 +16,7 @@ use nalgebra::SVector;
 use sea_dynamics::math::sqrt;
 
 use super::ValueAndRate;
-use super::error::{EstimationError, finite, period};
+use super::error::{EstimationError, finite, period, positive};
 
 /// `λ_1` of the first-order differentiator (Levant 2003).
 const LAMBDA_1: f64 = 1.5;
@@ -34,12 +34,7 @@ pub struct Levant<const N: usize> {
 impl<const N: usize> Levant<N> {
     /// A differentiator for signals with `|ÿ| ≤ L` (`L > 0`), not yet started.
     pub fn new(lipschitz: f64) -> Result<Self, EstimationError> {
-        if !(lipschitz.is_finite() && lipschitz > 0.0) {
-            return Err(EstimationError::Config {
-                field: "lipschitz",
-                rule: "must be finite and > 0",
-            });
-        }
+        positive(lipschitz, "lipschitz", "must be finite and > 0")?;
         Ok(Self {
             lipschitz,
             state: None,

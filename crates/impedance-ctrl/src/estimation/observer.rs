@@ -29,7 +29,7 @@
 use nalgebra::SVector;
 use sea_dynamics::math::{exp, exp_m1};
 
-use super::error::{EstimationError, finite, period};
+use super::error::{EstimationError, finite, period, positive};
 
 /// A critically damped polynomial observer with `M` states per axis (`M = 2`: α-β, position and
 /// velocity; `M = 3`: α-β-γ, with acceleration), of bandwidth `ω`.
@@ -48,12 +48,7 @@ pub type AlphaBetaGamma<const N: usize> = PolynomialObserver<N, 3>;
 impl<const N: usize, const M: usize> PolynomialObserver<N, M> {
     /// An observer of bandwidth `ω > 0` (rad/s), not yet started. `M` must be 2 or 3.
     pub fn new(bandwidth: f64) -> Result<Self, EstimationError> {
-        if !(bandwidth.is_finite() && bandwidth > 0.0) {
-            return Err(EstimationError::Config {
-                field: "bandwidth",
-                rule: "must be finite and > 0",
-            });
-        }
+        positive(bandwidth, "bandwidth", "must be finite and > 0")?;
         if !(2..=3).contains(&M) {
             return Err(EstimationError::Config {
                 field: "order",

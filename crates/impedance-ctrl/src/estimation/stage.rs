@@ -4,7 +4,7 @@ use nalgebra::SVector;
 
 use super::ValueAndRate;
 use super::contact::{ContactConfig, ContactDetector};
-use super::error::{EstimationError, finite, period};
+use super::error::{EstimationError, finite, period, positive};
 use super::observer::{AlphaBeta, AlphaBetaGamma};
 use super::tare::BiasTare;
 use crate::signals::{ActuatorState, Measurement, Transmission};
@@ -260,15 +260,6 @@ enum ForceChannel<const N: usize> {
     Raw(ForceRate<N>),
     Observed(AlphaBeta<N>),
     Filtered(CommandFilter<N>, ForceRate<N>),
-}
-
-/// `x`, if it is finite and > 0; else the error naming `field` and `rule`.
-fn positive(x: f64, field: &'static str, rule: &'static str) -> Result<f64, EstimationError> {
-    if x.is_finite() && x > 0.0 {
-        Ok(x)
-    } else {
-        Err(EstimationError::Config { field, rule })
-    }
 }
 
 impl<const N: usize> ForceChannel<N> {
