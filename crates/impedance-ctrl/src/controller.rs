@@ -26,7 +26,7 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::ControlError;
 use crate::compensation::{Adaptation, LinkCompensation, frozen};
-use crate::estimation::{EstimationConfig, EstimationStage, RawSample};
+use crate::estimation::{EstimationConfig, EstimationError, EstimationStage, LinkDrive, RawSample};
 use crate::law::{ActuatorLoop, Law, LawStep, LinkSignals, Signals};
 use crate::signals::{Diagnostics, Measurement, Reference, finite};
 use crate::start_blend::StartBlend;
@@ -112,8 +112,15 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     /// in ([`ImpedanceController::step_sample`]), every rate, the filtered force and the time
     /// in contact estimated ([`docs/math.md`](crate::math) §6). With a contact detector, the
     /// detector's clock drives the contact-onset schedule in place of its force threshold.
+    /// A stage whose link velocity comes from the model ([`crate::estimation::VelocitySource::Model`])
+    /// needs a compensation with a link model and an SEA law (the spring is the measured
+    /// drive): otherwise [`EstimationError::LinkModelUnavailable`].
     pub fn with_estimation(self, config: EstimationConfig) -> Result<Self, ControlError> {
-        Ok(self.with_estimation_stage(EstimationStage::new(config)?))
+        let stage = EstimationStage::new(config)?;
+        if stage.needs_link_model() {
+            self.drive_source()?;
+        }
+        Ok(self.with_estimation_stage(stage))
     }
 
     /// The same controller with the (validated, not yet started) estimation stage `stage`
@@ -272,7 +279,8 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     }
 
     /// The estimate and signals stages of a checked `sample`: the estimation stage of `next`
-    /// stepped, the measurement it gives, and the law's signals.
+    /// stepped (with the link's drive where it needs one), the measurement it gives, and the
+    /// law's signals.
     fn sensed(
         &self,
         sample: &RawSample<N>,
@@ -280,9 +288,49 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         dt: f64,
         next: &mut LoopState<N>,
     ) -> Result<Stage<N>, ControlError> {
-        let estimate = next.estimation.step_checked(sample, dt)?;
+        let estimate = if next.estimation.needs_link_model() {
+            let drive = self.link_drive(sample)?;
+            next.estimation.step_checked(sample, dt, Some(&drive))?
+        } else {
+            next.estimation.step_checked(sample, dt, None)?
+        };
         let m = estimate.measurement(sample);
         Ok(self.signals(m, estimate.force_rate, estimate.contact, r, dt, next))
+    }
+
+    /// What the model observer runs on: the compensation's link model and the law's SEA,
+    /// whose spring is the link's drive.
+    fn drive_source(
+        &self,
+    ) -> Result<(&dyn sea_dynamics::LinkDynamics<N>, &sea_dynamics::Sea<N>), ControlError> {
+        let model = self.compensation.link_model().ok_or(unavailable(
+            "the compensation has no link model (a network has none)",
+        ))?;
+        let sea = self.law.sea().ok_or(unavailable(
+            "the law drives no SEA (the spring's deflection is the measured drive)",
+        ))?;
+        Ok((model, &sea.sea))
+    }
+
+    /// The link's drive at `sample` for the model observer: the SEA's spring force on the
+    /// link, `K_p(ϑ − x)` for the task-level SEA and `J⁻ᵀK_p(ϑ − q_j)` for one SEA per joint,
+    /// from the raw positions ([`docs/math.md`](crate::math) §6.1).
+    fn link_drive(&self, sample: &RawSample<N>) -> Result<LinkDrive<'_, N>, ControlError> {
+        let (model, sea) = self.drive_source()?;
+        let actuator = sample
+            .actuator
+            .ok_or(unavailable("the sample has no actuator position"))?;
+        let actuation = match actuator.transmission {
+            None => sea.spring_force(&actuator.position, &sample.position),
+            Some(t) => {
+                t.jacobian
+                    .transpose()
+                    .try_inverse()
+                    .ok_or(unavailable("the transmission's Jacobian is singular"))?
+                    * sea.spring_force(&actuator.position, &t.link_position)
+            }
+        };
+        Ok(LinkDrive { model, actuation })
     }
 
     /// The signals stage: the measurement as the law sees it (without the force and its rate
@@ -366,6 +414,11 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         self.state = *next;
         Ok(limited.command)
     }
+}
+
+/// Why the model observer cannot run.
+fn unavailable(reason: &'static str) -> EstimationError {
+    EstimationError::LinkModelUnavailable { reason }
 }
 
 /// Rejects non-finite measurements and references and a non-positive or non-finite `dt`

@@ -4,6 +4,7 @@
 use crate::common;
 use crate::common::allocations_during;
 
+use impedance_ctrl::estimation::{EstimationConfig, VelocitySource};
 use impedance_ctrl::{
     ActuatorState, Form, ImpedanceController, JointSpace, Measurement, ModelCompensation,
     NnCompensation, Reference, Transmission,
@@ -73,6 +74,24 @@ fn every_law_steps_without_allocating() {
                     0,
                     "model {form:?} sea={sea} joint={joint}"
                 );
+                if sea && form == Form::Consistent {
+                    // The link's velocity from the model observer (the drive built each step).
+                    let mut observed =
+                        ImpedanceController::new(params, ModelCompensation::new(common::task()))
+                            .with_estimation(EstimationConfig {
+                                velocities: VelocitySource::Model { bandwidth: 100.0 },
+                                actuator_velocities: Some(VelocitySource::Observed {
+                                    bandwidth: 3000.0,
+                                }),
+                                ..EstimationConfig::pass_through(0.2)
+                            })
+                            .unwrap();
+                    assert_eq!(
+                        allocations_of_steps(&mut observed, t),
+                        0,
+                        "model observer joint={joint}"
+                    );
+                }
                 let nn = NnCompensation::<2, 9>::new(&common::nn_config()).unwrap();
                 let mut plain = ImpedanceController::new(params, nn.clone());
                 assert_eq!(

@@ -16,6 +16,7 @@ mod estimation_choice;
 mod estimation_closed_forms;
 mod estimation_contact;
 mod estimation_controller;
+mod estimation_model_observer;
 mod estimation_stage;
 mod gravity_baseline;
 mod joint_sea;

@@ -8,6 +8,7 @@
 
 use crate::common;
 
+use impedance_ctrl::estimation::{EstimationConfig, VelocitySource};
 use impedance_ctrl::{
     ActuatorState, Form, ImpedanceController, LinkCompensation, Measurement, ModelCompensation,
     NnCompensation, Reference, Transmission,
@@ -152,11 +153,42 @@ fn run_law(form: Form, sea: bool, joint: bool, seed: u64) {
         sea,
         joint,
     );
+    // The consistent SEA law also with the link's velocity from the model observer, whose
+    // drive is built from each sample's positions.
+    let observed = (sea && form == Form::Consistent).then(|| {
+        fuzz(
+            || {
+                ImpedanceController::new(law, ModelCompensation::new(common::task()))
+                    .with_estimation(EstimationConfig {
+                        velocities: VelocitySource::Model { bandwidth: 100.0 },
+                        actuator_velocities: Some(VelocitySource::Observed { bandwidth: 3000.0 }),
+                        ..EstimationConfig::pass_through(0.2)
+                    })
+                    .unwrap()
+            },
+            |_| Vec::new(),
+            seed + 2,
+            PER_LAW,
+            sea,
+            joint,
+        )
+    });
     // Both outcomes are exercised: a test that only ever saw errors would prove little.
     for accepted in [model, nn] {
         assert!(
             accepted > PER_LAW / 10 && accepted < PER_LAW * 9 / 10,
             "{form:?} sea={sea}: {accepted} of {PER_LAW} accepted"
+        );
+    }
+    // The model observer accepts fewer: random positions a metre apart from one sample to the
+    // next drive its velocity (and with it the quadratic Coriolis term) past `f64`'s range
+    // within a few samples, and from then on it refuses every sample of the block, each
+    // refusal leaving it as it was (the twin check above). Thousands of accepted steps still
+    // exercise the success path.
+    if let Some(accepted) = observed {
+        assert!(
+            accepted > PER_LAW / 100 && accepted < PER_LAW * 9 / 10,
+            "{form:?} sea={sea}, model observer: {accepted} of {PER_LAW} accepted"
         );
     }
 }

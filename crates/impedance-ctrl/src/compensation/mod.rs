@@ -115,6 +115,13 @@ pub trait LinkCompensation<const N: usize> {
     fn learning_mut(&mut self) -> Option<&mut dyn Learning> {
         None
     }
+
+    /// The link's model, for a compensation built on one (`None`, the default, for one
+    /// that has none, such as a network): the estimation stage's model observer runs on it
+    /// ([`crate::estimation::VelocitySource::Model`]).
+    fn link_model(&self) -> Option<&dyn sea_dynamics::LinkDynamics<N>> {
+        None
+    }
 }
 
 /// What only a learning compensation has: weights whose size can be read and whose adaptation

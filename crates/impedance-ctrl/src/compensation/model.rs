@@ -79,4 +79,9 @@ impl<D: LinkDynamics<N>, const N: usize> LinkCompensation<N> for ModelCompensati
             },
         })
     }
+
+    /// The model (every term of it, whichever terms the law uses).
+    fn link_model(&self) -> Option<&dyn LinkDynamics<N>> {
+        Some(&self.model)
+    }
 }

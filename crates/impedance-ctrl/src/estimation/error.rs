@@ -1,5 +1,6 @@
 //! The error type of the estimation stage.
 
+use sea_dynamics::ModelError;
 use thiserror::Error;
 
 /// What went wrong when building an estimator or feeding it a sample.
@@ -26,6 +27,21 @@ pub enum EstimationError {
         /// Which velocity (`velocity` or `actuator.velocity`).
         field: &'static str,
     },
+    /// The model-driven link observer ([`super::ModelObserver`]) cannot run: `reason` says
+    /// what it lacks (a link model, the force that drives the link).
+    #[error(
+        "the link's velocities come from its model (`velocities.kind = \"model\"`), but {reason}"
+    )]
+    LinkModelUnavailable {
+        /// What is missing.
+        reason: &'static str,
+    },
+    /// The link model refused the observer's state (e.g. a singular configuration).
+    #[error("link model: {0}")]
+    LinkModel(#[from] ModelError),
+    /// The link model's inertia at the observer's state is not positive definite.
+    #[error("link model: the inertia at the observed state is not positive definite")]
+    LinkModelInertia,
     /// An estimate would not be finite (inputs of absurd size); the state is left untouched.
     #[error("estimate `{field}` is not finite")]
     NonFiniteOutput {

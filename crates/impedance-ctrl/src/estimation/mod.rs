@@ -3,12 +3,14 @@
 //! ([`docs/math.md`](crate::math) §6).
 //!
 //! Every estimator here is allocation-free and generic over the dimension `N`, and every
-//! update is a pure function `(&self, sample, dt) → (estimate, next)`: the caller commits the
+//! update is a pure function `(&self, sample, dt) → (estimate, next)` (the model observer's
+//! takes the link model too): the caller commits the
 //! new state only when the whole step succeeded.
 
 mod contact;
 mod error;
 mod levant;
+mod model_observer;
 mod observer;
 mod stage;
 mod tare;
@@ -16,6 +18,7 @@ mod tare;
 pub use contact::{ContactConfig, ContactDetector};
 pub use error::EstimationError;
 pub use levant::Levant;
+pub use model_observer::{LinkDrive, ModelObserver};
 pub use observer::{AlphaBeta, AlphaBetaGamma, PolynomialObserver};
 pub use stage::{
     ActuatorEstimate, Estimate, EstimationConfig, EstimationStage, ForceSource, RawActuator,

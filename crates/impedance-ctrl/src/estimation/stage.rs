@@ -5,6 +5,7 @@ use nalgebra::SVector;
 use super::ValueAndRate;
 use super::contact::{ContactConfig, ContactDetector};
 use super::error::{EstimationError, finite, period, positive};
+use super::model_observer::{LinkDrive, ModelObserver};
 use super::observer::{AlphaBeta, AlphaBetaGamma};
 use super::tare::BiasTare;
 use crate::signals::{ActuatorState, Measurement, Transmission};
@@ -29,6 +30,16 @@ pub enum VelocitySource {
     /// filters the positions ([`docs/math.md`](crate::math) §6.1, §6.5: in the loop the motor
     /// side takes 3000 rad/s on `lab` encoders).
     Observed {
+        /// `ω` (rad/s).
+        bandwidth: f64,
+    },
+    /// The link's velocity from the model-driven observer of bandwidth `ω` ([`ModelObserver`]:
+    /// the α-β observer predicting with the link model's acceleration for the measured
+    /// actuation and contact force), positions passed through. For the link only; the stage
+    /// then takes the model with each sample ([`EstimationStage::step_with_model`]), which the
+    /// controller gives when its compensation has a model and its law drives an SEA
+    /// ([`docs/math.md`](crate::math) §6.1, §6.5: 100 rad/s on `lab` encoders).
+    Model {
         /// `ω` (rad/s).
         bandwidth: f64,
     },
@@ -210,32 +221,38 @@ enum PositionChannel<const N: usize> {
     /// The previous position (`None` before the first sample).
     Differenced(Option<SVector<f64, N>>),
     Observed(AlphaBetaGamma<N>),
+    Modelled(ModelObserver<N>),
 }
 
 impl<const N: usize> PositionChannel<N> {
     /// The channel for `source`; a bad bandwidth is reported on `field`.
     fn new(source: VelocitySource, field: &'static str) -> Result<Self, EstimationError> {
+        let bad_bandwidth = |_| EstimationError::Config {
+            field,
+            rule: "must be finite and > 0",
+        };
         Ok(match source {
             VelocitySource::Measured => Self::Measured,
             VelocitySource::BackwardDifference => Self::Differenced(None),
             VelocitySource::Observed { bandwidth } => {
-                Self::Observed(AlphaBetaGamma::new(bandwidth).map_err(|_| {
-                    EstimationError::Config {
-                        field,
-                        rule: "must be finite and > 0",
-                    }
-                })?)
+                Self::Observed(AlphaBetaGamma::new(bandwidth).map_err(bad_bandwidth)?)
+            }
+            VelocitySource::Model { bandwidth } => {
+                Self::Modelled(ModelObserver::new(bandwidth).map_err(bad_bandwidth)?)
             }
         })
     }
 
-    /// `(position, velocity)` and the channel after the sample.
+    /// `(position, velocity)` and the channel after the sample; the model observer also takes
+    /// the link's `drive` and the contact force `contact_force`.
     fn update(
         &self,
         position: &SVector<f64, N>,
         velocity: Option<&SVector<f64, N>>,
         field: &'static str,
         dt: f64,
+        drive: Option<&LinkDrive<'_, N>>,
+        contact_force: &SVector<f64, N>,
     ) -> Result<(ValueAndRate<N>, Self), EstimationError> {
         match self {
             Self::Measured => {
@@ -249,6 +266,18 @@ impl<const N: usize> PositionChannel<N> {
             Self::Observed(o) => {
                 let (x, next) = o.update(position, dt)?;
                 Ok(((x[0], x[1]), Self::Observed(next)))
+            }
+            Self::Modelled(o) => {
+                let drive = drive.ok_or(EstimationError::LinkModelUnavailable {
+                    reason: "this step was given no link model (`EstimationStage::step_with_model`)",
+                })?;
+                let ((_, v), next) = o.update(
+                    drive.model,
+                    position,
+                    &(drive.actuation - contact_force),
+                    dt,
+                )?;
+                Ok(((*position, v), Self::Modelled(next)))
             }
         }
     }
@@ -337,6 +366,12 @@ impl<const N: usize> EstimationStage<N> {
     /// The stage for `config`, not yet started; every value is checked.
     pub fn new(config: EstimationConfig) -> Result<Self, EstimationError> {
         let actuator = config.actuator_velocities.unwrap_or(config.velocities);
+        if matches!(actuator, VelocitySource::Model { .. }) {
+            return Err(EstimationError::Config {
+                field: "actuator_velocities",
+                rule: "the model observer is the link's: give the actuator a source of its own",
+            });
+        }
         Ok(Self {
             config,
             link: PositionChannel::new(config.velocities, "velocities.bandwidth")?,
@@ -350,6 +385,12 @@ impl<const N: usize> EstimationStage<N> {
     /// The configuration.
     pub fn config(&self) -> &EstimationConfig {
         &self.config
+    }
+
+    /// Whether the stage estimates the link's velocity from its model, and so takes the model
+    /// with each sample ([`Self::step_with_model`]).
+    pub fn needs_link_model(&self) -> bool {
+        matches!(self.link, PositionChannel::Modelled(_))
     }
 
     /// Whether the stage detects contact ([`Estimate::contact`] then comes from its
@@ -367,9 +408,24 @@ impl<const N: usize> EstimationStage<N> {
     /// Takes in the sample `s`, `dt` after the previous one, and returns the estimates. On
     /// error (a non-finite input or `dt ≤ 0`, a velocity to pass through that the sample
     /// lacks, an estimate that would not be finite) the stage is left untouched.
+    /// A stage whose link velocity comes from the model ([`VelocitySource::Model`]) needs
+    /// [`Self::step_with_model`] instead.
     pub fn step(&mut self, s: &RawSample<N>, dt: f64) -> Result<Estimate<N>, EstimationError> {
         Self::check_sample(s, dt)?;
-        self.step_checked(s, dt)
+        self.step_checked(s, dt, None)
+    }
+
+    /// [`Self::step`] with the link's model and its actuators' force at this sample, for the
+    /// model observer ([`VelocitySource::Model`]; another stage ignores them).
+    pub fn step_with_model(
+        &mut self,
+        s: &RawSample<N>,
+        dt: f64,
+        drive: &LinkDrive<'_, N>,
+    ) -> Result<Estimate<N>, EstimationError> {
+        Self::check_sample(s, dt)?;
+        finite(&drive.actuation, "link drive")?;
+        self.step_checked(s, dt, Some(drive))
     }
 
     /// The input checks of [`Self::step`]: `dt` finite and positive, every value of `s`
@@ -395,6 +451,7 @@ impl<const N: usize> EstimationStage<N> {
         &mut self,
         s: &RawSample<N>,
         dt: f64,
+        drive: Option<&LinkDrive<'_, N>>,
     ) -> Result<Estimate<N>, EstimationError> {
         let (force, tare) = match &self.tare {
             Some(t) => {
@@ -410,15 +467,22 @@ impl<const N: usize> EstimationStage<N> {
             }
             None => (None, None),
         };
+        // The tared force, ungated: the model observer's contact force.
+        let tared = force;
         let force = if self.config.gate_force && detector.is_some() && contact.is_none() {
             SVector::zeros()
         } else {
             force
         };
         let ((force, force_rate), force_channel) = self.force.update(&force, dt)?;
-        let ((position, velocity), link) =
-            self.link
-                .update(&s.position, s.velocity.as_ref(), "velocity", dt)?;
+        let ((position, velocity), link) = self.link.update(
+            &s.position,
+            s.velocity.as_ref(),
+            "velocity",
+            dt,
+            drive,
+            &tared,
+        )?;
         let (actuator, actuator_channel) = match &s.actuator {
             Some(a) => {
                 let ((position, velocity), next) = self.actuator.update(
@@ -426,6 +490,8 @@ impl<const N: usize> EstimationStage<N> {
                     a.velocity.as_ref(),
                     "actuator.velocity",
                     dt,
+                    None,
+                    &tared,
                 )?;
                 (Some(ActuatorEstimate { position, velocity }), next)
             }

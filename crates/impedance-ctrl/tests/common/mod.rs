@@ -141,7 +141,7 @@ fn record<L: LinkCompensation<2>>(
 }
 
 /// Holds `u` over `dt` with 10 RK4 substeps.
-fn hold<P: Plant<2>>(plant: &P, mut y: P::State, u: &Vector2<f64>, dt: f64) -> P::State {
+pub fn hold<P: Plant<2>>(plant: &P, mut y: P::State, u: &Vector2<f64>, dt: f64) -> P::State {
     let h = dt / 10.0;
     for _ in 0..10 {
         let k1 = plant.derivative(&y, u).unwrap();
