@@ -493,3 +493,35 @@ fn the_filtered_force_source_is_a_scenario_key() {
         .to_string();
     assert!(err.contains("force.damping"), "{err}");
 }
+
+/// A scenario's `[estimation]` takes the model observer for the link (`kind = "model"`) for the
+/// model law on both SEA plants, and refuses it, naming the key, where there is no model (the
+/// network) or no spring to read (the rigid robot).
+#[test]
+fn the_model_observer_is_a_scenario_key_for_the_model_law_on_seas() {
+    let mut s = scenario_on(Preset::Lab, 0.05);
+    s.config.estimation = Some(toml::toml! {
+        velocities = { kind = "model", bandwidth = 100.0 }
+        actuator_velocities = { kind = "observed", bandwidth = 3000.0 }
+    });
+    for name in ["model-consistent-sea", "model-consistent-joint-sea"] {
+        let v = Variant::from_name(name).unwrap();
+        let run = s.run_variant(v, &PlantMismatch::NOMINAL, &|_| {}).unwrap();
+        assert!(
+            run.summary.error.is_none(),
+            "{name}: {:?}",
+            run.summary.error
+        );
+    }
+    for name in ["nn-consistent-sea", "model-consistent-rigid"] {
+        let v = Variant::from_name(name).unwrap();
+        let err = s
+            .run_variant(v, &PlantMismatch::NOMINAL, &|_| {})
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("estimation.velocities") && err.contains(name),
+            "{name}: {err}"
+        );
+    }
+}

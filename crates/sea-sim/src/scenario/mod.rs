@@ -610,6 +610,18 @@ impl Scenario {
             .map_err(|e| self.control_error(v, "controller", e))?;
         let estimation = EstimationStage::new(self.variant_estimation(v, &ctrl)?)
             .map_err(|e| self.control_error(v, "estimation", e.into()))?;
+        // The model observer runs on the model law's model and the SEA's spring: a network
+        // has no model, a rigid robot no measured drive (the controller would refuse at t = 0).
+        if estimation.needs_link_model() && (v.law != Law::Model || v.actuation == Actuation::Rigid)
+        {
+            return Err(self.invalid(
+                "estimation.velocities",
+                format!(
+                    "kind \"model\" needs the model law on an SEA plant (its model and the \
+                     spring's deflection drive the observer), not variant {v}"
+                ),
+            ));
+        }
         let setup = Setup {
             scenario: self,
             variant: v,
