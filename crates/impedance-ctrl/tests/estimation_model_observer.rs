@@ -15,13 +15,13 @@ use impedance_ctrl::estimation::{
     ModelObserver, RawActuator, RawSample, VelocitySource,
 };
 use impedance_ctrl::{
-    ActuatorConfig, ActuatorState, ControlError, Form, ImpedanceController, LinkCompensation,
-    Measurement, ModelCompensation, NnCompensation, Reference, Transmission,
+    ActuatorConfig, ControlError, Form, ImpedanceController, LinkCompensation, MeasurementModel,
+    ModelCompensation, NnCompensation, Reference,
 };
 use nalgebra::{Matrix2, Vector2};
 use sea_dynamics::{
-    DynamicsTerms, Elbow, FreeSpace, InverseKinematics, JointSeaPlant, Kinematics, LinkDynamics,
-    ModelError, PaperPlant, PlanarTwoLink, Sea, SeaState,
+    DynamicsTerms, Elbow, FreeSpace, InverseKinematics, JointSeaPlant, LinkDynamics, ModelError,
+    PaperPlant, PlanarTwoLink, Sea, SeaState,
 };
 
 /// A point mass `m` under gravity `g` (along −y): `M = m I`, `C = 0`, `G = [0, m g]`.
@@ -265,22 +265,15 @@ fn closed_loop_velocity_error(joint: bool) -> (f64, f64) {
     let x0 = Vector2::new(0.85, 0.1);
     let reference = common::fixed(Vector2::new(0.7, 0.25));
     let q0 = arm.inverse(&x0, Elbow::Positive).unwrap();
+    let readout = if joint {
+        MeasurementModel::joint_sea(arm)
+    } else {
+        MeasurementModel::task_sea(arm)
+    };
+    // The sample the stage is given has positions only: its `ẋ` is the plant's, to compare.
     let measure = |y: &SeaState<2>| {
-        let ts = task.at_joint(&y.q, &y.q_dot).unwrap();
-        let m = Measurement {
-            x: ts.x,
-            x_dot: Vector2::new(f64::MAX, f64::MAX), // never read by the model observer
-            actuator: Some(ActuatorState {
-                theta: y.theta,
-                theta_dot: y.theta_dot,
-                transmission: joint.then(|| Transmission {
-                    link_position: y.q,
-                    jacobian: arm.jacobian(&y.q),
-                }),
-            }),
-            force: Vector2::zeros(),
-        };
-        (m, ts.x_dot)
+        let m = readout.sea(y, Vector2::zeros());
+        (m, m.x_dot)
     };
     let mut y = SeaState {
         q: q0,
