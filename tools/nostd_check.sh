@@ -4,9 +4,10 @@
 # build, and its numbers those of a std build that takes the same functions (libm-force) bit
 # for bit.
 # Only what the checks need is built: no faer or rayon (rbfnn's std runs take `std` alone).
-# Runs on its own (from any folder; .ci/run runs it whole); `--builds` checks the target
-# builds and the dependency graphs only, not the host tests and bit comparisons (about 6
-# minutes less on 2 cores).
+# Runs on its own (from any folder); `--builds` checks the target builds and the dependency
+# graphs only, not the host tests and bit comparisons (about 7–9 minutes less on 2 cores):
+# .ci/run runs that part, for its time budget; run it whole after a change to the crates'
+# numerics.
 set -euo pipefail
 full=true
 [[ "${1:-}" == "--builds" ]] && full=false
