@@ -304,7 +304,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         &self,
     ) -> Result<(&dyn sea_dynamics::LinkDynamics<N>, &sea_dynamics::Sea<N>), ControlError> {
         let model = self.compensation.link_model().ok_or(unavailable(
-            "the compensation has no link model (a network has none)",
+            "the compensation gives no link model (a network, or the gravity-only model, has none)",
         ))?;
         let sea = self.law.sea().ok_or(unavailable(
             "the law drives no SEA (the spring's deflection is the measured drive)",

@@ -16,7 +16,7 @@ use impedance_ctrl::estimation::{
 };
 use impedance_ctrl::{
     ActuatorConfig, ControlError, Form, ImpedanceController, LinkCompensation, MeasurementModel,
-    ModelCompensation, NnCompensation, Reference,
+    ModelCompensation, ModelTerms, NnCompensation, Reference,
 };
 use nalgebra::{Matrix2, Vector2};
 use sea_dynamics::{
@@ -334,7 +334,6 @@ fn in_the_loop_the_estimate_follows_the_plant_on_both_seas() {
     }
 }
 
-/// Implements nothing but keeps `LinkCompensation` in scope for `link_model`.
 #[test]
 fn a_model_compensation_hands_its_model_and_a_network_none() {
     let model = ModelCompensation::new(common::task());
@@ -350,4 +349,7 @@ fn a_model_compensation_hands_its_model_and_a_network_none() {
         common::task().dynamics(&x, &Vector2::zeros()).unwrap()
     );
     assert!(network.link_model().is_none());
+    // The gravity-only baseline is not handed M and C through the observer either.
+    let gravity = ModelCompensation::new(common::task()).with_terms(ModelTerms::Gravity);
+    assert!(gravity.link_model().is_none());
 }

@@ -496,7 +496,7 @@ fn the_filtered_force_source_is_a_scenario_key() {
 
 /// A scenario's `[estimation]` takes the model observer for the link (`kind = "model"`) for the
 /// model law on both SEA plants, and refuses it, naming the key, where there is no model (the
-/// network) or no spring to read (the rigid robot).
+/// network, the gravity-only baseline) or no spring to read (the rigid robot).
 #[test]
 fn the_model_observer_is_a_scenario_key_for_the_model_law_on_seas() {
     let mut s = scenario_on(Preset::Lab, 0.05);
@@ -524,4 +524,12 @@ fn the_model_observer_is_a_scenario_key_for_the_model_law_on_seas() {
             "{name}: {err}"
         );
     }
+    // The gravity-only baseline is not handed the model through the observer.
+    s.config.model.terms = impedance_ctrl::ModelTerms::Gravity;
+    let v = Variant::from_name("model-consistent-sea").unwrap();
+    let err = s
+        .run_variant(v, &PlantMismatch::NOMINAL, &|_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("estimation.velocities"), "{err}");
 }

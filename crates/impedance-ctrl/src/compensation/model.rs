@@ -80,8 +80,12 @@ impl<D: LinkDynamics<N>, const N: usize> LinkCompensation<N> for ModelCompensati
         })
     }
 
-    /// The model (every term of it, whichever terms the law uses).
+    /// The model, when every term is used; with gravity alone `None`: that baseline is not
+    /// handed `M` and `C`, not even through an observer.
     fn link_model(&self) -> Option<&dyn LinkDynamics<N>> {
-        Some(&self.model)
+        match self.terms {
+            ModelTerms::Full => Some(&self.model),
+            ModelTerms::Gravity => None,
+        }
     }
 }

@@ -14,7 +14,7 @@ use std::time::Instant;
 use impedance_ctrl::estimation::{EstimationConfig, EstimationStage};
 use impedance_ctrl::{
     ActuatorConfig, ControllerConfig, ImpedanceController, JointSpace, Law as ValidatedLaw,
-    LinkCompensation, ModelCompensation, NnCompensation, NnConfig, NnCoordinates,
+    LinkCompensation, ModelCompensation, ModelTerms, NnCompensation, NnConfig, NnCoordinates,
 };
 use nalgebra::Vector2;
 use rand::{Rng, SeedableRng};
@@ -610,15 +610,17 @@ impl Scenario {
             .map_err(|e| self.control_error(v, "controller", e))?;
         let estimation = EstimationStage::new(self.variant_estimation(v, &ctrl)?)
             .map_err(|e| self.control_error(v, "estimation", e.into()))?;
-        // The model observer runs on the model law's model and the SEA's spring: a network
-        // has no model, a rigid robot no measured drive (the controller would refuse at t = 0).
-        if estimation.needs_link_model() && (v.law != Law::Model || v.actuation == Actuation::Rigid)
-        {
+        // The model observer runs on the model law's full model and the SEA's spring: a
+        // network and the gravity-only baseline give no model, a rigid robot no measured
+        // drive (the controller would refuse at t = 0).
+        let full_model = v.law == Law::Model && c.model.terms == ModelTerms::Full;
+        if estimation.needs_link_model() && !(full_model && v.actuation != Actuation::Rigid) {
             return Err(self.invalid(
                 "estimation.velocities",
                 format!(
-                    "kind \"model\" needs the model law on an SEA plant (its model and the \
-                     spring's deflection drive the observer), not variant {v}"
+                    "kind \"model\" needs the model law with its full model (`[model] terms = \
+                     \"full\"`) on an SEA plant (its model and the spring's deflection drive \
+                     the observer), not variant {v}"
                 ),
             ));
         }
