@@ -26,7 +26,8 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::ControlError;
 use crate::compensation::{Adaptation, LinkCompensation, frozen};
-use crate::estimation::{EstimationConfig, EstimationError, EstimationStage, LinkDrive, RawSample};
+use crate::estimation::unavailable;
+use crate::estimation::{EstimationConfig, EstimationStage, LinkDrive, RawSample};
 use crate::law::{ActuatorLoop, Law, LawStep, LinkSignals, Signals};
 use crate::signals::{Diagnostics, Measurement, Reference, finite};
 use crate::start_blend::StartBlend;
@@ -114,7 +115,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     /// detector's clock drives the contact-onset schedule in place of its force threshold.
     /// A stage whose link velocity comes from the model ([`crate::estimation::VelocitySource::Model`])
     /// needs a compensation with a link model and an SEA law (the spring is the measured
-    /// drive): otherwise [`EstimationError::LinkModelUnavailable`].
+    /// drive): otherwise [`crate::estimation::EstimationError::LinkModelUnavailable`].
     pub fn with_estimation(self, config: EstimationConfig) -> Result<Self, ControlError> {
         let stage = EstimationStage::new(config)?;
         if stage.needs_link_model() {
@@ -288,12 +289,12 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         dt: f64,
         next: &mut LoopState<N>,
     ) -> Result<Stage<N>, ControlError> {
-        let estimate = if next.estimation.needs_link_model() {
-            let drive = self.link_drive(sample)?;
-            next.estimation.step_checked(sample, dt, Some(&drive))?
-        } else {
-            next.estimation.step_checked(sample, dt, None)?
-        };
+        let drive = next
+            .estimation
+            .needs_link_model()
+            .then(|| self.link_drive(sample))
+            .transpose()?;
+        let estimate = next.estimation.step_checked(sample, dt, drive.as_ref())?;
         let m = estimate.measurement(sample);
         Ok(self.signals(m, estimate.force_rate, estimate.contact, r, dt, next))
     }
@@ -414,11 +415,6 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         self.state = *next;
         Ok(limited.command)
     }
-}
-
-/// Why the model observer cannot run.
-fn unavailable(reason: &'static str) -> EstimationError {
-    EstimationError::LinkModelUnavailable { reason }
 }
 
 /// Rejects non-finite measurements and references and a non-positive or non-finite `dt`

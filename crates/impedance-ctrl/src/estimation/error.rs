@@ -71,6 +71,11 @@ pub(crate) fn period(dt: f64) -> Result<(), EstimationError> {
     }
 }
 
+/// `LinkModelUnavailable { reason }`: why the model observer cannot run.
+pub(crate) fn unavailable(reason: &'static str) -> EstimationError {
+    EstimationError::LinkModelUnavailable { reason }
+}
+
 /// `x`, if it is finite and > 0; else `Err(Config { field, rule })`.
 pub(crate) fn positive(
     x: f64,

@@ -17,6 +17,7 @@ mod tare;
 
 pub use contact::{ContactConfig, ContactDetector};
 pub use error::EstimationError;
+pub(crate) use error::unavailable;
 pub use levant::Levant;
 pub use model_observer::{LinkDrive, ModelObserver};
 pub use observer::{AlphaBeta, AlphaBetaGamma, PolynomialObserver};

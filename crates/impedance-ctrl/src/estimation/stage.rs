@@ -4,7 +4,7 @@ use nalgebra::SVector;
 
 use super::ValueAndRate;
 use super::contact::{ContactConfig, ContactDetector};
-use super::error::{EstimationError, finite, period, positive};
+use super::error::{EstimationError, finite, period, positive, unavailable};
 use super::model_observer::{LinkDrive, ModelObserver};
 use super::observer::{AlphaBeta, AlphaBetaGamma};
 use super::tare::BiasTare;
@@ -268,9 +268,9 @@ impl<const N: usize> PositionChannel<N> {
                 Ok(((x[0], x[1]), Self::Observed(next)))
             }
             Self::Modelled(o) => {
-                let drive = drive.ok_or(EstimationError::LinkModelUnavailable {
-                    reason: "this step was given no link model (`EstimationStage::step_with_model`)",
-                })?;
+                let drive = drive.ok_or(unavailable(
+                    "this step was given no link model (`EstimationStage::step_with_model`)",
+                ))?;
                 let ((_, v), next) = o.update(
                     drive.model,
                     position,
