@@ -294,7 +294,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             .needs_link_model()
             .then(|| self.link_drive(sample))
             .transpose()?;
-        let estimate = next.estimation.step_checked(sample, dt, drive.as_ref())?;
+        let estimate = next.estimation.advance(sample, dt, drive.as_ref())?;
         let m = estimate.measurement(sample);
         Ok(self.signals(m, estimate.force_rate, estimate.contact, r, dt, next))
     }

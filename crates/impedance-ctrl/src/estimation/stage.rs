@@ -243,29 +243,32 @@ impl<const N: usize> PositionChannel<N> {
         })
     }
 
-    /// `(position, velocity)` and the channel after the sample; the model observer also takes
-    /// the link's `drive` and the contact force `contact_force`.
+    /// `(position, velocity)` at the sample, the channel advanced to it in place (on error
+    /// unchanged); the model observer also takes the link's `drive` and the contact force
+    /// `contact_force`.
     fn update(
-        &self,
+        &mut self,
         position: &SVector<f64, N>,
         velocity: Option<&SVector<f64, N>>,
         field: &'static str,
         dt: f64,
         drive: Option<&LinkDrive<'_, N>>,
         contact_force: &SVector<f64, N>,
-    ) -> Result<(ValueAndRate<N>, Self), EstimationError> {
+    ) -> Result<ValueAndRate<N>, EstimationError> {
         match self {
             Self::Measured => {
                 let v = velocity.ok_or(EstimationError::MissingVelocity { field })?;
-                Ok(((*position, *v), *self))
+                Ok((*position, *v))
             }
             Self::Differenced(last) => {
                 let rate = last.map_or_else(SVector::zeros, |l| (position - l) / dt);
-                Ok(((*position, rate), Self::Differenced(Some(*position))))
+                *last = Some(*position);
+                Ok((*position, rate))
             }
             Self::Observed(o) => {
                 let (x, next) = o.update(position, dt)?;
-                Ok(((x[0], x[1]), Self::Observed(next)))
+                *o = next;
+                Ok((x[0], x[1]))
             }
             Self::Modelled(o) => {
                 let drive = drive.ok_or(unavailable(
@@ -277,7 +280,8 @@ impl<const N: usize> PositionChannel<N> {
                     &(drive.actuation - contact_force),
                     dt,
                 )?;
-                Ok(((*position, v), Self::Modelled(next)))
+                *o = next;
+                Ok((*position, v))
             }
         }
     }
@@ -323,28 +327,28 @@ impl<const N: usize> ForceChannel<N> {
         })
     }
 
-    /// `(τ_f, τ̇_f)` and the channel after the sample.
-    fn update(
-        &self,
-        f: &SVector<f64, N>,
-        dt: f64,
-    ) -> Result<(ValueAndRate<N>, Self), EstimationError> {
+    /// `(τ_f, τ̇_f)` at the sample, the channel advanced to it in place (on error unchanged).
+    fn update(&mut self, f: &SVector<f64, N>, dt: f64) -> Result<ValueAndRate<N>, EstimationError> {
         match self {
             Self::Raw(rate) => {
                 let (r, next) = rate.estimate(f, dt);
-                Ok(((*f, r), Self::Raw(next)))
+                *rate = next;
+                Ok((*f, r))
             }
             Self::Observed(o) => {
                 let (x, next) = o.update(f, dt)?;
-                Ok(((x[0], x[1]), Self::Observed(next)))
+                *o = next;
+                Ok((x[0], x[1]))
             }
             Self::Filtered(filter, rate) => {
                 // The filter's state after the sample, `p_{k+1} = Φ p_k + Γ f_k`: the
                 // low-pass of the force up to and including this sample.
-                let (_, filter) = filter.advance(f, dt);
-                let filtered = filter.current().map_or(*f, |(p, _)| p);
-                let (r, rate) = rate.estimate(&filtered, dt);
-                Ok(((filtered, r), Self::Filtered(filter, rate)))
+                let (_, next) = filter.advance(f, dt);
+                let filtered = next.current().map_or(*f, |(p, _)| p);
+                let (r, next_rate) = rate.estimate(&filtered, dt);
+                *filter = next;
+                *rate = next_rate;
+                Ok((filtered, r))
             }
         }
     }
@@ -412,7 +416,7 @@ impl<const N: usize> EstimationStage<N> {
     /// [`Self::step_with_model`] instead.
     pub fn step(&mut self, s: &RawSample<N>, dt: f64) -> Result<Estimate<N>, EstimationError> {
         Self::check_sample(s, dt)?;
-        self.step_checked(s, dt, None)
+        self.on_copy(|stage| stage.advance(s, dt, None))
     }
 
     /// [`Self::step`] with the link's model and its actuators' force at this sample, for the
@@ -425,7 +429,18 @@ impl<const N: usize> EstimationStage<N> {
     ) -> Result<Estimate<N>, EstimationError> {
         Self::check_sample(s, dt)?;
         finite(&drive.actuation, "link drive")?;
-        self.step_checked(s, dt, Some(drive))
+        self.on_copy(|stage| stage.advance(s, dt, Some(drive)))
+    }
+
+    /// `advance` run on a copy of the stage, which replaces it only on success.
+    fn on_copy(
+        &mut self,
+        advance: impl FnOnce(&mut Self) -> Result<Estimate<N>, EstimationError>,
+    ) -> Result<Estimate<N>, EstimationError> {
+        let mut next = *self;
+        let estimate = advance(&mut next)?;
+        *self = next;
+        Ok(estimate)
     }
 
     /// The input checks of [`Self::step`]: `dt` finite and positive, every value of `s`
@@ -446,36 +461,37 @@ impl<const N: usize> EstimationStage<N> {
     }
 
     /// [`Self::step`] on a sample that has passed [`Self::check_sample`] (or the controller's
-    /// equivalent checks of a measurement): the outputs are still checked.
-    pub(crate) fn step_checked(
+    /// equivalent checks of a measurement), in place: the outputs are still checked, but on
+    /// error the stage may be partly advanced (the public steps run it on a copy; the
+    /// controller, on the step's copy of its state).
+    pub(crate) fn advance(
         &mut self,
         s: &RawSample<N>,
         dt: f64,
         drive: Option<&LinkDrive<'_, N>>,
     ) -> Result<Estimate<N>, EstimationError> {
-        let (force, tare) = match &self.tare {
+        let force = match &mut self.tare {
             Some(t) => {
                 let (f, next) = t.update(&s.force, dt)?;
-                (f, Some(next))
+                *t = next;
+                f
             }
-            None => (s.force, None),
+            None => s.force,
         };
-        let (contact, detector) = match &self.contact {
+        let contact = match &mut self.contact {
             Some(d) => {
                 let (clock, next) = d.update(&force, dt)?;
-                (clock, Some(next))
+                *d = next;
+                clock
             }
-            None => (None, None),
+            None => None,
         };
         // The tared force, ungated: the model observer's contact force.
         let tared = force;
-        let force = if self.config.gate_force && detector.is_some() && contact.is_none() {
-            SVector::zeros()
-        } else {
-            force
-        };
-        let ((force, force_rate), force_channel) = self.force.update(&force, dt)?;
-        let ((position, velocity), link) = self.link.update(
+        let gated = self.config.gate_force && self.contact.is_some() && contact.is_none();
+        let force = if gated { SVector::zeros() } else { force };
+        let (force, force_rate) = self.force.update(&force, dt)?;
+        let (position, velocity) = self.link.update(
             &s.position,
             s.velocity.as_ref(),
             "velocity",
@@ -483,9 +499,9 @@ impl<const N: usize> EstimationStage<N> {
             drive,
             &tared,
         )?;
-        let (actuator, actuator_channel) = match &s.actuator {
+        let actuator = match &s.actuator {
             Some(a) => {
-                let ((position, velocity), next) = self.actuator.update(
+                let (position, velocity) = self.actuator.update(
                     &a.position,
                     a.velocity.as_ref(),
                     "actuator.velocity",
@@ -493,9 +509,9 @@ impl<const N: usize> EstimationStage<N> {
                     None,
                     &tared,
                 )?;
-                (Some(ActuatorEstimate { position, velocity }), next)
+                Some(ActuatorEstimate { position, velocity })
             }
-            None => (None, self.actuator),
+            None => None,
         };
         let estimate = Estimate {
             position,
@@ -521,11 +537,6 @@ impl<const N: usize> EstimationStage<N> {
         {
             return Err(EstimationError::NonFiniteOutput { field: "actuator" });
         }
-        self.link = link;
-        self.actuator = actuator_channel;
-        self.force = force_channel;
-        self.tare = tare;
-        self.contact = detector;
         Ok(estimate)
     }
 }
