@@ -48,13 +48,72 @@ struct LoopState<const N: usize> {
     last_command: SVector<f64, N>,
 }
 
+/// The loop state twice over: the committed copy and the one a step writes. A step starts by
+/// copying the committed state into the other slot ([`Committed::begin`]) and works there;
+/// the commit makes that slot the committed one ([`Committed::commit`], an index flip where a
+/// copy back would move the whole state, about a kilobyte, a second time); an error before
+/// it leaves the committed slot as it was.
+#[derive(Debug, Clone)]
+struct Committed<T: Copy> {
+    slots: [T; 2],
+    /// Whether the committed state is the second slot.
+    second: bool,
+}
+
+impl<T: Copy> Committed<T> {
+    fn new(state: T) -> Self {
+        Self {
+            slots: [state; 2],
+            second: false,
+        }
+    }
+
+    /// The committed state.
+    fn get(&self) -> &T {
+        let [first, second] = &self.slots;
+        if self.second { second } else { first }
+    }
+
+    /// The committed state and the other slot.
+    fn slots(&mut self) -> (&mut T, &mut T) {
+        let [first, second] = &mut self.slots;
+        if self.second {
+            (second, first)
+        } else {
+            (first, second)
+        }
+    }
+
+    /// The committed state, to change between steps.
+    fn get_mut(&mut self) -> &mut T {
+        self.slots().0
+    }
+
+    /// The state a step writes, starting as a copy of the committed one.
+    fn begin(&mut self) -> &mut T {
+        let (committed, next) = self.slots();
+        *next = *committed;
+        next
+    }
+
+    /// The state the step since [`Committed::begin`] has written.
+    fn pending(&mut self) -> &mut T {
+        self.slots().1
+    }
+
+    /// The written state becomes the committed one.
+    fn commit(&mut self) {
+        self.second = !self.second;
+    }
+}
+
 /// An impedance controller with link compensation `L` on `N` coordinates.
 #[derive(Debug, Clone)]
 pub struct ImpedanceController<L: LinkCompensation<N>, const N: usize> {
     law: Law<N>,
     compensation: L,
     scratch: L::Scratch,
-    state: LoopState<N>,
+    state: Committed<LoopState<N>>,
     diagnostics: Diagnostics<N>,
     record_weight_norms: bool,
 }
@@ -94,13 +153,13 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
         ))
         .expect("the law validated its force-rate time constant");
         Self {
-            state: LoopState {
+            state: Committed::new(LoopState {
                 estimation,
                 blend: link.start_blend.map(StartBlend::new),
                 contact_clock: None,
                 actuator: ActuatorLoop::default(),
                 last_command: SVector::zeros(),
-            },
+            }),
             scratch: compensation.scratch(),
             law,
             compensation,
@@ -119,7 +178,7 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     pub fn with_estimation(self, config: EstimationConfig) -> Result<Self, ControlError> {
         let stage = EstimationStage::new(config)?;
         if stage.needs_link_model() {
-            self.drive_source()?;
+            self.front().drive_source()?;
         }
         Ok(self.with_estimation_stage(stage))
     }
@@ -127,13 +186,13 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
     /// The same controller with the (validated, not yet started) estimation stage `stage`
     /// ([`ImpedanceController::with_estimation`]).
     pub fn with_estimation_stage(mut self, stage: EstimationStage<N>) -> Self {
-        self.state.estimation = stage;
+        self.state.get_mut().estimation = stage;
         self
     }
 
     /// The estimation stage (e.g. its force-bias estimate, [`EstimationStage::bias`]).
     pub fn estimation(&self) -> &EstimationStage<N> {
-        &self.state.estimation
+        &self.state.get().estimation
     }
 
     /// Also records the weight norms of a learning compensation in every step's
@@ -195,7 +254,9 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             Err(e) => return Err(e),
         }
         // Stepped on a copy of the state, dropped: nothing changes.
-        let stage = self.sensed(&RawSample::of(m, true), r, dt, &mut { self.state })?;
+        let stage = self
+            .front()
+            .sensed(&RawSample::of(m, true), r, dt, &mut { *self.state.get() })?;
         let estimate = self
             .compensation
             .estimate(&stage.link.input, &mut self.compensation.scratch())?;
@@ -242,17 +303,22 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
 
     /// The step after the checks of the sample, the reference, `dt` and the transmission:
     /// estimate, signals, compensation, law, commit. Every stage writes into one copy of the
-    /// loop state, `next`, which the commit makes the controller's; an error before it drops
-    /// it.
+    /// loop state, `next` ([`Committed::begin`]), which the commit makes the controller's; an
+    /// error before it leaves it unused.
     fn step_checked(
         &mut self,
         sample: &RawSample<N>,
         r: &Reference<N>,
         dt: f64,
     ) -> Result<SVector<f64, N>, ControlError> {
-        let mut next = self.state;
+        // By field, not `self.front()`: `next` borrows the state beside it.
+        let front = Front {
+            law: &self.law,
+            compensation: &self.compensation,
+        };
+        let next = self.state.begin();
         // estimate, signals
-        let stage = self.sensed(sample, r, dt, &mut next)?;
+        let stage = front.sensed(sample, r, dt, next)?;
         self.law.check(&stage.m)?;
         // compensation: with the adaptation staged in the scratch where its signal is already
         // known (one pass over the weights; commit swaps it in), else the estimate alone
@@ -276,9 +342,68 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             &mut diagnostics,
         )?;
         // commit
-        self.commit(&stage, step, &mut next, diagnostics, dt)
+        self.commit(&stage, step, diagnostics, dt)
     }
 
+    /// The read-only parts the estimate and signals stages take.
+    fn front(&self) -> Front<'_, L, N> {
+        Front {
+            law: &self.law,
+            compensation: &self.compensation,
+        }
+    }
+
+    /// The commit stage: the output check and limit, then (only if those pass) the
+    /// adaptation, which fails without changing the weights, then the state the step wrote
+    /// ([`Committed::pending`]) becomes the controller's and the law's `diagnostics`,
+    /// completed, the last step's. The impedance residual uses the force the law acted on.
+    fn commit(
+        &mut self,
+        stage: &Stage<N>,
+        step: LawStep<N>,
+        mut diagnostics: Diagnostics<N>,
+        dt: f64,
+    ) -> Result<SVector<f64, N>, ControlError> {
+        let link = self.law.link();
+        if !finite(&step.command) {
+            return Err(ControlError::NonFiniteOutput);
+        }
+        let limited = link.limit_output(&step.command, &self.state.get().last_command, dt);
+        self.compensation.adapt(
+            &Adaptation {
+                signal: step.adaptation,
+                dt,
+            },
+            &mut self.scratch,
+        )?;
+        let d = &stage.link;
+        diagnostics.e = d.e;
+        diagnostics.e_dot = d.e_dot;
+        diagnostics.z = d.z;
+        diagnostics.impedance_residual = link.target.residual(&d.e, &d.e_dot, &stage.m.force);
+        diagnostics.weight_norms = self
+            .compensation
+            .learning()
+            .filter(|_| self.record_weight_norms)
+            .map(|l| l.weight_norms());
+        diagnostics.command_unsaturated = step.command;
+        diagnostics.saturated = limited.saturated;
+        diagnostics.slew_limited = limited.slew_limited;
+        self.state.pending().last_command = limited.command;
+        self.state.commit();
+        self.diagnostics = diagnostics;
+        Ok(limited.command)
+    }
+}
+
+/// What the estimate and signals stages read of the controller, borrowed apart from the
+/// loop state a step writes.
+struct Front<'a, L, const N: usize> {
+    law: &'a Law<N>,
+    compensation: &'a L,
+}
+
+impl<'a, L: LinkCompensation<N>, const N: usize> Front<'a, L, N> {
     /// The estimate and signals stages of a checked `sample`: the estimation stage of `next`
     /// stepped (with the link's drive where it needs one), the measurement it gives, and the
     /// law's signals.
@@ -371,49 +496,6 @@ impl<L: LinkCompensation<N>, const N: usize> ImpedanceController<L, N> {
             link: signals,
             k1,
         }
-    }
-
-    /// The commit stage: the output check and limit, then (only if those pass) the
-    /// adaptation, which fails without changing the weights, then `next` becomes the state
-    /// and the law's `diagnostics`, completed, the last step's. The impedance residual uses
-    /// the force the law acted on.
-    fn commit(
-        &mut self,
-        stage: &Stage<N>,
-        step: LawStep<N>,
-        next: &mut LoopState<N>,
-        mut diagnostics: Diagnostics<N>,
-        dt: f64,
-    ) -> Result<SVector<f64, N>, ControlError> {
-        let link = self.law.link();
-        if !finite(&step.command) {
-            return Err(ControlError::NonFiniteOutput);
-        }
-        let limited = link.limit_output(&step.command, &self.state.last_command, dt);
-        self.compensation.adapt(
-            &Adaptation {
-                signal: step.adaptation,
-                dt,
-            },
-            &mut self.scratch,
-        )?;
-        let d = &stage.link;
-        diagnostics.e = d.e;
-        diagnostics.e_dot = d.e_dot;
-        diagnostics.z = d.z;
-        diagnostics.impedance_residual = link.target.residual(&d.e, &d.e_dot, &stage.m.force);
-        diagnostics.weight_norms = self
-            .compensation
-            .learning()
-            .filter(|_| self.record_weight_norms)
-            .map(|l| l.weight_norms());
-        diagnostics.command_unsaturated = step.command;
-        diagnostics.saturated = limited.saturated;
-        diagnostics.slew_limited = limited.slew_limited;
-        next.last_command = limited.command;
-        self.diagnostics = diagnostics;
-        self.state = *next;
-        Ok(limited.command)
     }
 }
 
