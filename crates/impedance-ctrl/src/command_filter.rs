@@ -196,60 +196,62 @@ impl<const N: usize> CommandFilter<N> {
     }
 
     /// Advances the filter by `dt` with input `u` held, returning this sample's output and the
-    /// filter after the step (the caller commits it). A filter not yet started starts at rest
-    /// on `u` ([`Self::started_at`]).
+    /// filter after the step (the caller commits it): [`Self::step`] on a copy.
     pub fn advance(&self, u: &SVector<f64, N>, dt: f64) -> (FilterOutput<N>, Self) {
-        let mut next = if self.started {
-            *self
-        } else {
-            self.started_at(u)
-        };
-        let (p, v) = (next.position, next.velocity);
+        let mut next = *self;
+        let out = next.step(u, dt);
+        (out, next)
+    }
+
+    /// Advances the filter in place by `dt` with input `u` held, returning this sample's
+    /// output. A filter not yet started starts at rest on `u` ([`Self::started_at`]).
+    pub fn step(&mut self, u: &SVector<f64, N>, dt: f64) -> FilterOutput<N> {
+        if !self.started {
+            *self = self.started_at(u);
+        }
+        let (p, v) = (self.position, self.velocity);
         let acceleration = match self.acceleration_limit {
             Some(r) => {
-                let u_rate = next.last_input.map(|prev| (u - prev) / dt);
-                let u_acc = match (u_rate, next.last_rate) {
+                let u_rate = self.last_input.map(|prev| (u - prev) / dt);
+                let u_acc = match (u_rate, self.last_rate) {
                     (Some(rate), Some(prev)) => (rate - prev) / dt,
                     _ => SVector::zeros(),
                 };
-                next.last_rate = u_rate;
+                self.last_rate = u_rate;
                 let u_rate = u_rate.unwrap_or_else(SVector::zeros);
                 let (h0, kappa) = (1.0 / self.omega, self.acceleration_feedforward);
                 let tracker = (p - u).zip_map(&(v - u_rate), |e, e_dot| fhan(e, e_dot, r, h0));
                 let mut a = u_acc.zip_map(&tracker, |acc, f| (kappa * acc + f).clamp(-r, r));
                 if let Some(j) = self.jerk_limit {
                     let step = j * dt;
-                    a = a.zip_map(&next.last_acceleration, |a, last| {
+                    a = a.zip_map(&self.last_acceleration, |a, last| {
                         a.clamp(last - step, last + step)
                     });
                 }
-                next.last_acceleration = a;
+                self.last_acceleration = a;
                 // Han's discrete double integrator: position from the old velocity.
-                next.position = p + v * dt;
-                next.velocity = v + a * dt;
+                self.position = p + v * dt;
+                self.velocity = v + a * dt;
                 a
             }
             None => {
-                let discrete = match next.discrete {
+                let discrete = match self.discrete {
                     Some(d) if d.dt == dt => d,
                     _ => Discrete::new(self.omega, self.zeta, dt),
                 };
-                next.discrete = Some(discrete);
+                self.discrete = Some(discrete);
                 let phi = discrete.phi;
-                next.position = p * phi.m11 + v * phi.m12 + u * discrete.gamma.x;
-                next.velocity = p * phi.m21 + v * phi.m22 + u * discrete.gamma.y;
-                (next.velocity - v) / dt
+                self.position = p * phi.m11 + v * phi.m12 + u * discrete.gamma.x;
+                self.velocity = p * phi.m21 + v * phi.m22 + u * discrete.gamma.y;
+                (self.velocity - v) / dt
             }
         };
-        next.last_input = Some(*u);
-        (
-            FilterOutput {
-                position: p,
-                velocity: v,
-                acceleration,
-            },
-            next,
-        )
+        self.last_input = Some(*u);
+        FilterOutput {
+            position: p,
+            velocity: v,
+            acceleration,
+        }
     }
 }
 

@@ -343,11 +343,10 @@ impl<const N: usize> ForceChannel<N> {
             Self::Filtered(filter, rate) => {
                 // The filter's state after the sample, `p_{k+1} = Φ p_k + Γ f_k`: the
                 // low-pass of the force up to and including this sample.
-                let (_, next) = filter.advance(f, dt);
-                let filtered = next.current().map_or(*f, |(p, _)| p);
-                let (r, next_rate) = rate.estimate(&filtered, dt);
-                *filter = next;
-                *rate = next_rate;
+                filter.step(f, dt);
+                let filtered = filter.current().map_or(*f, |(p, _)| p);
+                let (r, next) = rate.estimate(&filtered, dt);
+                *rate = next;
                 Ok((filtered, r))
             }
         }

@@ -240,7 +240,7 @@ impl<const N: usize> ConsistentSea<N> {
         diagnostics: &mut Diagnostics<N>,
     ) -> LawStep<N> {
         let (m, link) = (s.m, &s.link);
-        let a = self.sea.errors(act, state, || {
+        let (a, filter) = self.sea.errors(act, &mut state.filter, || {
             initial_position(&self.sea.model, m, &estimate.h, s)
         });
         let link_position = m.sea_link_position();
@@ -251,7 +251,7 @@ impl<const N: usize> ConsistentSea<N> {
                 &(estimate.h + m.force - s.k1 * link.z + self.link.robust(&link.z)),
             ),
         );
-        let (out, filter) = self.sea.advance_filter(&a, &raw, s.dt);
+        let out = filter.step(&raw, s.dt);
         let command = self.command(
             &ActuatorErrors {
                 theta: act.theta,
@@ -266,7 +266,6 @@ impl<const N: usize> ConsistentSea<N> {
                 + self.sea.actuator_energy(&a.eta)
                 + 0.5 * a.theta_tilde.dot(&(self.p * a.theta_tilde))
         });
-        state.filter = Some(filter);
         diagnostics.eta = a.eta;
         diagnostics.theta_d = a.theta_d;
         diagnostics.theta_d_raw = raw;

@@ -130,13 +130,13 @@ impl<const N: usize> LiteralSea<N> {
     ) -> LawStep<N> {
         let (m, r, link) = (s.m, s.r, &s.link);
         let (sea, beta, k1) = (&self.sea.model, self.sea.beta, &self.link.k1);
-        let a = self
-            .sea
-            .errors(act, state, || initial_position(sea, m, &estimate.h, s));
+        let (a, filter) = self.sea.errors(act, &mut state.filter, || {
+            initial_position(sea, m, &estimate.h, s)
+        });
         let e0 = state.e0.unwrap_or(link.e);
         let raw = sea.stiffness_inv * (estimate.h + m.force - k1 * link.z) + r.x + e0
             - state.integral_e * beta;
-        let (out, filter) = self.sea.advance_filter(&a, &raw, s.dt);
+        let out = filter.step(&raw, s.dt);
         let command = sea.sea.inertia() * (out.acceleration - a.theta_tilde_dot * beta)
             - self.sea.k2 * a.eta
             - self.z_gain * link.z
@@ -149,12 +149,9 @@ impl<const N: usize> LiteralSea<N> {
                 + self.sea.actuator_energy(&a.eta)
                 + 0.5 * state.integral_z.dot(&(kp * state.integral_z))
         });
-        *state = ActuatorLoop {
-            filter: Some(filter),
-            e0: Some(e0),
-            integral_e: state.integral_e + (link.e - a.theta_tilde) * s.dt,
-            integral_z: state.integral_z + (link.z - a.eta) * s.dt,
-        };
+        state.e0 = Some(e0);
+        state.integral_e += (link.e - a.theta_tilde) * s.dt;
+        state.integral_z += (link.z - a.eta) * s.dt;
         diagnostics.eta = a.eta;
         diagnostics.theta_d = a.theta_d;
         diagnostics.theta_d_raw = raw;

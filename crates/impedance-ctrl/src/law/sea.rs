@@ -6,7 +6,7 @@ use nalgebra::{SMatrix, SVector};
 use sea_dynamics::Sea;
 
 use crate::ControlError;
-use crate::command_filter::{CommandFilter, FilterOutput};
+use crate::command_filter::CommandFilter;
 use crate::config::FilterConfig;
 use crate::impedance::ImpedanceTarget;
 use crate::matrix_spec::{MatrixSpec, positive};
@@ -159,8 +159,6 @@ impl<const N: usize> Default for ActuatorLoop<N> {
 /// The actuator errors of one sample (actuator coordinates).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct ActuatorSignals<const N: usize> {
-    /// The filter this step reads (started).
-    pub(crate) filter: CommandFilter<N>,
     /// `ϑ_d`.
     pub(crate) theta_d: SVector<f64, N>,
     /// `ϑ̃ = ϑ − ϑ_d`.
@@ -172,18 +170,17 @@ pub(crate) struct ActuatorSignals<const N: usize> {
 }
 
 impl<const N: usize> SeaTerms<N> {
-    /// The errors against the filter of `state`, or, at the first step, against the filter
-    /// started at `start` (the actuator's `ϑ_d(0)`, computed only then).
-    pub(crate) fn errors(
+    /// The errors against the loop's command filter `filter`, started first, at the first
+    /// step, at `start` (the actuator's `ϑ_d(0)`, computed only then), and the filter, for
+    /// the law to advance ([`CommandFilter::step`]).
+    pub(crate) fn errors<'f>(
         &self,
         act: &ActuatorState<N>,
-        state: &ActuatorLoop<N>,
+        filter: &'f mut Option<CommandFilter<N>>,
         start: impl FnOnce() -> SVector<f64, N>,
-    ) -> ActuatorSignals<N> {
-        let filter = state
-            .filter
-            .unwrap_or_else(|| self.filter.started_at(&start()));
-        self.errors_against(act, filter)
+    ) -> (ActuatorSignals<N>, &'f mut CommandFilter<N>) {
+        let filter = filter.get_or_insert_with(|| self.filter.started_at(&start()));
+        (self.errors_against(act, filter), filter)
     }
 
     /// `η` of the step, where it is known before the link compensation: against the running
@@ -196,6 +193,7 @@ impl<const N: usize> SeaTerms<N> {
     ) -> Option<SVector<f64, N>> {
         state
             .filter
+            .as_ref()
             .map(|filter| self.errors_against(act, filter).eta)
     }
 
@@ -203,7 +201,7 @@ impl<const N: usize> SeaTerms<N> {
     fn errors_against(
         &self,
         act: &ActuatorState<N>,
-        filter: CommandFilter<N>,
+        filter: &CommandFilter<N>,
     ) -> ActuatorSignals<N> {
         let (theta_d, theta_d_dot) = filter
             .current()
@@ -211,22 +209,11 @@ impl<const N: usize> SeaTerms<N> {
         let theta_tilde = act.theta - theta_d;
         let theta_tilde_dot = act.theta_dot - theta_d_dot;
         ActuatorSignals {
-            filter,
             theta_d,
             theta_tilde,
             theta_tilde_dot,
             eta: theta_tilde_dot + theta_tilde * self.beta,
         }
-    }
-
-    /// The filter's output for the raw virtual control `raw`, and the filter after it.
-    pub(crate) fn advance_filter(
-        &self,
-        a: &ActuatorSignals<N>,
-        raw: &SVector<f64, N>,
-        dt: f64,
-    ) -> (FilterOutput<N>, CommandFilter<N>) {
-        a.filter.advance(raw, dt)
     }
 
     /// `½ ηᵀ M_p η`, the actuator's part of either Lyapunov function.
